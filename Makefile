@@ -1,0 +1,74 @@
+# rgbd_people_tracking: `make demo` and `make test` do all the setup on a fresh Debian 12 machine.
+# The catkin workspace and the Python venv live outside the source tree (WS below).
+
+SHELL := /bin/bash
+.ONESHELL:
+.SHELLFLAGS := -eo pipefail -c
+
+SRC := $(CURDIR)
+WS ?= $(HOME)/.cache/rgbd_people_tracking/ws-$(shell echo '$(SRC)' | md5sum | cut -c1-8)
+VENV := $(WS)/venv
+ARTIFACTS ?= $(SRC)/artifacts
+JOBS ?= 2
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+# ROS needs Debian's /usr/bin/python3 (via the venv made from it), first on PATH.
+ROS_ENV = export PATH="$(VENV)/bin:/usr/bin:$$PATH"; source "$(WS)/devel/setup.bash"; \
+          export RGBD_PT_ARTIFACTS="$(ARTIFACTS)"; export RGBD_PT_SHARED_DATA="$(SRC)/../shared/data"
+
+.PHONY: all deps build test demo bench clean help
+all: build
+
+help:
+	@echo "make demo   install what is missing, build, run the tracking pipeline on a built-in scenario"
+	@echo "make test   build and run every test (gtest, rostest, pytest); one summary at the end"
+	@echo "make bench  detector / tracker / architecture benchmarks (markdown tables)"
+	@echo "make clean  remove the workspace $(WS)"
+
+deps: $(WS)/.apt-done $(VENV)/.requirements-done
+
+$(WS)/.apt-done: dependencies/apt.txt
+	mkdir -p "$(WS)"
+	missing=$$(grep -v '^#' dependencies/apt.txt | xargs -n1 | while read p; do \
+	  dpkg-query -W -f='$${Status}\n' "$$p" 2>/dev/null | grep -q 'ok installed' || echo "$$p"; done)
+	if [ -n "$$missing" ]; then
+	  echo "Installing Debian packages: $$missing"
+	  $(SUDO) apt-get update -qq
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) -E apt-get install -y -qq --no-install-recommends $$missing
+	fi
+	touch "$@"
+
+$(VENV)/.requirements-done: dependencies/requirements.txt $(WS)/.apt-done
+	[ -x "$(VENV)/bin/python" ] || /usr/bin/python3 -m venv --system-site-packages "$(VENV)"
+	"$(VENV)/bin/pip" install -q --disable-pip-version-check -r dependencies/requirements.txt
+	touch "$@"
+
+build: deps
+	mkdir -p "$(WS)/src"
+	ln -sfn "$(SRC)" "$(WS)/src/rgbd_people_tracking"
+	export PATH="$(VENV)/bin:/usr/bin:$$PATH"
+	cd "$(WS)" && catkin_make -j$(JOBS) -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release \
+	  -DCATKIN_ENABLE_TESTING=ON | grep -vE '^(-- |\[ *[0-9]+%\] (Built|Generating (C\+\+|Python|Lisp|EusLisp|Javascript) code))' || \
+	  { echo "catkin_make failed"; exit 1; }
+
+test: build
+	$(ROS_ENV)
+	mkdir -p "$(ARTIFACTS)"
+	rm -rf "$(WS)/build/test_results"
+	cd "$(WS)" && catkin_make -j$(JOBS) tests > "$(ARTIFACTS)/build-tests.log" 2>&1 || { tail -50 "$(ARTIFACTS)/build-tests.log"; exit 1; }
+	cd "$(WS)" && catkin_make -j1 run_tests 2>&1 | tee "$(ARTIFACTS)/run_tests.log" | grep -E '^\[ *(RUN|OK|FAILED|SKIPPED|PASSED) *\]|^\[ROSTEST\]|^\[Testcase|FAILURE|Error' || true
+	mkdir -p "$(WS)/build/test_results/rgbd_people_tracking"
+	python -m pytest -q test/python --junitxml="$(WS)/build/test_results/rgbd_people_tracking/pytest.xml" -p no:cacheprovider || true
+	python test/summarize_results.py "$(WS)/build/test_results"
+
+demo: build
+	$(ROS_ENV)
+	mkdir -p "$(ARTIFACTS)"
+	rosrun rgbd_people_tracking demo
+
+bench: build
+	$(ROS_ENV)
+	mkdir -p "$(ARTIFACTS)"
+	rosrun rgbd_people_tracking benchmark_detector
+
+clean:
+	rm -rf "$(WS)"

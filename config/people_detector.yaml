@@ -1,0 +1,22 @@
+# people_detector nodelet (rgbd_people_tracking/people_detector): ~parameters with their defaults.
+# Marked (live) ones are also in dynamic_reconfigure.
+fixed_frame: odom            # detections are published in this frame (tf at the cloud's stamp)
+base_frame: base_link        # z = 0 on the floor; used when ground_source is tf
+ground_source: topic         # topic: ground_initialization/output; tf: floor of base_frame; parameter: ground_plane
+# ground_plane: [a, b, c, d] # with ground_source: parameter, the plane in the sensor frame
+max_image_delay: 0.02        # s: how far the RGB image's stamp may be from the cloud's
+voxel_size: 0.06             # of the incoming voxel cloud (m)
+ground_threshold: 0.06       # points within this of the floor are removed (m)
+cluster_tolerance: 0.12      # (live) Euclidean clustering tolerance (m), about twice the voxel size
+min_cluster_points: 30       # at 0.06 m voxels
+max_cluster_points: 5000
+min_height: 1.3              # (live) shortest person (m)
+max_height: 2.3              # (live) tallest person (m)
+min_width: 0.1               # (live) narrowest person cluster (m)
+max_width: 8.0               # (live) widest person cluster before sub-clustering (m)
+heads_minimum_distance: 0.3  # (live) closest two heads may be (m)
+confidence_threshold: 0.0    # (live) HOG score a person needs (OpenCV default classifier)
+portrait: false              # sensor mounted vertically (image rotated 90 degrees)
+svm_file: ""                 # a PCL-format linear SVM yaml instead of OpenCV's default people detector
+                             # (e.g. PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml, threshold -1.5)
+histogram_bins_per_channel: 4  # colour histogram sent to the tracker: 4^3 = 64 floats per person

@@ -1,0 +1,24 @@
+# tracker nodelet (rgbd_people_tracking/tracker): ~parameters with their defaults.
+# Marked (live) ones are also in dynamic_reconfigure.
+fixed_frame: odom                # detections must come in this frame
+image_topic: /camera/rgb/image_color  # the image /tracker/image draws on ("" for none)
+trail_length: 60                 # positions kept per trail in /tracker/markers
+# Motion (UKF, constant velocity on the floor)
+process_noise_acceleration: 1.0  # m/s^2
+measurement_noise: 0.1           # m
+initial_velocity_sigma: 1.0      # m/s
+# Association: joint log-likelihood of motion, appearance and detector confidence
+gate_distance: 9.21              # (live) squared Mahalanobis gate (chi-square, 2 dof, 99 %)
+motion_weight: 1.0               # (live)
+appearance_weight: 1.0           # (live)
+detector_weight: 1.0             # (live)
+# Track management (seconds)
+min_confidence_new_track: 0.5    # (live) detector score needed to start a track
+detections_to_confirm: 3
+new_track_timeout: 0.5
+occluded_after: 0.2
+delete_after: 2.0                # (live)
+max_detection_delay: 0.5         # older frames than the newest minus this are dropped
+# Online AdaBoost appearance classifier per track
+adaboost_weak_classifiers: 50
+adaboost_selectors: 10

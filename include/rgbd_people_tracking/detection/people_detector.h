@@ -1,0 +1,102 @@
+// Ground removal, Euclidean clustering, head-based sub-clustering and HOG validation (paper 3.1).
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "rgbd_people_tracking/detection/types.h"
+#include "rgbd_people_tracking/detection/voxel_filter.h"
+
+namespace rgbd_people_tracking
+{
+// Default HOG thresholds. OpenCV's default people detector scores the five people of
+// five_people.pcd from -0.41 up and the other candidates (far, half-occluded people) at
+// -2.3 and below; -1.0 sits in that gap and passes about 97 % of synthetic people at 1 %
+// false positives. PCL's SVM needs PCL's own threshold (its reference run uses -1.5).
+constexpr float kDefaultOpenCvHogThreshold = -1.0f;
+constexpr float kDefaultPclSvmThreshold = -1.5f;
+
+struct PeopleDetectorParams
+{
+  float voxel_size = 0.06f;          // of the input cloud (sets the ground refit and height-map bins)
+  float ground_threshold = 0.12f;    // points closer than this to the floor are removed (m); PCL: 2 voxels
+  bool refine_ground = true;         // refit the plane to the floor points of each frame (as PCL does)
+  float max_ground_change_deg = 10.0f;  // a refit farther than this from the given plane is refused
+  float max_ground_change_m = 0.2f;
+  float cluster_tolerance = 0.12f;   // Euclidean clustering tolerance (m), about twice the voxel size
+  int min_cluster_points = 30;       // at 0.06 m voxels
+  int max_cluster_points = 5000;
+  float min_height = 1.3f, max_height = 2.3f;  // person height over the floor (m)
+  float min_width = 0.1f, max_width = 8.0f;    // cluster width across the view (m)
+  float heads_minimum_distance = 0.3f;         // closest two heads may be (m)
+  float confidence_threshold = kDefaultOpenCvHogThreshold;  // HOG score needed to be published
+  bool portrait = false;             // sensor mounted vertically (image rotated 90 degrees)
+  std::string svm_file;              // PCL-format linear SVM yaml; empty: OpenCV's default people detector
+  int histogram_bins_per_channel = 4;
+  float max_feet_height = 0.35f;     // fully visible needs a cluster point this close to the floor (m)
+  bool keep_rejected = false;        // also return candidates below the confidence threshold
+};
+
+// Why a detect() call found nothing, for the caller's (throttled) log message.
+enum class DetectionStatus
+{
+  kOk,                 // the input was usable (there may still be no people in it)
+  kEmptyCloud,
+  kNoFinitePoints,     // every point is NaN/inf or outside the depth range
+  kNotOrganized,       // detectOrganized needs a width x height cloud
+  kNoColour,           // the image (or the cloud's colour) is all black
+  kImageMismatch,      // image missing, not CV_8UC3, or its size disagrees with the intrinsics
+  kInvalidIntrinsics,
+  kInvalidGround,
+  kInvalidParameters,  // e.g. a voxel size that is not positive
+};
+const char* toString(DetectionStatus status);
+
+struct DetectionReport
+{
+  DetectionStatus status = DetectionStatus::kOk;
+  std::string reason;   // a sentence for the log; empty when status is kOk
+  GroundPlane ground;   // the plane used (after the per-frame refit); feed it back to track the floor
+  int input_points = 0, no_ground_points = 0, clusters = 0, candidates = 0;
+};
+
+class HogClassifier;
+
+class PeopleDetector
+{
+public:
+  // Throws std::runtime_error naming the file when params.svm_file cannot be read.
+  explicit PeopleDetector(const PeopleDetectorParams& params = PeopleDetectorParams());
+  ~PeopleDetector();
+  void setParams(const PeopleDetectorParams& params);  // may reload the classifier (may throw)
+  const PeopleDetectorParams& params() const { return params_; }
+  const HogClassifier& classifier() const { return *classifier_; }
+
+  // `voxels`: the voxel-filtered cloud in the RGB camera's optical frame; `bgr`: the RGB image
+  // (CV_8UC3, BGR) that `intrinsics` describes. Returns people above the threshold, best first.
+  // Bad input returns no people and says why in `report`.
+  std::vector<PersonDetection> detect(const Cloud& voxels, const cv::Mat& bgr, const CameraIntrinsics& intrinsics,
+                                      const GroundPlane& ground, DetectionTimings* timings = nullptr,
+                                      DetectionReport* report = nullptr) const;
+
+  // Convenience for one organized XYZRGB cloud (e.g. a .pcd): voxelizes it with `voxel_params`
+  // and takes the image from the cloud's own colours.
+  std::vector<PersonDetection> detectOrganized(const Cloud& organized, const CameraIntrinsics& intrinsics,
+                                               const GroundPlane& ground, const VoxelFilterParams& voxel_params,
+                                               DetectionTimings* timings = nullptr,
+                                               DetectionReport* report = nullptr) const;
+
+private:
+  PeopleDetectorParams params_;
+  std::unique_ptr<HogClassifier> classifier_;
+  // detectOrganized's, kept for its reusable scratch space (so one detector must not run
+  // detectOrganized from two threads at once; detect() has no such state).
+  mutable VoxelFilter voxel_filter_;
+};
+
+// The BGR image stored in an organized cloud's colours. Points without depth keep their colour
+// (Kinect and depth_image_proc clouds carry it), so this is the full RGB frame.
+cv::Mat imageFromOrganizedCloud(const Cloud& organized);
+}  // namespace rgbd_people_tracking

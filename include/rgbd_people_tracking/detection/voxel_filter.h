@@ -1,0 +1,41 @@
+// Voxel grid with a depth range (paper 3.1): a cloud of roughly constant density.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rgbd_people_tracking/detection/types.h"
+
+namespace rgbd_people_tracking
+{
+struct VoxelFilterParams
+{
+  float voxel_size = 0.06f;  // m
+  float min_depth = 0.5f;    // along the optical axis (z), m
+  float max_depth = 9.0f;
+};
+
+// The same voxels as pcl::VoxelGrid (cells floor(p / voxel_size), one centroid per occupied cell),
+// several times faster: one pass over the points with a hash table of voxels, and on organized
+// clouds neighbouring pixels of a row usually fall in the voxel of the previous one, which skips
+// the hash look-up. Not safe to call filter() on one object from two threads at once.
+class VoxelFilter
+{
+public:
+  // Throws std::invalid_argument when voxel_size is not positive or the depth range is empty.
+  explicit VoxelFilter(const VoxelFilterParams& params = VoxelFilterParams());
+  void setParams(const VoxelFilterParams& params);
+  const VoxelFilterParams& params() const { return params_; }
+
+  // One point (centroid, mean colour) per occupied voxel; NaN/inf points are skipped. Organized
+  // input is walked row by row; the output is unorganized (height 1), in the input's frame,
+  // voxels in the order their first point appears.
+  void filter(const Cloud& input, Cloud& output) const;
+
+private:
+  VoxelFilterParams params_;
+  // Scratch space reused between calls (the hash table), so a frame costs no allocation.
+  mutable std::vector<std::uint64_t> slot_keys_;
+  mutable std::vector<std::int32_t> slot_voxels_;
+};
+}  // namespace rgbd_people_tracking

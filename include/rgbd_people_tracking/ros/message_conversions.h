@@ -1,0 +1,39 @@
+// Conversions between the ROS-free cores' types and this package's messages. Shared by the
+// nodelets and by the offline `track_bag` tool, so both run exactly the same code.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <sensor_msgs/CameraInfo.h>
+#include <std_msgs/Header.h>
+#include <string>
+#include <vector>
+
+#include "rgbd_people_tracking/DetectionArray.h"
+#include "rgbd_people_tracking/GroundPlaneStamped.h"
+#include "rgbd_people_tracking/Track.h"
+#include "rgbd_people_tracking/TrackArray.h"
+#include "rgbd_people_tracking/detection/types.h"
+#include "rgbd_people_tracking/tracking/types.h"
+
+namespace rgbd_people_tracking
+{
+CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info);
+
+GroundPlane groundPlaneFromMsg(const GroundPlaneStamped& msg);
+
+// The floor z = 0 of `base_frame`, expressed in the sensor frame (sensor_from_base maps base
+// coordinates to sensor coordinates).
+GroundPlane groundPlaneFromTransform(const Eigen::Isometry3d& sensor_from_base);
+
+// One sensor frame's people in the fixed frame. `sensor_header` is the cloud's header (sensor
+// frame, stamp); `fixed_from_sensor` the tf transform at that stamp.
+DetectionArray makeDetectionArray(const std::vector<PersonDetection>& people, const std_msgs::Header& sensor_header,
+                                  const std::string& fixed_frame, const Eigen::Isometry3d& fixed_from_sensor,
+                                  const CameraIntrinsics& intrinsics, const GroundPlane& ground);
+
+// The tracker core's view of a DetectionArray (floor positions in the array's fixed frame).
+std::vector<TrackerDetection> trackerDetectionsFromMsg(const DetectionArray& array);
+
+Track trackToMsg(const TrackOutput& track);
+TrackArray trackArrayToMsg(const std::vector<TrackOutput>& tracks, const std_msgs::Header& header);
+}  // namespace rgbd_people_tracking

@@ -1,0 +1,65 @@
+// ROS side of the people detector: voxel cloud + RGB image + camera_info + ground plane in, a
+// DetectionArray in the fixed frame out on /detector/output (tf at the cloud's stamp).
+#pragma once
+
+#include <deque>
+#include <dynamic_reconfigure/server.h>
+#include <memory>
+#include <message_filters/subscriber.h>
+#include <mutex>
+#include <optional>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "rgbd_people_tracking/GroundPlaneStamped.h"
+#include "rgbd_people_tracking/PeopleDetectorConfig.h"
+#include "rgbd_people_tracking/detection/people_detector.h"
+#include "rgbd_people_tracking/ros/cloud_types.h"
+
+namespace rgbd_people_tracking
+{
+class PeopleDetectorRos
+{
+public:
+  // Topics relative to `nh` (the sensor namespace): voxel_grid/output, rgb/image_color,
+  // rgb/camera_info, ground_initialization/output; publishes /detector/output.
+  PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+private:
+  void cloudCallback(const RosCloudConstPtr& cloud);
+  void imageCallback(const sensor_msgs::ImageConstPtr& image);
+  void cameraInfoCallback(const sensor_msgs::CameraInfoConstPtr& info);
+  void groundCallback(const rgbd_people_tracking::GroundPlaneStampedConstPtr& plane);
+  void reconfigure(PeopleDetectorConfig& config, uint32_t level);
+  // Runs the detector when the cloud's image is there; false when it is not (yet).
+  bool tryProcess(const RosCloudConstPtr& cloud);
+  std::optional<GroundPlane> currentGround(const std::string& sensor_frame, const ros::Time& stamp);
+
+  ros::NodeHandle nh_, private_nh_;
+  std::string fixed_frame_, base_frame_, ground_source_;
+  double max_image_delay_ = 0.02;
+  bool detector_ready_ = false;
+  std::string detector_error_;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  message_filters::Subscriber<Cloud> cloud_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<Cloud>> tf_filter_;
+  ros::Subscriber image_sub_, info_sub_, ground_sub_;
+  ros::Publisher detections_pub_;
+  std::unique_ptr<dynamic_reconfigure::Server<PeopleDetectorConfig>> reconfigure_server_;
+
+  std::mutex mutex_;
+  std::unique_ptr<PeopleDetector> detector_;
+  PeopleDetectorParams params_;
+  std::deque<sensor_msgs::ImageConstPtr> recent_images_;
+  sensor_msgs::CameraInfoConstPtr camera_info_;
+  std::optional<GroundPlane> ground_;
+  std::string ground_frame_;
+  RosCloudConstPtr pending_cloud_;  // waiting for its image
+};
+}  // namespace rgbd_people_tracking

@@ -1,0 +1,46 @@
+// ROS side of the tracker: /detector/output (every sensor's DetectionArray) in; /tracker/results,
+// /tracker/markers and /tracker/image out.
+#pragma once
+
+#include <deque>
+#include <dynamic_reconfigure/server.h>
+#include <memory>
+#include <mutex>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "rgbd_people_tracking/DetectionArray.h"
+#include "rgbd_people_tracking/TrackerConfig.h"
+#include "rgbd_people_tracking/ros/track_visualization.h"
+#include "rgbd_people_tracking/tracking/tracker.h"
+
+namespace rgbd_people_tracking
+{
+class TrackerRos
+{
+public:
+  TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+private:
+  void detectionsCallback(const DetectionArray::ConstPtr& detections);
+  void imageCallback(const sensor_msgs::ImageConstPtr& image);
+  void reconfigure(TrackerConfig& config, uint32_t level);
+  void publishImage(const TrackArray& tracks, const DetectionArray& detections);
+
+  ros::NodeHandle nh_, private_nh_;
+  std::string fixed_frame_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Subscriber detections_sub_, image_sub_;
+  ros::Publisher results_pub_, markers_pub_, image_pub_;
+  std::unique_ptr<dynamic_reconfigure::Server<TrackerConfig>> reconfigure_server_;
+
+  std::mutex mutex_;
+  Tracker tracker_;
+  TrackTrails trails_;
+  double last_stamp_ = -1.0;
+  std::deque<sensor_msgs::ImageConstPtr> recent_images_;
+};
+}  // namespace rgbd_people_tracking

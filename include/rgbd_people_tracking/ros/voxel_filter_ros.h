@@ -1,0 +1,34 @@
+// ROS side of the voxel filter: subscribes an organized XYZRGB cloud, publishes the voxel cloud
+// (as a shared pointer, so nodelets in one manager pass it without copies).
+#pragma once
+
+#include <dynamic_reconfigure/server.h>
+#include <memory>
+#include <mutex>
+#include <ros/ros.h>
+
+#include "rgbd_people_tracking/VoxelFilterConfig.h"
+#include "rgbd_people_tracking/detection/voxel_filter.h"
+#include "rgbd_people_tracking/ros/cloud_types.h"
+
+namespace rgbd_people_tracking
+{
+class VoxelFilterRos
+{
+public:
+  // Topics: `~input` (in; launch files remap it to depth_registered/points), `~output` (out),
+  // the same names as pcl_ros's pcl/VoxelGrid so either can be used.
+  VoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+private:
+  void cloudCallback(const RosCloudConstPtr& cloud);
+  void reconfigure(VoxelFilterConfig& config, uint32_t level);
+
+  ros::NodeHandle nh_, private_nh_;
+  ros::Subscriber cloud_sub_;
+  ros::Publisher output_pub_;
+  std::mutex mutex_;
+  VoxelFilter filter_;
+  std::unique_ptr<dynamic_reconfigure::Server<VoxelFilterConfig>> reconfigure_server_;
+};
+}  // namespace rgbd_people_tracking

@@ -1,0 +1,67 @@
+<!-- One sensor's detection module (paper Fig. 3): ground initialization, voxel filter and people
+     detector, in the sensor's namespace. With use_nodelets they load into `manager` (zero-copy);
+     otherwise each runs as its own process (`nodelet standalone`), with the same parameters. -->
+<launch>
+  <arg name="camera" default="camera"/>                 <!-- sensor namespace -->
+  <arg name="manager" default="rgbd_people_tracking_manager"/>  <!-- global name, started by the caller -->
+  <arg name="use_nodelets" default="true"/>
+  <arg name="fixed_frame" default="odom"/>
+  <arg name="base_frame" default="base_link"/>
+  <!-- ground: tf (floor of base_frame; needs no person, follows a moving robot), estimate (RANSAC
+       on the first cloud), click (three floor points in the image), file (ground_file), auto -->
+  <arg name="ground" default="tf"/>
+  <arg name="ground_file" default=""/>                  <!-- yaml to load (ground:=file) -->
+  <arg name="ground_output_file" default=""/>           <!-- yaml to save the plane to -->
+  <arg name="sensor_height" default="-1"/>              <!-- prior for ground:=estimate (m) -->
+  <arg name="portrait" default="false"/>                <!-- sensor mounted vertically -->
+  <arg name="svm_file" default=""/>                     <!-- PCL-format SVM instead of OpenCV's -->
+  <arg name="confidence_threshold" default=""/>         <!-- "" keeps config/people_detector.yaml's -->
+  <arg name="depth_images" default="false"/>            <!-- build the cloud from depth + RGB images -->
+  <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>  <!-- or pcl/VoxelGrid -->
+  <arg name="respawn" default="false"/>
+  <arg name="output" default="log"/>
+
+  <arg name="nodelet_mode" value="$(eval ('load ' if use_nodelets else 'standalone '))"/>
+  <arg name="nodelet_manager" value="$(eval ('/' + manager) if use_nodelets else '')"/>
+
+  <group ns="$(arg camera)">
+    <!-- depth_image_proc: organized XYZRGB cloud from the registered depth image and the RGB image -->
+    <node if="$(arg depth_images)" pkg="nodelet" type="nodelet" name="points_xyzrgb" output="$(arg output)"
+          args="$(arg nodelet_mode) depth_image_proc/point_cloud_xyzrgb $(arg nodelet_manager)" respawn="$(arg respawn)">
+      <remap from="rgb/image_rect_color" to="rgb/image_color"/>
+      <remap from="depth_registered/image_rect" to="depth_registered/image_raw"/>
+    </node>
+
+    <node unless="$(eval ground == 'tf')" pkg="rgbd_people_tracking" type="ground_initialization"
+          name="ground_initialization" output="$(arg output)">
+      <param name="mode" value="$(arg ground)"/>
+      <param name="input_file" value="$(arg ground_file)"/>
+      <param name="output_file" value="$(arg ground_output_file)"/>
+      <param name="sensor_height" value="$(arg sensor_height)"/>
+      <param name="base_frame" value="$(arg base_frame)"/>
+      <param name="keep_alive" value="$(arg respawn)"/>
+    </node>
+
+    <node pkg="nodelet" type="nodelet" name="voxel_grid" output="$(arg output)" respawn="$(arg respawn)"
+          args="$(arg nodelet_mode) $(arg voxel_filter) $(arg nodelet_manager)">
+      <rosparam file="$(find rgbd_people_tracking)/config/voxel_filter.yaml" command="load"/>
+      <!-- pcl/VoxelGrid's own names for the same settings -->
+      <param name="leaf_size" value="0.06"/>
+      <param name="filter_field_name" value="z"/>
+      <param name="filter_limit_min" value="0.5"/>
+      <param name="filter_limit_max" value="9.0"/>
+      <remap from="~input" to="depth_registered/points"/>
+    </node>
+
+    <node pkg="nodelet" type="nodelet" name="people_detector" output="$(arg output)" respawn="$(arg respawn)"
+          args="$(arg nodelet_mode) rgbd_people_tracking/people_detector $(arg nodelet_manager)">
+      <rosparam file="$(find rgbd_people_tracking)/config/people_detector.yaml" command="load"/>
+      <param name="fixed_frame" value="$(arg fixed_frame)"/>
+      <param name="base_frame" value="$(arg base_frame)"/>
+      <param name="ground_source" value="$(eval 'tf' if ground == 'tf' else 'topic')"/>
+      <param name="portrait" value="$(arg portrait)"/>
+      <param name="svm_file" value="$(arg svm_file)"/>
+      <param if="$(eval confidence_threshold != '')" name="confidence_threshold" value="$(arg confidence_threshold)"/>
+    </node>
+  </group>
+</launch>

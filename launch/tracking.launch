@@ -1,0 +1,65 @@
+<!-- The whole pipeline for one sensor: (bag player), detection module, tracker, (rviz), (follower).
+     roslaunch rgbd_people_tracking tracking.launch bag:=/path/scenario.bag
+     roslaunch rgbd_people_tracking tracking.launch camera:=camera ground:=estimate   (live sensor) -->
+<launch>
+  <arg name="camera" default="camera"/>
+  <arg name="bag" default=""/>                      <!-- play this bag (with its clock) instead of live topics -->
+  <arg name="bag_rate" default="1.0"/>
+  <arg name="bag_delay" default="2.0"/>             <!-- s before playing, so the graph is up -->
+  <arg name="use_nodelets" default="true"/>         <!-- false: each stage in its own process -->
+  <arg name="manager" default="rgbd_people_tracking_manager"/>
+  <arg name="fixed_frame" default="odom"/>
+  <arg name="base_frame" default="base_link"/>
+  <arg name="ground" default="tf"/>                 <!-- tf, estimate, click, file, auto -->
+  <arg name="ground_file" default=""/>
+  <arg name="portrait" default="false"/>
+  <arg name="svm_file" default=""/>
+  <arg name="confidence_threshold" default=""/>
+  <arg name="depth_images" default="false"/>
+  <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>
+  <arg name="rviz" default="false"/>
+  <arg name="follower" default="false"/>
+  <arg name="target_id" default="-1"/>              <!-- follower: -1 = the nearest person in front -->
+  <arg name="output" default="log"/>
+
+  <param if="$(eval bag != '')" name="/use_sim_time" value="true"/>
+  <node if="$(eval bag != '')" pkg="rosbag" type="play" name="player" output="$(arg output)" required="true"
+        args="--clock --quiet --delay=$(arg bag_delay) --rate=$(arg bag_rate) $(arg bag)"/>
+
+  <node if="$(arg use_nodelets)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
+        output="$(arg output)">
+    <param name="num_worker_threads" value="4"/>
+  </node>
+
+  <include file="$(find rgbd_people_tracking)/launch/detection_module.launch">
+    <arg name="camera" value="$(arg camera)"/>
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="fixed_frame" value="$(arg fixed_frame)"/>
+    <arg name="base_frame" value="$(arg base_frame)"/>
+    <arg name="ground" value="$(arg ground)"/>
+    <arg name="ground_file" value="$(arg ground_file)"/>
+    <arg name="portrait" value="$(arg portrait)"/>
+    <arg name="svm_file" value="$(arg svm_file)"/>
+    <arg name="confidence_threshold" value="$(arg confidence_threshold)"/>
+    <arg name="depth_images" value="$(arg depth_images)"/>
+    <arg name="voxel_filter" value="$(arg voxel_filter)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <include file="$(find rgbd_people_tracking)/launch/tracker.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="use_nodelets" value="$(arg use_nodelets)"/>
+    <arg name="fixed_frame" value="$(arg fixed_frame)"/>
+    <arg name="image_topic" value="/$(arg camera)/rgb/image_color"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rgbd_people_tracking)/config/tracking.rviz"/>
+
+  <node if="$(arg follower)" pkg="rgbd_people_tracking" type="person_follower" name="person_follower"
+        output="$(arg output)">
+    <rosparam file="$(find rgbd_people_tracking)/config/follower.yaml" command="load"/>
+    <param name="target_id" value="$(arg target_id)"/>
+  </node>
+</launch>

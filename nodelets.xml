@@ -1,0 +1,14 @@
+<library path="lib/librgbd_people_tracking_nodelets">
+  <class name="rgbd_people_tracking/voxel_filter"
+         type="rgbd_people_tracking::VoxelFilterNodelet" base_class_type="nodelet::Nodelet">
+    <description>Voxel grid with a depth range; exploits organized clouds.</description>
+  </class>
+  <class name="rgbd_people_tracking/people_detector"
+         type="rgbd_people_tracking::PeopleDetectorNodelet" base_class_type="nodelet::Nodelet">
+    <description>Ground removal, clustering, head-based sub-clustering and HOG validation.</description>
+  </class>
+  <class name="rgbd_people_tracking/tracker"
+         type="rgbd_people_tracking::TrackerNodelet" base_class_type="nodelet::Nodelet">
+    <description>UKF + online AdaBoost multi-person tracker fusing every sensor's detections.</description>
+  </class>
+</library>

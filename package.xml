@@ -1,0 +1,52 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>rgbd_people_tracking</name>
+  <version>0.1.0</version>
+  <description>
+    Real-time RGB-D people detection, tracking and following for a mobile robot on a CPU:
+    voxel filter, ground-plane removal, clustering with head-based sub-clustering, HOG validation,
+    an Unscented Kalman Filter and online AdaBoost colour classifier per person, joint-likelihood
+    association, as nodelets sharing one manager (after Munaro et al., 2013).
+  </description>
+  <maintainer email="maintainers@rgbd-people-tracking.invalid">rgbd_people_tracking maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>roscpp</depend>
+  <depend>rospy</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>pcl_conversions</depend>
+  <depend>pcl_ros</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
+  <depend>tf2_sensor_msgs</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>cv_bridge</depend>
+  <depend>image_transport</depend>
+  <depend>message_filters</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>rosbag</depend>
+  <depend>libpcl-all-dev</depend>
+  <depend>eigen</depend>
+  <depend>opencv</depend>
+
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <exec_depend>depth_image_proc</exec_depend>
+  <exec_depend>rviz</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>gtest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelets.xml"/>
+  </export>
+</package>

@@ -1,0 +1,1 @@
+"""Person-follower logic: target selection, control law, stop conditions (no rospy)."""

@@ -1,0 +1,1 @@
+"""Scenario renderer, bag writer and CLEAR MOT evaluator (importable without a ROS master)."""

@@ -1,0 +1,143 @@
+#include "rgbd_people_tracking/ros/message_conversions.h"
+
+#include <cmath>
+
+namespace rgbd_people_tracking
+{
+namespace
+{
+geometry_msgs::Point toPoint(const Eigen::Vector3d& p)
+{
+  geometry_msgs::Point out;
+  out.x = p.x();
+  out.y = p.y();
+  out.z = p.z();
+  return out;
+}
+
+sensor_msgs::RegionOfInterest toRoi(const ImageBox& box)
+{
+  sensor_msgs::RegionOfInterest roi;
+  roi.x_offset = std::max(0, box.x);
+  roi.y_offset = std::max(0, box.y);
+  roi.width = std::max(0, box.width);
+  roi.height = std::max(0, box.height);
+  return roi;
+}
+}  // namespace
+
+CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
+{
+  CameraIntrinsics k;
+  k.fx = info.K[0];
+  k.cx = info.K[2];
+  k.fy = info.K[4];
+  k.cy = info.K[5];
+  k.width = static_cast<int>(info.width);
+  k.height = static_cast<int>(info.height);
+  return k;
+}
+
+GroundPlane groundPlaneFromMsg(const GroundPlaneStamped& msg)
+{
+  return GroundPlane(Eigen::Vector4f(msg.coefficients[0], msg.coefficients[1], msg.coefficients[2],
+                                     msg.coefficients[3]));
+}
+
+GroundPlane groundPlaneFromTransform(const Eigen::Isometry3d& sensor_from_base)
+{
+  // The plane z = 0 of the base: normal (0, 0, 1) through the base origin, moved into the sensor.
+  const Eigen::Vector3d normal = sensor_from_base.linear() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d point = sensor_from_base.translation();
+  return GroundPlane(Eigen::Vector4f(normal.x(), normal.y(), normal.z(), -normal.dot(point)));
+}
+
+DetectionArray makeDetectionArray(const std::vector<PersonDetection>& people, const std_msgs::Header& sensor_header,
+                                  const std::string& fixed_frame, const Eigen::Isometry3d& fixed_from_sensor,
+                                  const CameraIntrinsics& intrinsics, const GroundPlane& ground)
+{
+  DetectionArray array;
+  array.header.stamp = sensor_header.stamp;
+  array.header.frame_id = fixed_frame;
+  array.sensor_frame = sensor_header.frame_id;
+  array.intrinsics = { intrinsics.fx, 0, intrinsics.cx, 0, intrinsics.fy, intrinsics.cy, 0, 0, 1 };
+  array.image_width = static_cast<uint32_t>(std::max(0, intrinsics.width));
+  array.image_height = static_cast<uint32_t>(std::max(0, intrinsics.height));
+  for (int i = 0; i < 4; ++i)
+    array.ground_plane[i] = ground.coefficients[i];
+  array.detections.reserve(people.size());
+  for (const PersonDetection& person : people)
+  {
+    Detection d;
+    d.sensor_frame = sensor_header.frame_id;
+    d.stamp = sensor_header.stamp;
+    d.centroid = toPoint(fixed_from_sensor * person.centroid.cast<double>());
+    d.top = toPoint(fixed_from_sensor * person.top.cast<double>());
+    d.bottom = toPoint(fixed_from_sensor * person.bottom.cast<double>());
+    d.distance = person.distance;
+    d.height = person.height;
+    d.box = toRoi(person.box);
+    d.confidence = person.confidence;
+    d.fully_visible = person.fully_visible;
+    d.histogram_bins_per_channel = static_cast<uint8_t>(person.histogram_bins_per_channel);
+    d.color_histogram = person.color_histogram;
+    array.detections.push_back(std::move(d));
+  }
+  return array;
+}
+
+std::vector<TrackerDetection> trackerDetectionsFromMsg(const DetectionArray& array)
+{
+  std::vector<TrackerDetection> out;
+  out.reserve(array.detections.size());
+  for (const Detection& d : array.detections)
+  {
+    TrackerDetection t;
+    t.stamp = d.stamp.isZero() ? array.header.stamp.toSec() : d.stamp.toSec();
+    t.sensor_frame = d.sensor_frame.empty() ? array.sensor_frame : d.sensor_frame;
+    t.position = Eigen::Vector2d(d.bottom.x, d.bottom.y);
+    t.height = d.height;
+    t.distance = d.distance;
+    t.confidence = d.confidence;
+    t.color_histogram = d.color_histogram;
+    t.box = ImageBox{ static_cast<int>(d.box.x_offset), static_cast<int>(d.box.y_offset),
+                      static_cast<int>(d.box.width), static_cast<int>(d.box.height) };
+    t.fully_visible = d.fully_visible;
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+Track trackToMsg(const TrackOutput& track)
+{
+  Track msg;
+  msg.id = static_cast<uint32_t>(track.id);
+  msg.state = static_cast<uint8_t>(track.state);
+  msg.position.x = track.position.x();
+  msg.position.y = track.position.y();
+  msg.position.z = 0.0;
+  msg.velocity.x = track.velocity.x();
+  msg.velocity.y = track.velocity.y();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      msg.covariance[4 * r + c] = track.covariance(r, c);
+  msg.height = track.height;
+  msg.age = track.age;
+  msg.time_since_detection = track.time_since_detection;
+  msg.confidence = track.confidence;
+  msg.has_box = track.has_box;
+  msg.sensor_frame = track.sensor_frame;
+  msg.box = toRoi(track.box);
+  return msg;
+}
+
+TrackArray trackArrayToMsg(const std::vector<TrackOutput>& tracks, const std_msgs::Header& header)
+{
+  TrackArray array;
+  array.header = header;
+  array.tracks.reserve(tracks.size());
+  for (const TrackOutput& t : tracks)
+    array.tracks.push_back(trackToMsg(t));
+  return array;
+}
+}  // namespace rgbd_people_tracking

@@ -1,0 +1,84 @@
+#include "rgbd_people_tracking/ros/parameters.h"
+
+#include <sstream>
+
+namespace rgbd_people_tracking
+{
+VoxelFilterParams loadVoxelFilterParams(const ParamReader& params)
+{
+  VoxelFilterParams p;
+  p.voxel_size = params.getDouble("voxel_size", p.voxel_size, 0.005, 1.0);
+  p.min_depth = params.getDouble("min_depth", p.min_depth, 0.0, 50.0);
+  p.max_depth = params.getDouble("max_depth", p.max_depth, 0.1, 100.0);
+  if (p.max_depth <= p.min_depth)
+  {
+    params.complain("voxel_filter: max_depth must exceed min_depth; using 0.5 to 9.0 m");
+    p.min_depth = 0.5f;
+    p.max_depth = 9.0f;
+  }
+  return p;
+}
+
+PeopleDetectorParams loadPeopleDetectorParams(const ParamReader& params)
+{
+  PeopleDetectorParams p;
+  p.voxel_size = params.getDouble("voxel_size", p.voxel_size, 0.005, 1.0);
+  p.ground_threshold = params.getDouble("ground_threshold", p.voxel_size, 0.0, 1.0);
+  p.cluster_tolerance = params.getDouble("cluster_tolerance", 2.0 * p.voxel_size, 0.01, 2.0);
+  p.min_cluster_points = params.getInt("min_cluster_points", p.min_cluster_points, 1, 1000000);
+  p.max_cluster_points = params.getInt("max_cluster_points", p.max_cluster_points, 1, 10000000);
+  p.min_height = params.getDouble("min_height", p.min_height, 0.1, 4.0);
+  p.max_height = params.getDouble("max_height", p.max_height, 0.2, 5.0);
+  p.min_width = params.getDouble("min_width", p.min_width, 0.0, 10.0);
+  p.max_width = params.getDouble("max_width", p.max_width, 0.05, 20.0);
+  p.heads_minimum_distance = params.getDouble("heads_minimum_distance", p.heads_minimum_distance, 0.01, 5.0);
+  p.confidence_threshold = params.getDouble("confidence_threshold", p.confidence_threshold, -100.0, 100.0);
+  p.portrait = params.getBool("portrait", p.portrait);
+  p.svm_file = params.getString("svm_file", p.svm_file);
+  p.histogram_bins_per_channel = params.getInt("histogram_bins_per_channel", p.histogram_bins_per_channel, 1, 16);
+  if (p.max_height <= p.min_height)
+  {
+    params.complain("people_detector: max_height must exceed min_height; using 1.3 to 2.3 m");
+    p.min_height = 1.3f;
+    p.max_height = 2.3f;
+  }
+  if (p.max_width <= p.min_width)
+  {
+    params.complain("people_detector: max_width must exceed min_width; using 0.1 to 8.0 m");
+    p.min_width = 0.1f;
+    p.max_width = 8.0f;
+  }
+  if (p.max_cluster_points < p.min_cluster_points)
+  {
+    params.complain("people_detector: max_cluster_points must not be below min_cluster_points; swapping them");
+    std::swap(p.max_cluster_points, p.min_cluster_points);
+  }
+  return p;
+}
+
+TrackerParams loadTrackerParams(const ParamReader& params)
+{
+  TrackerParams p;
+  p.process_noise_acceleration = params.getDouble("process_noise_acceleration", p.process_noise_acceleration, 1e-3, 100);
+  p.measurement_noise = params.getDouble("measurement_noise", p.measurement_noise, 1e-3, 10);
+  p.initial_velocity_sigma = params.getDouble("initial_velocity_sigma", p.initial_velocity_sigma, 1e-3, 100);
+  p.gate_distance = params.getDouble("gate_distance", p.gate_distance, 0.1, 1000);
+  p.motion_weight = params.getDouble("motion_weight", p.motion_weight, 0, 100);
+  p.appearance_weight = params.getDouble("appearance_weight", p.appearance_weight, 0, 100);
+  p.detector_weight = params.getDouble("detector_weight", p.detector_weight, 0, 100);
+  p.min_confidence_new_track = params.getDouble("min_confidence_new_track", p.min_confidence_new_track, -100, 100);
+  p.detections_to_confirm = params.getInt("detections_to_confirm", p.detections_to_confirm, 1, 1000);
+  p.new_track_timeout = params.getDouble("new_track_timeout", p.new_track_timeout, 0.01, 600);
+  p.occluded_after = params.getDouble("occluded_after", p.occluded_after, 0.0, 600);
+  p.delete_after = params.getDouble("delete_after", p.delete_after, 0.01, 3600);
+  p.max_detection_delay = params.getDouble("max_detection_delay", p.max_detection_delay, 0.0, 60);
+  p.adaboost_weak_classifiers = params.getInt("adaboost_weak_classifiers", p.adaboost_weak_classifiers, 1, 10000);
+  p.adaboost_selectors = params.getInt("adaboost_selectors", p.adaboost_selectors, 1, 1000);
+  if (p.delete_after < p.occluded_after)
+  {
+    params.complain("tracker: delete_after must not be below occluded_after; using occluded_after");
+    p.delete_after = p.occluded_after;
+  }
+  return p;
+}
+}  // namespace rgbd_people_tracking

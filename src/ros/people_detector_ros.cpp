@@ -1,0 +1,275 @@
+#include "rgbd_people_tracking/ros/people_detector_ros.h"
+
+#include <cv_bridge/cv_bridge.h>
+#include <pcl_conversions/pcl_conversions.h>
+#include <pcl_ros/point_cloud.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+#include "rgbd_people_tracking/DetectionArray.h"
+#include "rgbd_people_tracking/ros/message_conversions.h"
+#include "rgbd_people_tracking/ros/parameters.h"
+
+namespace rgbd_people_tracking
+{
+namespace
+{
+constexpr size_t kImageCacheSize = 10;
+}
+
+PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
+  : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_)
+{
+  const ParamReader params(private_nh_);
+  fixed_frame_ = params.getString("fixed_frame", "odom");
+  base_frame_ = params.getString("base_frame", "base_link");
+  ground_source_ = params.getString("ground_source", "topic");
+  if (ground_source_ != "topic" && ground_source_ != "tf" && ground_source_ != "parameter")
+  {
+    ROS_ERROR("people_detector: ground_source '%s' is not one of topic, tf, parameter; using topic",
+              ground_source_.c_str());
+    ground_source_ = "topic";
+  }
+  max_image_delay_ = params.getDouble("max_image_delay", 0.02, 0.0, 1.0);
+
+  params_ = loadPeopleDetectorParams(params);
+  const PeopleDetectorParams& p = params_;
+  try
+  {
+    detector_ = std::make_unique<PeopleDetector>(p);
+    detector_ready_ = true;
+  }
+  catch (const std::exception& e)
+  {
+    detector_error_ = e.what();
+    ROS_ERROR("people_detector: cannot load the classifier: %s. The detector stays idle until this is fixed.",
+              e.what());
+  }
+
+  if (ground_source_ == "parameter")
+  {
+    const std::vector<double> c = params.getDoubleList("ground_plane", 4);
+    GroundPlane plane(Eigen::Vector4f(c.size() == 4 ? c[0] : 0, c.size() == 4 ? c[1] : 0, c.size() == 4 ? c[2] : 0,
+                                      c.size() == 4 ? c[3] : 0));
+    if (plane.valid())
+      ground_ = plane;
+    else
+      ROS_ERROR("people_detector: ground_source is 'parameter' but ~ground_plane [a, b, c, d] is missing or invalid");
+  }
+
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<PeopleDetectorConfig>>(private_nh_);
+  PeopleDetectorConfig initial;
+  initial.min_height = p.min_height;
+  initial.max_height = p.max_height;
+  initial.min_width = p.min_width;
+  initial.max_width = p.max_width;
+  initial.cluster_tolerance = p.cluster_tolerance;
+  initial.heads_minimum_distance = p.heads_minimum_distance;
+  initial.confidence_threshold = p.confidence_threshold;
+  reconfigure_server_->updateConfig(initial);
+  reconfigure_server_->setCallback(boost::bind(&PeopleDetectorRos::reconfigure, this, boost::placeholders::_1,
+                                               boost::placeholders::_2));
+
+  detections_pub_ = nh_.advertise<DetectionArray>("/detector/output", 5);
+  image_sub_ = nh_.subscribe("rgb/image_color", 5, &PeopleDetectorRos::imageCallback, this);
+  info_sub_ = nh_.subscribe("rgb/camera_info", 1, &PeopleDetectorRos::cameraInfoCallback, this);
+  if (ground_source_ == "topic")
+    ground_sub_ = nh_.subscribe("ground_initialization/output", 1, &PeopleDetectorRos::groundCallback, this);
+
+  cloud_sub_.subscribe(nh_, "voxel_grid/output", 2);
+  tf_filter_ = std::make_unique<tf2_ros::MessageFilter<Cloud>>(cloud_sub_, tf_buffer_, fixed_frame_, 5, nh_);
+  tf_filter_->registerCallback(boost::bind(&PeopleDetectorRos::cloudCallback, this, boost::placeholders::_1));
+  tf_filter_->registerFailureCallback([this](const RosCloudConstPtr& cloud, tf2_ros::filter_failure_reasons::FilterFailureReason) {
+    ROS_WARN_THROTTLE(5.0, "people_detector: no transform from '%s' to the fixed frame '%s' at the cloud's stamp "
+                           "%.3f; dropping the cloud", cloud->header.frame_id.c_str(), fixed_frame_.c_str(),
+                      pcl_conversions::fromPCL(cloud->header.stamp).toSec());
+  });
+}
+
+void PeopleDetectorRos::reconfigure(PeopleDetectorConfig& config, uint32_t)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (config.max_height <= config.min_height || config.max_width <= config.min_width)
+  {
+    ROS_ERROR("people_detector: a maximum must exceed its minimum; keeping the previous limits");
+    config.min_height = params_.min_height;
+    config.max_height = params_.max_height;
+    config.min_width = params_.min_width;
+    config.max_width = params_.max_width;
+  }
+  params_.min_height = config.min_height;
+  params_.max_height = config.max_height;
+  params_.min_width = config.min_width;
+  params_.max_width = config.max_width;
+  params_.cluster_tolerance = config.cluster_tolerance;
+  params_.heads_minimum_distance = config.heads_minimum_distance;
+  params_.confidence_threshold = config.confidence_threshold;
+  if (detector_ready_)
+    detector_->setParams(params_);
+}
+
+void PeopleDetectorRos::imageCallback(const sensor_msgs::ImageConstPtr& image)
+{
+  RosCloudConstPtr pending;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    recent_images_.push_back(image);
+    while (recent_images_.size() > kImageCacheSize)
+      recent_images_.pop_front();
+    pending.swap(pending_cloud_);
+  }
+  if (pending && !tryProcess(pending))
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pending_cloud_)
+      pending_cloud_ = pending;
+  }
+}
+
+void PeopleDetectorRos::cameraInfoCallback(const sensor_msgs::CameraInfoConstPtr& info)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  camera_info_ = info;
+}
+
+void PeopleDetectorRos::groundCallback(const rgbd_people_tracking::GroundPlaneStampedConstPtr& plane)
+{
+  const GroundPlane g = groundPlaneFromMsg(*plane);
+  if (!g.valid())
+  {
+    ROS_ERROR("people_detector: ignoring an invalid ground plane on %s", ground_sub_.getTopic().c_str());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  ground_ = g;
+  ground_frame_ = plane->header.frame_id;
+  ROS_INFO("people_detector: ground plane [%.4f %.4f %.4f %.4f] in '%s' (%s)", g.coefficients[0], g.coefficients[1],
+           g.coefficients[2], g.coefficients[3], ground_frame_.c_str(), plane->source.c_str());
+}
+
+std::optional<GroundPlane> PeopleDetectorRos::currentGround(const std::string& sensor_frame, const ros::Time& stamp)
+{
+  if (ground_source_ == "tf")
+  {
+    try
+    {
+      const Eigen::Isometry3d sensor_from_base =
+          tf2::transformToEigen(tf_buffer_.lookupTransform(sensor_frame, base_frame_, stamp));
+      return groundPlaneFromTransform(sensor_from_base);
+    }
+    catch (const tf2::TransformException& e)
+    {
+      ROS_WARN_THROTTLE(5.0, "people_detector: ground_source is tf but %s -> %s is unavailable: %s",
+                        base_frame_.c_str(), sensor_frame.c_str(), e.what());
+      return std::nullopt;
+    }
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (ground_ && !ground_frame_.empty() && ground_frame_ != sensor_frame)
+    ROS_WARN_THROTTLE(30.0, "people_detector: the ground plane is in '%s' but clouds are in '%s'; using it as is",
+                      ground_frame_.c_str(), sensor_frame.c_str());
+  return ground_;
+}
+
+void PeopleDetectorRos::cloudCallback(const RosCloudConstPtr& cloud)
+{
+  if (!tryProcess(cloud))
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_cloud_ = cloud;  // its image may still be on its way
+  }
+}
+
+bool PeopleDetectorRos::tryProcess(const RosCloudConstPtr& cloud)
+{
+  const ros::Time stamp = pcl_conversions::fromPCL(cloud->header.stamp);
+  if (!detector_ready_)
+  {
+    ROS_ERROR_THROTTLE(10.0, "people_detector: idle, the classifier could not be loaded: %s", detector_error_.c_str());
+    return true;
+  }
+  const std::optional<GroundPlane> ground = currentGround(cloud->header.frame_id, stamp);
+  if (!ground)
+  {
+    ROS_WARN_THROTTLE(5.0, "people_detector: waiting for a ground plane (ground_source: %s%s)", ground_source_.c_str(),
+                      ground_source_ == "topic" ? (", on " + ground_sub_.getTopic()).c_str() : "");
+    return true;
+  }
+
+  sensor_msgs::ImageConstPtr image;
+  sensor_msgs::CameraInfoConstPtr info;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    info = camera_info_;
+    double best = max_image_delay_;
+    for (const auto& candidate : recent_images_)
+    {
+      const double dt = std::abs((candidate->header.stamp - stamp).toSec());
+      if (dt <= best)
+      {
+        best = dt;
+        image = candidate;
+      }
+    }
+  }
+  if (!info)
+  {
+    ROS_WARN_THROTTLE(5.0, "people_detector: waiting for camera_info on %s", info_sub_.getTopic().c_str());
+    return true;
+  }
+  if (!image)
+  {
+    ROS_WARN_THROTTLE(5.0, "people_detector: no RGB image on %s within %.3f s of the cloud's stamp %.3f (yet)",
+                      image_sub_.getTopic().c_str(), max_image_delay_, stamp.toSec());
+    return false;
+  }
+  if (image->width != info->width || image->height != info->height)
+  {
+    ROS_WARN_THROTTLE(5.0, "people_detector: image %ux%u on %s disagrees with camera_info %ux%u on %s; skipping",
+                      image->width, image->height, image_sub_.getTopic().c_str(), info->width, info->height,
+                      info_sub_.getTopic().c_str());
+    return true;
+  }
+  if (info->K[0] <= 0.0 || info->K[4] <= 0.0)
+  {
+    ROS_WARN_THROTTLE(5.0, "people_detector: camera_info on %s has no focal length; skipping",
+                      info_sub_.getTopic().c_str());
+    return true;
+  }
+  cv_bridge::CvImageConstPtr bgr;
+  try
+  {
+    bgr = cv_bridge::toCvShare(image, sensor_msgs::image_encodings::BGR8);
+  }
+  catch (const cv_bridge::Exception& e)
+  {
+    ROS_WARN_THROTTLE(5.0, "people_detector: cannot convert the image on %s (%s) to bgr8: %s",
+                      image_sub_.getTopic().c_str(), image->encoding.c_str(), e.what());
+    return true;
+  }
+
+  Eigen::Isometry3d fixed_from_sensor;
+  try
+  {
+    fixed_from_sensor = tf2::transformToEigen(tf_buffer_.lookupTransform(fixed_frame_, cloud->header.frame_id, stamp));
+  }
+  catch (const tf2::TransformException& e)
+  {
+    ROS_WARN_THROTTLE(5.0, "people_detector: %s", e.what());
+    return true;
+  }
+
+  const CameraIntrinsics intrinsics = intrinsicsFromCameraInfo(*info);
+  std::vector<PersonDetection> people;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    people = detector_->detect(*cloud, bgr->image, intrinsics, *ground, nullptr);
+  }
+  std_msgs::Header header;
+  header.stamp = stamp;
+  header.frame_id = cloud->header.frame_id;
+  DetectionArray::Ptr out(new DetectionArray(
+      makeDetectionArray(people, header, fixed_frame_, fixed_from_sensor, intrinsics, *ground)));
+  detections_pub_.publish(out);
+  return true;
+}
+}  // namespace rgbd_people_tracking

@@ -1,0 +1,153 @@
+#include "rgbd_people_tracking/ros/tracker_ros.h"
+
+#include <cmath>
+#include <cv_bridge/cv_bridge.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+#include "rgbd_people_tracking/ros/message_conversions.h"
+#include "rgbd_people_tracking/ros/parameters.h"
+
+namespace rgbd_people_tracking
+{
+namespace
+{
+constexpr size_t kImageCacheSize = 10;
+}
+
+TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
+  : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_), tracker_(loadTrackerParams(ParamReader(private_nh)))
+{
+  const ParamReader params(private_nh_);
+  fixed_frame_ = params.getString("fixed_frame", "odom");
+  trails_ = TrackTrails(static_cast<size_t>(params.getInt("trail_length", 60, 2, 100000)));
+  const std::string image_topic = params.getString("image_topic", "/camera/rgb/image_color");
+
+  tracker_.setWarningHandler([](const std::string& warning) { ROS_WARN_THROTTLE(5.0, "tracker: %s", warning.c_str()); });
+
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<TrackerConfig>>(private_nh_);
+  const TrackerParams& p = tracker_.params();
+  TrackerConfig initial;
+  initial.gate_distance = p.gate_distance;
+  initial.min_confidence_new_track = p.min_confidence_new_track;
+  initial.motion_weight = p.motion_weight;
+  initial.appearance_weight = p.appearance_weight;
+  initial.detector_weight = p.detector_weight;
+  initial.delete_after = p.delete_after;
+  reconfigure_server_->updateConfig(initial);
+  reconfigure_server_->setCallback(boost::bind(&TrackerRos::reconfigure, this, boost::placeholders::_1,
+                                               boost::placeholders::_2));
+
+  results_pub_ = nh_.advertise<TrackArray>("/tracker/results", 10);
+  markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/tracker/markers", 10);
+  image_pub_ = nh_.advertise<sensor_msgs::Image>("/tracker/image", 2);
+  if (!image_topic.empty())
+    image_sub_ = nh_.subscribe(image_topic, 5, &TrackerRos::imageCallback, this);
+  detections_sub_ = nh_.subscribe("/detector/output", 20, &TrackerRos::detectionsCallback, this);
+}
+
+void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  TrackerParams p = tracker_.params();
+  p.gate_distance = config.gate_distance;
+  p.min_confidence_new_track = config.min_confidence_new_track;
+  p.motion_weight = config.motion_weight;
+  p.appearance_weight = config.appearance_weight;
+  p.detector_weight = config.detector_weight;
+  p.delete_after = config.delete_after;
+  tracker_.setParams(p);
+}
+
+void TrackerRos::imageCallback(const sensor_msgs::ImageConstPtr& image)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  recent_images_.push_back(image);
+  while (recent_images_.size() > kImageCacheSize)
+    recent_images_.pop_front();
+}
+
+void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
+{
+  if (detections->header.frame_id != fixed_frame_)
+  {
+    ROS_WARN_THROTTLE(5.0, "tracker: detections from '%s' are in frame '%s', not the fixed frame '%s'; ignoring them",
+                      detections->sensor_frame.c_str(), detections->header.frame_id.c_str(), fixed_frame_.c_str());
+    return;
+  }
+  const double stamp = detections->header.stamp.toSec();
+  TrackArray::Ptr results(new TrackArray);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (last_stamp_ >= 0.0 && stamp < last_stamp_ - tracker_.params().max_detection_delay)
+      trails_.clear();  // the core resets itself on time going backwards; the trails follow
+    tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections));
+    last_stamp_ = std::max(last_stamp_, stamp);
+    std_msgs::Header header;
+    header.stamp = detections->header.stamp;
+    header.frame_id = fixed_frame_;
+    *results = trackArrayToMsg(tracker_.tracks(), header);
+    for (Track& t : results->tracks)  // boxes only make sense for the sensor of this frame
+      t.has_box = t.has_box && t.sensor_frame == detections->sensor_frame;
+    trails_.update(*results);
+    if (markers_pub_.getNumSubscribers() > 0)
+      markers_pub_.publish(makeTrackMarkers(*results, trails_));
+  }
+  results_pub_.publish(results);
+  if (image_pub_.getNumSubscribers() > 0)
+    publishImage(*results, *detections);
+}
+
+void TrackerRos::publishImage(const TrackArray& tracks, const DetectionArray& detections)
+{
+  sensor_msgs::ImageConstPtr image;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& candidate : recent_images_)
+      if (candidate->header.frame_id == detections.sensor_frame &&
+          std::abs((candidate->header.stamp - detections.header.stamp).toSec()) < 0.02)
+        image = candidate;
+  }
+  if (!image)
+    return;  // the image shown is one camera's; other sensors' frames have none here
+  cv_bridge::CvImagePtr canvas;
+  try
+  {
+    canvas = cv_bridge::toCvCopy(image, sensor_msgs::image_encodings::BGR8);
+  }
+  catch (const cv_bridge::Exception& e)
+  {
+    ROS_WARN_THROTTLE(5.0, "tracker: cannot draw on the image (%s): %s", image->encoding.c_str(), e.what());
+    return;
+  }
+  Eigen::Isometry3d sensor_from_fixed = Eigen::Isometry3d::Identity();
+  bool have_transform = true;
+  try
+  {
+    sensor_from_fixed = tf2::transformToEigen(
+        tf_buffer_.lookupTransform(detections.sensor_frame, fixed_frame_, detections.header.stamp));
+  }
+  catch (const tf2::TransformException&)
+  {
+    have_transform = false;
+  }
+  const auto& K = detections.intrinsics;
+  auto project = [&](const Track& t) -> ImageBox {
+    if (!have_transform || K[0] <= 0.0)
+      return ImageBox();
+    const double height = t.height > 0.5f ? t.height : 1.7;
+    const Eigen::Vector3d foot = sensor_from_fixed * Eigen::Vector3d(t.position.x, t.position.y, 0.0);
+    const Eigen::Vector3d head = sensor_from_fixed * Eigen::Vector3d(t.position.x, t.position.y, height);
+    if (foot.z() < 0.3 || head.z() < 0.3)
+      return ImageBox();
+    const double u_foot = K[0] * foot.x() / foot.z() + K[2], v_foot = K[4] * foot.y() / foot.z() + K[5];
+    const double u_head = K[0] * head.x() / head.z() + K[2], v_head = K[4] * head.y() / head.z() + K[5];
+    const double h = std::hypot(u_foot - u_head, v_foot - v_head);
+    ImageBox box{ int((u_foot + u_head) / 2 - h / 4), int(std::min(v_head, v_foot)), int(h / 2), int(h) };
+    const bool inside = box.x + box.width > 0 && box.y + box.height > 0 && box.x < int(detections.image_width) &&
+                        box.y < int(detections.image_height);
+    return inside ? box : ImageBox();
+  };
+  drawTracks(canvas->image, tracks, detections.sensor_frame, project);
+  image_pub_.publish(canvas->toImageMsg());
+}
+}  // namespace rgbd_people_tracking

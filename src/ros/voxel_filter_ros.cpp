@@ -1,0 +1,62 @@
+#include "rgbd_people_tracking/ros/voxel_filter_ros.h"
+
+#include <pcl_ros/point_cloud.h>
+
+#include "rgbd_people_tracking/ros/parameters.h"
+
+namespace rgbd_people_tracking
+{
+VoxelFilterRos::VoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh) : nh_(nh), private_nh_(private_nh)
+{
+  const VoxelFilterParams p = loadVoxelFilterParams(ParamReader(private_nh_));
+  filter_.setParams(p);
+
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<VoxelFilterConfig>>(private_nh_);
+  VoxelFilterConfig initial;
+  initial.voxel_size = p.voxel_size;
+  initial.min_depth = p.min_depth;
+  initial.max_depth = p.max_depth;
+  reconfigure_server_->updateConfig(initial);
+  reconfigure_server_->setCallback(boost::bind(&VoxelFilterRos::reconfigure, this, boost::placeholders::_1,
+                                               boost::placeholders::_2));
+
+  output_pub_ = private_nh_.advertise<Cloud>("output", 1);
+  cloud_sub_ = private_nh_.subscribe<Cloud>("input", 1, &VoxelFilterRos::cloudCallback, this);
+}
+
+void VoxelFilterRos::reconfigure(VoxelFilterConfig& config, uint32_t)
+{
+  if (config.max_depth <= config.min_depth)
+  {
+    ROS_ERROR("voxel_filter: max_depth must exceed min_depth; keeping the previous range");
+    config.min_depth = filter_.params().min_depth;
+    config.max_depth = filter_.params().max_depth;
+  }
+  VoxelFilterParams p;
+  p.voxel_size = config.voxel_size;
+  p.min_depth = config.min_depth;
+  p.max_depth = config.max_depth;
+  std::lock_guard<std::mutex> lock(mutex_);
+  filter_.setParams(p);
+}
+
+void VoxelFilterRos::cloudCallback(const RosCloudConstPtr& cloud)
+{
+  if (cloud->empty())
+    ROS_WARN_THROTTLE(5.0, "voxel_filter: received an empty cloud on %s (frame '%s'); publishing an empty one",
+                      cloud_sub_.getTopic().c_str(), cloud->header.frame_id.c_str());
+  else if (!cloud->isOrganized())
+    ROS_WARN_THROTTLE(30.0, "voxel_filter: the cloud on %s is not organized (%ux%u); filtering it anyway, more "
+                            "slowly", cloud_sub_.getTopic().c_str(), cloud->width, cloud->height);
+  RosCloudPtr output(new Cloud);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    filter_.filter(*cloud, *output);
+  }
+  output->header = cloud->header;
+  if (!cloud->empty() && output->empty())
+    ROS_WARN_THROTTLE(5.0, "voxel_filter: no finite point within %.1f to %.1f m in the cloud on %s",
+                      filter_.params().min_depth, filter_.params().max_depth, cloud_sub_.getTopic().c_str());
+  output_pub_.publish(output);
+}
+}  // namespace rgbd_people_tracking

@@ -1,0 +1,362 @@
+// track_bag: the detector and tracker over a recorded bag, frame by frame, with no transport, so
+// accuracy figures repeat exactly. Reads each sensor's cloud, RGB image and camera_info, and tf,
+// from the bag; writes the tracks in the evaluator's format (architecture.md).
+//
+//   track_bag BAG --out NAME.tracks.txt [--config DIR] [--camera NS]... [--svm FILE]
+//             [--set STAGE.KEY=VALUE]... [--quiet]
+// STAGE is voxel_filter, people_detector or tracker (the yaml files of config/); e.g.
+// --set tracker.appearance_weight=0 for an ablation.
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <ros/package.h>
+#include <cv_bridge/cv_bridge.h>
+#include <pcl_conversions/pcl_conversions.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2/buffer_core.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_msgs/TFMessage.h>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "rgbd_people_tracking/ros/message_conversions.h"
+#include "rgbd_people_tracking/ros/parameters.h"
+
+using namespace rgbd_people_tracking;
+
+namespace
+{
+const char* kUsage =
+    "usage: track_bag BAG --out NAME.tracks.txt [--config DIR] [--camera NS]... [--fixed-frame F]\n"
+    "                 [--base-frame F] [--svm FILE] [--set STAGE.KEY=VALUE]... [--quiet]\n";
+
+// A yaml parameter file with command-line overrides applied on top.
+class OverriddenYamlSource : public ParamSource
+{
+public:
+  OverriddenYamlSource(const std::string& path, const std::map<std::string, std::string>& overrides)
+    : yaml_(path), overrides_(overrides)
+  {
+  }
+  bool has(const std::string& n) const override { return overrides_.count(n) || yaml_.has(n); }
+  bool getDouble(const std::string& n, double& v) const override { return get(n, v) || yaml_.getDouble(n, v); }
+  bool getInt(const std::string& n, int& v) const override { return get(n, v) || yaml_.getInt(n, v); }
+  bool getBool(const std::string& n, bool& v) const override { return get(n, v) || yaml_.getBool(n, v); }
+  bool getString(const std::string& n, std::string& v) const override { return get(n, v) || yaml_.getString(n, v); }
+  bool getDoubleList(const std::string& n, std::vector<double>& v) const override
+  {
+    return get(n, v) || yaml_.getDoubleList(n, v);
+  }
+  std::string where() const override { return yaml_.where() + " with --set"; }
+
+private:
+  template <typename T>
+  bool get(const std::string& name, T& value) const
+  {
+    const auto it = overrides_.find(name);
+    if (it == overrides_.end())
+      return false;
+    try
+    {
+      value = YAML::Load(it->second).as<T>();
+      return true;
+    }
+    catch (const YAML::Exception&)
+    {
+      return false;
+    }
+  }
+  YamlParamSource yaml_;
+  std::map<std::string, std::string> overrides_;
+};
+
+struct SensorFrame
+{
+  sensor_msgs::PointCloud2::ConstPtr cloud;
+  sensor_msgs::Image::ConstPtr image;
+};
+
+std::string topicNamespace(const std::string& topic, const std::string& suffix)
+{
+  if (topic.size() <= suffix.size() || topic.compare(topic.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return "";
+  std::string ns = topic.substr(0, topic.size() - suffix.size());
+  return ns;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  std::string bag_path, out_path, fixed_frame = "odom", base_frame = "base_link", svm_file;
+  std::string config_dir = ros::package::getPath("rgbd_people_tracking") + "/config";
+  std::set<std::string> cameras;
+  std::map<std::string, std::map<std::string, std::string>> overrides;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc)
+      {
+        std::cerr << "track_bag: " << arg << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (arg == "--out")
+      out_path = next();
+    else if (arg == "--config")
+      config_dir = next();
+    else if (arg == "--camera")
+      cameras.insert("/" + next());
+    else if (arg == "--fixed-frame")
+      fixed_frame = next();
+    else if (arg == "--base-frame")
+      base_frame = next();
+    else if (arg == "--svm")
+      svm_file = next();
+    else if (arg == "--quiet")
+      quiet = true;
+    else if (arg == "--set")
+    {
+      const std::string kv = next();
+      const size_t dot = kv.find('.'), eq = kv.find('=');
+      if (dot == std::string::npos || eq == std::string::npos || eq < dot)
+      {
+        std::cerr << "track_bag: --set takes STAGE.KEY=VALUE, got '" << kv << "'\n";
+        return 2;
+      }
+      overrides[kv.substr(0, dot)][kv.substr(dot + 1, eq - dot - 1)] = kv.substr(eq + 1);
+    }
+    else if (arg == "-h" || arg == "--help")
+    {
+      std::cout << kUsage;
+      return 0;
+    }
+    else if (!arg.empty() && arg[0] == '-')
+    {
+      std::cerr << "track_bag: unknown option " << arg << "\n" << kUsage;
+      return 2;
+    }
+    else if (bag_path.empty())
+      bag_path = arg;
+    else
+    {
+      std::cerr << "track_bag: more than one bag given\n" << kUsage;
+      return 2;
+    }
+  }
+  if (bag_path.empty() || out_path.empty())
+  {
+    std::cerr << kUsage;
+    return 2;
+  }
+
+  VoxelFilterParams voxel_params;
+  PeopleDetectorParams detector_params;
+  TrackerParams tracker_params;
+  try
+  {
+    auto complain = [](const std::string& m) { std::cerr << "track_bag: " << m << "\n"; };
+    const OverriddenYamlSource voxel_source(config_dir + "/voxel_filter.yaml", overrides["voxel_filter"]);
+    const OverriddenYamlSource detector_source(config_dir + "/people_detector.yaml", overrides["people_detector"]);
+    const OverriddenYamlSource tracker_source(config_dir + "/tracker.yaml", overrides["tracker"]);
+    voxel_params = loadVoxelFilterParams(ParamReader(voxel_source, complain));
+    detector_params = loadPeopleDetectorParams(ParamReader(detector_source, complain));
+    tracker_params = loadTrackerParams(ParamReader(tracker_source, complain));
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "track_bag: " << e.what() << "\n";
+    return 1;
+  }
+  if (!svm_file.empty())
+    detector_params.svm_file = svm_file;
+
+  rosbag::Bag bag;
+  try
+  {
+    bag.open(bag_path, rosbag::bagmode::Read);
+  }
+  catch (const rosbag::BagException& e)
+  {
+    std::cerr << "track_bag: cannot open bag " << bag_path << ": " << e.what() << "\n";
+    return 1;
+  }
+
+  // tf first: the whole bag's transforms in one buffer, so lookups at any stamp succeed.
+  rosbag::View whole(bag);
+  const ros::Duration length = whole.getEndTime() - whole.getBeginTime();
+  tf2::BufferCore tf(length + ros::Duration(10.0));
+  std::set<std::string> sensor_namespaces;
+  for (const rosbag::ConnectionInfo* c : whole.getConnections())
+  {
+    const std::string ns = topicNamespace(c->topic, "/depth_registered/points");
+    if (!ns.empty() && (cameras.empty() || cameras.count(ns)))
+      sensor_namespaces.insert(ns);
+  }
+  if (sensor_namespaces.empty())
+  {
+    std::cerr << "track_bag: no <camera>/depth_registered/points topic in " << bag_path << "\n";
+    return 1;
+  }
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{ "/tf", "/tf_static" })))
+  {
+    const tf2_msgs::TFMessage::ConstPtr tfm = m.instantiate<tf2_msgs::TFMessage>();
+    if (!tfm)
+      continue;
+    for (const auto& t : tfm->transforms)
+      tf.setTransform(t, "bag", m.getTopic() == "/tf_static");
+  }
+
+  std::vector<std::string> topics;
+  for (const std::string& ns : sensor_namespaces)
+    for (const char* suffix : { "/depth_registered/points", "/rgb/image_color", "/rgb/camera_info" })
+      topics.push_back(ns + suffix);
+
+  std::unique_ptr<PeopleDetector> detector;
+  try
+  {
+    detector = std::make_unique<PeopleDetector>(detector_params);
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "track_bag: " << e.what() << "\n";
+    return 1;
+  }
+  VoxelFilter voxel_filter(voxel_params);
+  Tracker tracker(tracker_params);
+  tracker.setWarningHandler([quiet](const std::string& w) {
+    if (!quiet)
+      std::cerr << "track_bag: tracker: " << w << "\n";
+  });
+
+  std::ofstream out(out_path + ".partial");
+  if (!out)
+  {
+    std::cerr << "track_bag: cannot write " << out_path << "\n";
+    return 1;
+  }
+
+  std::map<std::string, sensor_msgs::CameraInfo::ConstPtr> camera_info;
+  std::map<std::string, std::map<double, SensorFrame>> pending;  // per namespace, by stamp
+  rosbag::View view(bag, rosbag::TopicQuery(topics));
+  const size_t total_images = [&] {
+    size_t n = 0;
+    for (const rosbag::ConnectionInfo* c : view.getConnections())
+      if (topicNamespace(c->topic, "/rgb/image_color").size())
+        n += rosbag::View(bag, rosbag::TopicQuery(c->topic)).size();
+    return n;
+  }();
+  size_t image_count = 0, frames_done = 0, lines = 0;
+  std::map<std::pair<std::string, double>, size_t> image_index;
+  DetectionTimings timings_sum;
+  const auto start = std::chrono::steady_clock::now();
+
+  auto process = [&](const std::string& ns, const SensorFrame& f, size_t frame_index) {
+    const auto info = camera_info[ns];
+    if (!info)
+    {
+      if (!quiet)
+        std::cerr << "track_bag: no camera_info yet on " << ns << "/rgb/camera_info; skipping a frame\n";
+      return;
+    }
+    Cloud cloud;
+    pcl::fromROSMsg(*f.cloud, cloud);
+    Cloud voxels;
+    voxel_filter.filter(cloud, voxels);
+    cv_bridge::CvImageConstPtr bgr = cv_bridge::toCvShare(f.image, sensor_msgs::image_encodings::BGR8);
+    const ros::Time stamp = f.cloud->header.stamp;
+    Eigen::Isometry3d fixed_from_sensor, sensor_from_base;
+    try
+    {
+      fixed_from_sensor = tf2::transformToEigen(tf.lookupTransform(fixed_frame, f.cloud->header.frame_id, stamp));
+      sensor_from_base = tf2::transformToEigen(tf.lookupTransform(f.cloud->header.frame_id, base_frame, stamp));
+    }
+    catch (const tf2::TransformException& e)
+    {
+      if (!quiet)
+        std::cerr << "track_bag: " << e.what() << "; skipping a frame\n";
+      return;
+    }
+    const GroundPlane ground = groundPlaneFromTransform(sensor_from_base);
+    const CameraIntrinsics intrinsics = intrinsicsFromCameraInfo(*info);
+    DetectionTimings t;
+    const std::vector<PersonDetection> people = detector->detect(voxels, bgr->image, intrinsics, ground, &t);
+    timings_sum.total_ms += t.total_ms;
+    std_msgs::Header header;
+    header.stamp = stamp;
+    header.frame_id = f.cloud->header.frame_id;
+    const DetectionArray array = makeDetectionArray(people, header, fixed_frame, fixed_from_sensor, intrinsics, ground);
+    tracker.processFrame(stamp.toSec(), array.sensor_frame, trackerDetectionsFromMsg(array));
+    for (const TrackOutput& track : tracker.tracks())
+    {
+      if (!track.has_box || track.sensor_frame != array.sensor_frame || track.state == TrackState::New)
+        continue;
+      out << frame_index << ',' << track.id << ',' << track.box.x << ',' << track.box.y << ',' << track.box.width
+          << ',' << track.box.height << ',' << track.confidence << ',' << track.position.x() << ','
+          << track.position.y() << ",0\n";
+      ++lines;
+    }
+    ++frames_done;
+  };
+
+  for (const rosbag::MessageInstance& m : view)
+  {
+    std::string ns;
+    if (!(ns = topicNamespace(m.getTopic(), "/rgb/camera_info")).empty())
+    {
+      camera_info[ns] = m.instantiate<sensor_msgs::CameraInfo>();
+      continue;
+    }
+    double stamp = 0.0;
+    SensorFrame* frame = nullptr;
+    if (!(ns = topicNamespace(m.getTopic(), "/rgb/image_color")).empty())
+    {
+      const auto image = m.instantiate<sensor_msgs::Image>();
+      ++image_count;
+      stamp = image->header.stamp.toSec();
+      image_index[{ ns, stamp }] = image->header.seq > 0 ? image->header.seq : image_count;
+      frame = &pending[ns][stamp];
+      frame->image = image;
+    }
+    else if (!(ns = topicNamespace(m.getTopic(), "/depth_registered/points")).empty())
+    {
+      const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
+      stamp = cloud->header.stamp.toSec();
+      frame = &pending[ns][stamp];
+      frame->cloud = cloud;
+    }
+    if (frame && frame->cloud && frame->image)
+    {
+      process(ns, *frame, image_index[{ ns, stamp }]);
+      pending[ns].erase(stamp);
+      // Frames whose partner never came are dropped once they are a second old.
+      while (!pending[ns].empty() && pending[ns].begin()->first < stamp - 1.0)
+        pending[ns].erase(pending[ns].begin());
+      if (!quiet && frames_done % 100 == 0)
+      {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::cerr << "track_bag: " << image_count << "/" << total_images << " images, " << frames_done / s
+                  << " frames/s\n";
+      }
+    }
+  }
+  out.close();
+  if (std::rename((out_path + ".partial").c_str(), out_path.c_str()) != 0)
+  {
+    std::cerr << "track_bag: cannot move the result to " << out_path << "\n";
+    return 1;
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "track_bag: " << frames_done << " frames from " << sensor_namespaces.size() << " sensor(s), " << lines
+            << " track boxes written to " << out_path << " (" << (frames_done ? timings_sum.total_ms / frames_done : 0)
+            << " ms detection per frame, " << s << " s in all)\n";
+  return 0;
+}
