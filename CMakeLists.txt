@@ -28,7 +28,7 @@ generate_dynamic_reconfigure_options(
   cfg/Tracker.cfg)
 
 # pluginlib quirk on Debian (see cmake/50.debian_pluginlib.sh.in).
-set(DEBIAN_PLUGIN_PREFIX ${CATKIN_DEVEL_PREFIX}/share/${PROJECT_NAME}/debian_prefix)
+set(DEBIAN_PLUGIN_PREFIX ${CMAKE_BINARY_DIR}/debian_plugin_prefix)  # not under share/: rosrun searches there
 file(MAKE_DIRECTORY ${DEBIAN_PLUGIN_PREFIX})
 execute_process(COMMAND ${CMAKE_COMMAND} -E create_symlink /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} ${DEBIAN_PLUGIN_PREFIX}/lib)
 catkin_add_env_hooks(50.debian_pluginlib SHELLS sh DIRECTORY ${PROJECT_SOURCE_DIR}/cmake SKIP_INSTALL)

@@ -22,3 +22,4 @@ max_detection_delay: 0.5         # older frames than the newest minus this are d
 # Online AdaBoost appearance classifier per track
 adaboost_weak_classifiers: 50
 adaboost_selectors: 10
+sensor_timeout: 1.0                # wall-clock s without detections before /diagnostics calls a sensor stale

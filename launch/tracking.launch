@@ -60,6 +60,6 @@
   <node if="$(arg follower)" pkg="rgbd_people_tracking" type="person_follower" name="person_follower"
         output="$(arg output)">
     <rosparam file="$(find rgbd_people_tracking)/config/follower.yaml" command="load"/>
-    <param name="target_id" value="$(arg target_id)"/>
+    <param name="initial_target_id" value="$(arg target_id)"/>
   </node>
 </launch>

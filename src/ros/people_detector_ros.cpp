@@ -56,7 +56,7 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
       ROS_ERROR("people_detector: ground_source is 'parameter' but ~ground_plane [a, b, c, d] is missing or invalid");
   }
 
-  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<PeopleDetectorConfig>>(private_nh_);
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<PeopleDetectorConfig>>(reconfigure_mutex_, private_nh_);
   PeopleDetectorConfig initial;
   initial.min_height = p.min_height;
   initial.max_height = p.max_height;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cv_bridge/cv_bridge.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <tf2_eigen/tf2_eigen.h>
 
 #include "rgbd_people_tracking/ros/message_conversions.h"
@@ -21,10 +22,11 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   fixed_frame_ = params.getString("fixed_frame", "odom");
   trails_ = TrackTrails(static_cast<size_t>(params.getInt("trail_length", 60, 2, 100000)));
   const std::string image_topic = params.getString("image_topic", "/camera/rgb/image_color");
+  sensor_timeout_ = params.getDouble("sensor_timeout", sensor_timeout_, 0.05, 3600.0);
 
   tracker_.setWarningHandler([](const std::string& warning) { ROS_WARN_THROTTLE(5.0, "tracker: %s", warning.c_str()); });
 
-  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<TrackerConfig>>(private_nh_);
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<TrackerConfig>>(reconfigure_mutex_, private_nh_);
   const TrackerParams& p = tracker_.params();
   TrackerConfig initial;
   initial.gate_distance = p.gate_distance;
@@ -43,6 +45,42 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   if (!image_topic.empty())
     image_sub_ = nh_.subscribe(image_topic, 5, &TrackerRos::imageCallback, this);
   detections_sub_ = nh_.subscribe("/detector/output", 20, &TrackerRos::detectionsCallback, this);
+  diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &TrackerRos::publishDiagnostics, this);
+}
+
+void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
+{
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = ros::Time::now();
+  const ros::WallTime now = ros::WallTime::now();
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto& [frame, status] : sensors_)
+  {
+    diagnostic_msgs::DiagnosticStatus s;
+    s.name = "rgbd_people_tracking: detections from " + frame;
+    s.hardware_id = frame;
+    const double silent = (now - status.last_arrival).toSec();
+    if (silent > sensor_timeout_)
+    {
+      s.level = diagnostic_msgs::DiagnosticStatus::STALE;
+      s.message = "no detections for " + std::to_string(static_cast<int>(silent)) + " s";
+      ROS_WARN_THROTTLE(10.0, "tracker: sensor '%s' has sent no detections for %.1f s", frame.c_str(), silent);
+    }
+    else
+    {
+      s.level = diagnostic_msgs::DiagnosticStatus::OK;
+      s.message = "receiving detections";
+    }
+    diagnostic_msgs::KeyValue rate;
+    rate.key = "frames in the last second";
+    rate.value = std::to_string(status.frames - status.frames_at_last_report);
+    status.frames_at_last_report = status.frames;
+    s.values.push_back(rate);
+    array.status.push_back(s);
+  }
+  if (!array.status.empty())
+    diagnostics_pub_.publish(array);
 }
 
 void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
@@ -78,6 +116,9 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
   TrackArray::Ptr results(new TrackArray);
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    SensorStatus& sensor = sensors_[detections->sensor_frame];
+    sensor.last_arrival = ros::WallTime::now();
+    ++sensor.frames;
     if (last_stamp_ >= 0.0 && stamp < last_stamp_ - tracker_.params().max_detection_delay)
       trails_.clear();  // the core resets itself on time going backwards; the trails follow
     tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections));

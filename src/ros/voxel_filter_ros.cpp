@@ -11,7 +11,7 @@ VoxelFilterRos::VoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh) :
   const VoxelFilterParams p = loadVoxelFilterParams(ParamReader(private_nh_));
   filter_.setParams(p);
 
-  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<VoxelFilterConfig>>(private_nh_);
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<VoxelFilterConfig>>(reconfigure_mutex_, private_nh_);
   VoxelFilterConfig initial;
   initial.voxel_size = p.voxel_size;
   initial.min_depth = p.min_depth;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <deque>
+#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <memory>
 #include <message_filters/subscriber.h>
@@ -51,6 +52,7 @@ private:
   std::unique_ptr<tf2_ros::MessageFilter<Cloud>> tf_filter_;
   ros::Subscriber image_sub_, info_sub_, ground_sub_;
   ros::Publisher detections_pub_;
+  boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PeopleDetectorConfig>> reconfigure_server_;
 
   std::mutex mutex_;

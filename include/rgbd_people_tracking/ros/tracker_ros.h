@@ -3,6 +3,8 @@
 #pragma once
 
 #include <deque>
+#include <map>
+#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <memory>
 #include <mutex>
@@ -28,13 +30,18 @@ private:
   void imageCallback(const sensor_msgs::ImageConstPtr& image);
   void reconfigure(TrackerConfig& config, uint32_t level);
   void publishImage(const TrackArray& tracks, const DetectionArray& detections);
+  // /diagnostics: one status per sensor seen, stale when it stops sending detections.
+  void publishDiagnostics(const ros::WallTimerEvent&);
 
   ros::NodeHandle nh_, private_nh_;
   std::string fixed_frame_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber detections_sub_, image_sub_;
-  ros::Publisher results_pub_, markers_pub_, image_pub_;
+  ros::Publisher results_pub_, markers_pub_, image_pub_, diagnostics_pub_;
+  ros::WallTimer diagnostics_timer_;
+  double sensor_timeout_ = 1.0;  // wall-clock s without detections before a sensor is reported stale
+  boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<TrackerConfig>> reconfigure_server_;
 
   std::mutex mutex_;
@@ -42,5 +49,12 @@ private:
   TrackTrails trails_;
   double last_stamp_ = -1.0;
   std::deque<sensor_msgs::ImageConstPtr> recent_images_;
+  struct SensorStatus
+  {
+    ros::WallTime last_arrival;
+    size_t frames = 0;
+    size_t frames_at_last_report = 0;
+  };
+  std::map<std::string, SensorStatus> sensors_;
 };
 }  // namespace rgbd_people_tracking

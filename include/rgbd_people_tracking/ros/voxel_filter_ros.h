@@ -2,6 +2,7 @@
 // (as a shared pointer, so nodelets in one manager pass it without copies).
 #pragma once
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <memory>
 #include <mutex>
@@ -29,6 +30,7 @@ private:
   ros::Publisher output_pub_;
   std::mutex mutex_;
   VoxelFilter filter_;
+  boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<VoxelFilterConfig>> reconfigure_server_;
 };
 }  // namespace rgbd_people_tracking

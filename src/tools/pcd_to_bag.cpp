@@ -1,0 +1,215 @@
+// pcd_to_bag: turns one organized XYZRGB .pcd into a short bag the live graph can play, with the
+// topics of architecture.md (cloud, RGB image, camera_info) and tf placing the camera over the
+// floor given by the ground plane, so `tracking.launch bag:=...` runs on a single captured frame.
+//
+//   pcd_to_bag CLOUD.pcd OUT.bag --ground a,b,c,d [--frames N] [--rate HZ] [--camera NS]
+//              [--fx F --fy F --cx C --cy C]
+#include <cv_bridge/cv_bridge.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl_conversions/pcl_conversions.h>
+#include <rosbag/bag.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <iostream>
+#include <sstream>
+
+#include "rgbd_people_tracking/detection/people_detector.h"
+
+using namespace rgbd_people_tracking;
+
+namespace
+{
+const char* kUsage =
+    "usage: pcd_to_bag CLOUD.pcd OUT.bag --ground a,b,c,d [--frames N] [--rate HZ] [--camera NS]\n"
+    "                  [--fx F] [--fy F] [--cx C] [--cy C]\n";
+
+bool parseGround(const std::string& text, Eigen::Vector4f& c)
+{
+  std::stringstream ss(text);
+  std::string item;
+  int i = 0;
+  while (std::getline(ss, item, ','))
+  {
+    if (i >= 4)
+      return false;
+    try
+    {
+      c[i++] = std::stof(item);
+    }
+    catch (const std::exception&)
+    {
+      return false;
+    }
+  }
+  return i == 4;
+}
+
+// base_link: on the floor below the camera, z up, x along the camera's view projected on the floor.
+Eigen::Isometry3d baseFromCamera(const GroundPlane& ground)
+{
+  const Eigen::Vector3d up = ground.upNormal().cast<double>();
+  const double height = ground.heightAbove(Eigen::Vector3f::Zero());
+  Eigen::Vector3d x = Eigen::Vector3d::UnitZ() - up * up.z();
+  x.normalize();
+  const Eigen::Vector3d y = up.cross(x);
+  Eigen::Isometry3d camera_from_base = Eigen::Isometry3d::Identity();
+  camera_from_base.linear() << x, y, up;
+  camera_from_base.translation() = -height * up;
+  return camera_from_base.inverse();
+}
+
+geometry_msgs::TransformStamped transform(const Eigen::Isometry3d& t, const std::string& parent,
+                                          const std::string& child, const ros::Time& stamp)
+{
+  geometry_msgs::TransformStamped msg = tf2::eigenToTransform(t);
+  msg.header.frame_id = parent;
+  msg.header.stamp = stamp;
+  msg.child_frame_id = child;
+  return msg;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  std::string pcd_path, bag_path, camera = "camera";
+  Eigen::Vector4f ground_coefficients;
+  bool have_ground = false;
+  int frames = 30;
+  double rate = 10.0, fx = 525.0, fy = 525.0, cx = 319.5, cy = 239.5;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc)
+      {
+        std::cerr << "pcd_to_bag: " << arg << " needs a value\n" << kUsage;
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try
+    {
+      if (arg == "--ground")
+      {
+        const std::string g = value();
+        if (!(have_ground = parseGround(g, ground_coefficients)))
+        {
+          std::cerr << "pcd_to_bag: --ground takes four numbers a,b,c,d; got '" << g << "'\n";
+          return 2;
+        }
+      }
+      else if (arg == "--frames")
+        frames = std::stoi(value());
+      else if (arg == "--rate")
+        rate = std::stod(value());
+      else if (arg == "--camera")
+        camera = value();
+      else if (arg == "--fx")
+        fx = std::stod(value());
+      else if (arg == "--fy")
+        fy = std::stod(value());
+      else if (arg == "--cx")
+        cx = std::stod(value());
+      else if (arg == "--cy")
+        cy = std::stod(value());
+      else if (arg == "-h" || arg == "--help")
+      {
+        std::cout << kUsage;
+        return 0;
+      }
+      else if (!arg.empty() && arg[0] == '-')
+      {
+        std::cerr << "pcd_to_bag: unknown option " << arg << "\n" << kUsage;
+        return 2;
+      }
+      else if (pcd_path.empty())
+        pcd_path = arg;
+      else if (bag_path.empty())
+        bag_path = arg;
+      else
+      {
+        std::cerr << kUsage;
+        return 2;
+      }
+    }
+    catch (const std::exception&)
+    {
+      std::cerr << "pcd_to_bag: " << arg << " needs a number\n";
+      return 2;
+    }
+  }
+  if (pcd_path.empty() || bag_path.empty() || !have_ground || frames < 1 || !(rate > 0.0))
+  {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const GroundPlane ground(ground_coefficients);
+  if (!ground.valid())
+  {
+    std::cerr << "pcd_to_bag: the ground plane has no normal\n";
+    return 2;
+  }
+  Cloud cloud;
+  if (pcl::io::loadPCDFile(pcd_path, cloud) != 0 || !cloud.isOrganized())
+  {
+    std::cerr << "pcd_to_bag: " << pcd_path << " is not a readable organized XYZRGB .pcd\n";
+    return 1;
+  }
+  const std::string optical = camera + "_rgb_optical_frame";
+  sensor_msgs::PointCloud2 points;
+  pcl::toROSMsg(cloud, points);
+  points.header.frame_id = optical;
+  const cv::Mat bgr = imageFromOrganizedCloud(cloud);
+  sensor_msgs::CameraInfo info;
+  info.header.frame_id = optical;
+  info.width = cloud.width;
+  info.height = cloud.height;
+  info.distortion_model = "plumb_bob";
+  info.D.assign(5, 0.0);
+  info.K = { fx, 0, cx, 0, fy, cy, 0, 0, 1 };
+  info.R = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  info.P = { fx, 0, cx, 0, 0, fy, cy, 0, 0, 0, 1, 0 };
+
+  rosbag::Bag bag;
+  try
+  {
+    bag.open(bag_path, rosbag::bagmode::Write);
+  }
+  catch (const rosbag::BagException& e)
+  {
+    std::cerr << "pcd_to_bag: cannot write " << bag_path << ": " << e.what() << "\n";
+    return 1;
+  }
+  const ros::Time start(1600000000.0);
+  tf2_msgs::TFMessage statics;
+  statics.transforms.push_back(transform(baseFromCamera(ground), "base_link", optical, start));
+  auto latched = boost::make_shared<ros::M_string>();
+  (*latched)["latching"] = "1";  // so late subscribers still get the static transforms
+  (*latched)["callerid"] = "/pcd_to_bag";
+  (*latched)["type"] = ros::message_traits::datatype(statics);
+  (*latched)["md5sum"] = ros::message_traits::md5sum(statics);
+  (*latched)["message_definition"] = ros::message_traits::definition(statics);
+  bag.write("/tf_static", start, statics, latched);
+  for (int k = 0; k < frames; ++k)
+  {
+    const ros::Time stamp = start + ros::Duration(k / rate);
+    tf2_msgs::TFMessage odom;
+    odom.transforms.push_back(transform(Eigen::Isometry3d::Identity(), "odom", "base_link", stamp));
+    bag.write("/tf", stamp, odom);
+    info.header.stamp = stamp;
+    info.header.seq = k + 1;
+    bag.write("/" + camera + "/rgb/camera_info", stamp, info);
+    cv_bridge::CvImage image(info.header, sensor_msgs::image_encodings::BGR8, bgr);
+    bag.write("/" + camera + "/rgb/image_color", stamp, image.toImageMsg());
+    points.header.stamp = stamp;
+    points.header.seq = k + 1;
+    bag.write("/" + camera + "/depth_registered/points", stamp, points);
+  }
+  bag.close();
+  std::cout << "pcd_to_bag: " << frames << " frames of " << pcd_path << " at " << rate << " Hz in " << bag_path
+            << "\n";
+  return 0;
+}
