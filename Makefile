@@ -11,7 +11,8 @@ VENV := $(WS)/venv
 ARTIFACTS ?= $(SRC)/artifacts
 JOBS ?= 2
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
-# ROS needs Debian's /usr/bin/python3 (via the venv made from it), first on PATH.
+# ROS needs Debian's /usr/bin/python3: the venv is made from it (with its site packages), and the
+# rospy scripts catkin generates run with the venv's python3 so they also see rosbags etc.
 ROS_ENV = export PATH="$(VENV)/bin:/usr/bin:$$PATH"; source "$(WS)/devel/setup.bash"; \
           export RGBD_PT_ARTIFACTS="$(ARTIFACTS)"; export RGBD_PT_SHARED_DATA="$(SRC)/../shared/data"
 
@@ -43,19 +44,23 @@ $(VENV)/.requirements-done: dependencies/requirements.txt $(WS)/.apt-done
 	touch "$@"
 
 build: deps
-	mkdir -p "$(WS)/src"
+	mkdir -p "$(WS)/src" "$(ARTIFACTS)"
 	ln -sfn "$(SRC)" "$(WS)/src/rgbd_people_tracking"
 	export PATH="$(VENV)/bin:/usr/bin:$$PATH"
-	cd "$(WS)" && catkin_make -j$(JOBS) -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release \
-	  -DCATKIN_ENABLE_TESTING=ON | grep -vE '^(-- |\[ *[0-9]+%\] (Built|Generating (C\+\+|Python|Lisp|EusLisp|Javascript) code))' || \
-	  { echo "catkin_make failed"; exit 1; }
+	echo "Building in $(WS) (log: $(ARTIFACTS)/build.log)"
+	cd "$(WS)" && catkin_make -j$(JOBS) -DPYTHON_EXECUTABLE="$(VENV)/bin/python3" -DCMAKE_BUILD_TYPE=Release \
+	  -DCATKIN_ENABLE_TESTING=ON > "$(ARTIFACTS)/build.log" 2>&1 || \
+	  { grep -E -B2 -A8 'error|Error' "$(ARTIFACTS)/build.log" | head -80; echo "catkin_make failed (see $(ARTIFACTS)/build.log)"; exit 1; }
 
 test: build
 	$(ROS_ENV)
 	mkdir -p "$(ARTIFACTS)"
 	rm -rf "$(WS)/build/test_results"
-	cd "$(WS)" && catkin_make -j$(JOBS) tests > "$(ARTIFACTS)/build-tests.log" 2>&1 || { tail -50 "$(ARTIFACTS)/build-tests.log"; exit 1; }
-	cd "$(WS)" && catkin_make -j1 run_tests 2>&1 | tee "$(ARTIFACTS)/run_tests.log" | grep -E '^\[ *(RUN|OK|FAILED|SKIPPED|PASSED) *\]|^\[ROSTEST\]|^\[Testcase|FAILURE|Error' || true
+	(cd "$(WS)" && catkin_make -j$(JOBS) tests) > "$(ARTIFACTS)/build-tests.log" 2>&1 || { tail -50 "$(ARTIFACTS)/build-tests.log"; exit 1; }
+	echo "gtest and rostest (log: $(ARTIFACTS)/run_tests.log)"
+	(cd "$(WS)" && catkin_make -j1 run_tests 2>&1) | tee "$(ARTIFACTS)/run_tests.log" | \
+	  grep -E '^\[ *(OK|FAILED|SKIPPED|PASSED) *\]|^\[ROSTEST\]|^\[Testcase|RESULT:' || true
+	echo "pytest"
 	mkdir -p "$(WS)/build/test_results/rgbd_people_tracking"
 	python -m pytest -q test/python --junitxml="$(WS)/build/test_results/rgbd_people_tracking/pytest.xml" -p no:cacheprovider || true
 	python test/summarize_results.py "$(WS)/build/test_results"

@@ -22,6 +22,8 @@
   <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>pcl_conversions</depend>
   <depend>pcl_ros</depend>
   <depend>tf2</depend>

@@ -17,10 +17,10 @@ min_distance: 0.5           # never drive forward when the target, or another pe
 distance_gain: 1.0          # 1/s
 bearing_gain: 2.0           # 1/s
 velocity_feedforward: 1.0   # f in [0, 1]: share of the target's own velocity (from the tracker) fed forward
-max_linear_speed: 1.2       # m/s
+max_linear_speed: 1.5       # m/s
 allow_reverse: false        # back away from a target closer than follow_distance
 max_reverse_speed: 0.3      # m/s, only with allow_reverse
-max_linear_accel: 1.0       # m/s^2 when speeding up
+max_linear_accel: 1.5       # m/s^2 when speeding up
 max_linear_decel: 4.0       # m/s^2 when slowing down or stopping (also sets the braking envelope before min_distance)
 max_angular_speed: 1.5      # rad/s
 max_angular_accel: 4.0      # rad/s^2
@@ -34,9 +34,9 @@ acquire_max_distance: 3.5     # and at most this far
 stale_timeout: 0.5          # ... the newest TrackArray is older than this (by stamp or by arrival)
 occlusion_timeout: 2.0      # ... the target has not been detected for this long
 vanish_timeout: 0.25        # ... or for this long when nothing explains it (nobody between, inside the view)
-occluder_clearance: 0.4     # a closer person within this of the line of sight explains missing detections
+occluder_clearance: 0.6     # a closer person within this of the line of sight explains missing detections
 camera_half_fov_deg: 28.5   # a target predicted outside this half-angle explains missing detections (Kinect: 28.5)
-path_half_width: 0.45       # ... another person closer than min_distance is within this of the robot's centre line
+path_half_width: 0.4        # ... another person closer than min_distance is within this of the robot's centre line
 stop_for_people_in_path: true
 clock_jump_threshold: 1.0   # ... the clock goes back, or forward by more than this between steps
 robot_pose_timeout: 0.5     # ... the newest <tracks frame> -> base_frame transform is older than this

@@ -9,17 +9,26 @@ measurement_noise: 0.1           # m
 initial_velocity_sigma: 1.0      # m/s
 # Association: joint log-likelihood of motion, appearance and detector confidence
 gate_distance: 9.21              # (live) squared Mahalanobis gate (chi-square, 2 dof, 99 %)
+max_association_distance: 2.0    # (live) m: a track never takes a detection farther than this
 motion_weight: 1.0               # (live)
 appearance_weight: 1.0           # (live)
 detector_weight: 1.0             # (live)
 # Track management (seconds)
 min_confidence_new_track: 0.5    # (live) detector score needed to start a track
+min_distance_new_track: 0.2      # (live) m: no new track this close to an existing one
 detections_to_confirm: 3
 new_track_timeout: 0.5
 occluded_after: 0.2
 delete_after: 2.0                # (live)
 max_detection_delay: 0.5         # older frames than the newest minus this are dropped
 # Online AdaBoost appearance classifier per track
-adaboost_weak_classifiers: 50
-adaboost_selectors: 10
+adaboost_weak_classifiers: 50    # pool size per track
+adaboost_selectors: 10           # weak classifiers in each track's strong classifier
+adaboost_feature_bank_size: 200  # colour-histogram features computed once per detection
+adaboost_max_negatives: 10       # other detections of a frame a track learns from
+random_seed: 1                   # features and pools are random but repeatable
+# Input checks: detections failing them are skipped with a warning
+duplicate_distance: 0.1          # m: two detections of one frame closer than this are one person
+max_abs_coordinate: 1000.0       # m
+max_person_height: 3.0           # m
 sensor_timeout: 1.0                # wall-clock s without detections before /diagnostics calls a sensor stale

@@ -6,6 +6,7 @@
   <arg name="bag" default=""/>                      <!-- play this bag (with its clock) instead of live topics -->
   <arg name="bag_rate" default="1.0"/>
   <arg name="bag_delay" default="2.0"/>             <!-- s before playing, so the graph is up -->
+  <arg name="use_sim_time" default="$(eval bag != '')"/>  <!-- true when a bag (played here or elsewhere) gives /clock -->
   <arg name="use_nodelets" default="true"/>         <!-- false: each stage in its own process -->
   <arg name="manager" default="rgbd_people_tracking_manager"/>
   <arg name="fixed_frame" default="odom"/>
@@ -22,7 +23,7 @@
   <arg name="target_id" default="-1"/>              <!-- follower: -1 = the nearest person in front -->
   <arg name="output" default="log"/>
 
-  <param if="$(eval bag != '')" name="/use_sim_time" value="true"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <node if="$(eval bag != '')" pkg="rosbag" type="play" name="player" output="$(arg output)" required="true"
         args="--clock --quiet --delay=$(arg bag_delay) --rate=$(arg bag_rate) $(arg bag)"/>
 

@@ -63,10 +63,12 @@ TrackerParams loadTrackerParams(const ParamReader& params)
   p.measurement_noise = params.getDouble("measurement_noise", p.measurement_noise, 1e-3, 10);
   p.initial_velocity_sigma = params.getDouble("initial_velocity_sigma", p.initial_velocity_sigma, 1e-3, 100);
   p.gate_distance = params.getDouble("gate_distance", p.gate_distance, 0.1, 1000);
+  p.max_association_distance = params.getDouble("max_association_distance", p.max_association_distance, 0.01, 100);
   p.motion_weight = params.getDouble("motion_weight", p.motion_weight, 0, 100);
   p.appearance_weight = params.getDouble("appearance_weight", p.appearance_weight, 0, 100);
   p.detector_weight = params.getDouble("detector_weight", p.detector_weight, 0, 100);
   p.min_confidence_new_track = params.getDouble("min_confidence_new_track", p.min_confidence_new_track, -100, 100);
+  p.min_distance_new_track = params.getDouble("min_distance_new_track", p.min_distance_new_track, 0.0, 10);
   p.detections_to_confirm = params.getInt("detections_to_confirm", p.detections_to_confirm, 1, 1000);
   p.new_track_timeout = params.getDouble("new_track_timeout", p.new_track_timeout, 0.01, 600);
   p.occluded_after = params.getDouble("occluded_after", p.occluded_after, 0.0, 600);
@@ -74,6 +76,12 @@ TrackerParams loadTrackerParams(const ParamReader& params)
   p.max_detection_delay = params.getDouble("max_detection_delay", p.max_detection_delay, 0.0, 60);
   p.adaboost_weak_classifiers = params.getInt("adaboost_weak_classifiers", p.adaboost_weak_classifiers, 1, 10000);
   p.adaboost_selectors = params.getInt("adaboost_selectors", p.adaboost_selectors, 1, 1000);
+  p.adaboost_feature_bank_size = params.getInt("adaboost_feature_bank_size", p.adaboost_feature_bank_size, 1, 100000);
+  p.adaboost_max_negatives = params.getInt("adaboost_max_negatives", p.adaboost_max_negatives, 0, 1000);
+  p.random_seed = static_cast<unsigned>(params.getInt("random_seed", static_cast<int>(p.random_seed), 0, 1 << 30));
+  p.duplicate_distance = params.getDouble("duplicate_distance", p.duplicate_distance, 0.0, 5);
+  p.max_abs_coordinate = params.getDouble("max_abs_coordinate", p.max_abs_coordinate, 1, 1e7);
+  p.max_person_height = params.getDouble("max_person_height", p.max_person_height, 0.5, 10);
   if (p.delete_after < p.occluded_after)
   {
     params.complain("tracker: delete_after must not be below occluded_after; using occluded_after");

@@ -30,6 +30,8 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   const TrackerParams& p = tracker_.params();
   TrackerConfig initial;
   initial.gate_distance = p.gate_distance;
+  initial.max_association_distance = p.max_association_distance;
+  initial.min_distance_new_track = p.min_distance_new_track;
   initial.min_confidence_new_track = p.min_confidence_new_track;
   initial.motion_weight = p.motion_weight;
   initial.appearance_weight = p.appearance_weight;
@@ -88,6 +90,8 @@ void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
   std::lock_guard<std::mutex> lock(mutex_);
   TrackerParams p = tracker_.params();
   p.gate_distance = config.gate_distance;
+  p.max_association_distance = config.max_association_distance;
+  p.min_distance_new_track = config.min_distance_new_track;
   p.min_confidence_new_track = config.min_confidence_new_track;
   p.motion_weight = config.motion_weight;
   p.appearance_weight = config.appearance_weight;
@@ -119,10 +123,10 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     SensorStatus& sensor = sensors_[detections->sensor_frame];
     sensor.last_arrival = ros::WallTime::now();
     ++sensor.frames;
-    if (last_stamp_ >= 0.0 && stamp < last_stamp_ - tracker_.params().max_detection_delay)
-      trails_.clear();  // the core resets itself on time going backwards; the trails follow
+    const long resets_before = tracker_.statistics().resets;
     tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections));
-    last_stamp_ = std::max(last_stamp_, stamp);
+    if (tracker_.statistics().resets != resets_before)
+      trails_.clear();  // the core reset itself (time went backwards); the trails follow
     std_msgs::Header header;
     header.stamp = detections->header.stamp;
     header.frame_id = fixed_frame_;

@@ -47,7 +47,6 @@ private:
   std::mutex mutex_;
   Tracker tracker_;
   TrackTrails trails_;
-  double last_stamp_ = -1.0;
   std::deque<sensor_msgs::ImageConstPtr> recent_images_;
   struct SensorStatus
   {

@@ -35,8 +35,10 @@
 // that stamp (motion model run backwards, plus the process noise over the lag) and corrects the
 // current state, so no filter ever runs backwards. Frames older than the newest stamp by more than
 // max_detection_delay are dropped with a warning. A sensor whose own stamps go back by more than
-// max_detection_delay (a bag looping, a clock reset) resets the tracker with a warning; track ids
-// keep increasing across resets so that a consumer following an id never jumps to another person.
+// max_detection_delay (a bag looping, a clock reset) resets the tracker with a warning; the other
+// sensors' frames that still continue the old timeline are then dropped until their stamps jump
+// back too, so a looping multi-sensor bag causes one reset. Track ids keep increasing across
+// resets so that a consumer following an id never jumps to another person.
 //
 // Bad input (non-finite or absurd values, histograms of the wrong size, duplicates closer than
 // duplicate_distance, frames without or with an unknown sensor frame) is skipped with one warning
@@ -95,7 +97,8 @@ public:
   const TrackerParams& params() const;
 
   // Warnings (dropped late detections, time going backwards, absurd values) go here, unthrottled;
-  // the ROS wrapper throttles them. By default they are printed on stderr.
+  // the ROS wrapper throttles them. By default they are printed on stderr; an empty handler
+  // silences them.
   void setWarningHandler(std::function<void(const std::string&)> handler);
 
   // One frame of one sensor (possibly no detections). Frames may arrive out of order across

@@ -1,0 +1,123 @@
+// Appearance model of one track: Grabner and Bischof's on-line boosting ("On-line boosting and
+// vision", CVPR 2006) over features of a person's colour histogram.
+//
+// Features (HistogramFeatureBank): the histogram of bins^3 RGB bins is a colour cube; a feature is
+// the mass inside a random axis-aligned box of that cube ("how much of the person is dark red"), or
+// the difference of two such boxes. One bank serves every track, so each detection's features are
+// computed once per frame (a 3D summed-area table makes each feature 8 look-ups). Histograms whose
+// length is not a cube are treated as a row of bins and boxes become ranges.
+//
+// Weak classifiers: one feature each, with running Gaussian estimates of the feature for positives
+// and negatives; a sample is positive when the positive Gaussian explains it better (a class with
+// no samples yet counts as uniform over [-1, 1], where every feature lies, so a classifier trained
+// on positives only already rejects other colours).
+//
+// Strong classifier: `selectors` selectors share a pool of `weak_classifiers`; each update, every
+// weak classifier scores the sample (before learning from it, so the error estimates are honest),
+// each selector in turn picks the pool member with the lowest importance-weighted error not taken
+// by an earlier selector, gets alpha = 0.5 ln((1 - e) / e), and passes the sample on with its
+// importance raised if it was misclassified; the worst unselected pool member, once worse than
+// chance, is then replaced by a new random feature. margin(x) = sum alpha_n h_n(x) approximates half the log-odds of "this is the track's
+// person", so probability = sigmoid(2 margin).
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace rgbd_people_tracking
+{
+class HistogramFeatureBank
+{
+public:
+  HistogramFeatureBank() = default;
+  // The same seed gives the same features.
+  HistogramFeatureBank(int histogram_size, int feature_count, std::uint32_t seed);
+
+  int histogramSize() const { return histogram_size_; }
+  int size() const { return static_cast<int>(features_.size()); }
+  bool empty() const { return features_.empty(); }
+
+  // Fills `features` (size()) from a histogram of histogramSize() non-negative bins; the histogram
+  // is normalized to sum 1 first. Returns false (features untouched) for a wrong size or zero mass.
+  bool compute(const std::vector<float>& histogram, std::vector<float>& features) const;
+
+private:
+  struct Box
+  {
+    int lo[3] = {0, 0, 0};
+    int hi[3] = {1, 1, 1};  // exclusive
+  };
+  struct Feature
+  {
+    Box positive;
+    bool has_negative = false;
+    Box negative;
+  };
+  double boxSum(const std::vector<double>& integral, const Box& box) const;
+
+  int histogram_size_ = 0;
+  int dims_[3] = {0, 1, 1};
+  std::vector<Feature> features_;
+};
+
+struct OnlineAdaBoostParams
+{
+  int weak_classifiers = 50;        // pool size
+  int selectors = 10;               // weak classifiers in the strong classifier
+  double min_learning_rate = 0.02;  // running Gaussians keep adapting with at least this rate
+  double min_feature_sigma = 0.02;  // floor of a Gaussian's sigma (histogram mass)
+};
+
+class OnlineAdaBoost
+{
+public:
+  // feature_count: the size of the feature bank the feature vectors come from.
+  OnlineAdaBoost(int feature_count, const OnlineAdaBoostParams& params, std::uint32_t seed);
+
+  // Learns from one sample, `features` pointing at feature_count values. `importance` > 1 weighs a
+  // sample more (the tracker uses it to balance one positive against several negatives).
+  void update(const float* features, bool positive, double importance = 1.0);
+
+  double margin(const float* features) const;         // sum alpha h; 0 before any learning
+  double confidence(const float* features) const;     // margin / sum alpha, in [-1, 1]
+  double logProbability(const float* features) const; // log sigmoid(2 margin), <= 0
+
+  int samples() const { return samples_; }
+  int featureOfSelector(int selector) const;  // bank index, -1 when not selected yet
+
+private:
+  struct RunningGaussian
+  {
+    double mean = 0.0;
+    double variance = 0.0;
+    double log_variance = 0.0;
+    int count = 0;
+  };
+  struct WeakClassifier
+  {
+    int feature = 0;
+    int age = 0;  // samples seen since it entered the pool
+    RunningGaussian positive, negative;
+  };
+  int classify(const WeakClassifier& weak, double value) const;
+  void learn(RunningGaussian& gaussian, double value) const;
+  double logDensity(const RunningGaussian& gaussian, double value) const;
+  void resetWeakClassifier(int index, int feature);
+  int randomUnusedFeature();
+
+  OnlineAdaBoostParams params_;
+  int feature_count_;
+  std::mt19937 random_;
+  std::vector<WeakClassifier> pool_;
+  // Importance-weighted counts of correct and wrong answers, selectors x pool, row-major.
+  std::vector<double> correct_, wrong_;
+  std::vector<int> selected_;
+  std::vector<double> alpha_;
+  double alpha_sum_ = 0.0;
+  int samples_ = 0;
+  double min_variance_;
+  std::vector<int> predictions_;  // scratch
+  std::vector<char> taken_;       // scratch
+};
+}  // namespace rgbd_people_tracking

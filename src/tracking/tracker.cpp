@@ -1,0 +1,522 @@
+#include "rgbd_people_tracking/tracking/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "rgbd_people_tracking/tracking/linear_assignment.h"
+#include "rgbd_people_tracking/tracking/online_adaboost.h"
+#include "rgbd_people_tracking/tracking/unscented_kalman_filter.h"
+
+namespace rgbd_people_tracking
+{
+namespace
+{
+// A track's height follows its detections with this rate (heights are noisy, people do not shrink).
+constexpr double kHeightRate = 0.2;
+constexpr double kLog2 = 0.6931471805599453;
+
+// ln(2 sigmoid(x)): 0 at x = 0, -> ln 2 for large x, ~ x for very negative x.
+double logTwiceSigmoid(double x)
+{
+  const double log_sigmoid = x > 0.0 ? -std::log1p(std::exp(-x)) : x - std::log1p(std::exp(x));
+  return kLog2 + log_sigmoid;
+}
+
+OnlineAdaBoostParams boostParams(const TrackerParams& p)
+{
+  OnlineAdaBoostParams b;
+  b.weak_classifiers = p.adaboost_weak_classifiers;
+  b.selectors = p.adaboost_selectors;
+  return b;
+}
+
+std::string formatFixed(double value)
+{
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(3) << value;
+  return s.str();
+}
+}  // namespace
+
+struct Tracker::Impl
+{
+  struct Track
+  {
+    int id = 0;
+    TrackState state = TrackState::New;
+    UnscentedKalmanFilter filter;
+    double filter_time = 0.0;
+    double created = 0.0;
+    double last_detection_time = 0.0;
+    int detections = 0;
+    double height = 0.0;
+    double confidence = 0.0;
+    std::unique_ptr<OnlineAdaBoost> classifier;
+    bool associated_in_last_frame = false;
+    std::string sensor_frame;
+    ImageBox box;
+    // Per frame: the predicted measurement at the frame's stamp.
+    UnscentedKalmanFilter::MeasurementPrediction prediction;
+  };
+
+  // A detection that passed the checks, with its appearance features (empty without a histogram).
+  struct ValidDetection
+  {
+    const TrackerDetection* detection;
+    std::vector<float> features;
+  };
+
+  TrackerParams params;
+  std::function<void(const std::string&)> warn = [](const std::string& message) {
+    std::cerr << "[tracker] " << message << std::endl;
+  };
+  std::vector<Track> tracks;
+  int next_id = 1;
+  bool has_time = false;
+  double newest_stamp = 0.0;
+  std::map<std::string, double> sensor_last_stamp;
+  // After a reset caused by one sensor's clock going back, the other sensors' newest stamps from
+  // before it: their frames that still continue the old timeline are dropped until they jump back
+  // too, so that several sensors of a looping bag cause one reset, not one each.
+  std::map<std::string, double> stale_sensor_stamp;
+  HistogramFeatureBank feature_bank;  // built from the first histogram seen
+  Statistics statistics;
+
+  explicit Impl(const TrackerParams& p) : params(p) {}
+
+  void resetState()
+  {
+    tracks.clear();
+    has_time = false;
+    newest_stamp = 0.0;
+    sensor_last_stamp.clear();
+    stale_sensor_stamp.clear();
+  }
+
+  std::unique_ptr<OnlineAdaBoost> makeClassifier(int id) const
+  {
+    return std::make_unique<OnlineAdaBoost>(params.adaboost_feature_bank_size, boostParams(params),
+                                            params.random_seed * 2654435761u + static_cast<unsigned>(id));
+  }
+
+  // Position the track had at `stamp` (its filter may be ahead of it).
+  Eigen::Vector2d positionAt(const Track& track, double stamp) const
+  {
+    const double lag = std::max(track.filter_time - stamp, 0.0);
+    return track.filter.position() - lag * track.filter.velocity();
+  }
+
+  bool timeOk(double stamp, const std::string& sensor_frame)
+  {
+    auto stale = stale_sensor_stamp.find(sensor_frame);
+    if (stale != stale_sensor_stamp.end())
+    {
+      if (stamp >= stale->second - params.max_detection_delay)
+      {
+        warn("dropping a frame of '" + sensor_frame + "' at " + formatFixed(stamp) +
+             " s: it continues the timeline from before the tracker was reset");
+        stale->second = std::max(stale->second, stamp);
+        ++statistics.frames_dropped;
+        return false;
+      }
+      stale_sensor_stamp.erase(stale);  // this sensor has jumped back as well
+    }
+    if (!has_time)
+      return true;
+    auto last = sensor_last_stamp.find(sensor_frame);
+    if (last != sensor_last_stamp.end() && stamp < last->second - params.max_detection_delay)
+    {
+      warn("time went backwards by " + formatFixed(last->second - stamp) + " s on sensor '" + sensor_frame +
+           "' (bag looping or clock reset): resetting the tracker (" + std::to_string(tracks.size()) +
+           " tracks dropped)");
+      std::map<std::string, double> others = sensor_last_stamp;
+      others.erase(sensor_frame);
+      resetState();
+      stale_sensor_stamp = std::move(others);
+      ++statistics.resets;
+      return true;
+    }
+    if (stamp < newest_stamp - params.max_detection_delay)
+    {
+      warn("dropping a frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: " +
+           formatFixed(newest_stamp - stamp) + " s older than the newest frame (max_detection_delay " +
+           formatFixed(params.max_detection_delay) + " s)");
+      double& last_stamp = sensor_last_stamp[sensor_frame];
+      last_stamp = (last == sensor_last_stamp.end()) ? stamp : std::max(last_stamp, stamp);
+      ++statistics.frames_dropped;
+      return false;
+    }
+    return true;
+  }
+
+  // Checks every detection; returns the usable ones and reports the rest in one warning.
+  std::vector<ValidDetection> validate(double stamp, const std::string& sensor_frame,
+                                       const std::vector<TrackerDetection>& detections)
+  {
+    std::vector<ValidDetection> valid;
+    valid.reserve(detections.size());
+    std::ostringstream problems;
+    int rejected = 0;
+    auto reject = [&](size_t index, const std::string& why) {
+      problems << (rejected ? "; " : "") << "detection " << index << ": " << why;
+      ++rejected;
+    };
+    for (size_t i = 0; i < detections.size(); ++i)
+    {
+      const TrackerDetection& d = detections[i];
+      if (!d.position.allFinite())
+        reject(i, "non-finite position");
+      else if (d.position.cwiseAbs().maxCoeff() > params.max_abs_coordinate)
+        reject(i, "position (" + formatFixed(d.position.x()) + ", " + formatFixed(d.position.y()) +
+                      ") farther than max_abs_coordinate");
+      else if (!std::isfinite(d.height) || d.height < 0.0 || d.height > params.max_person_height)
+        reject(i, "height " + std::to_string(d.height) + " m outside [0, max_person_height]");
+      else if (!std::isfinite(d.confidence))
+        reject(i, "non-finite confidence");
+      else if (!d.sensor_frame.empty() && d.sensor_frame != sensor_frame)
+        reject(i, "sensor_frame '" + d.sensor_frame + "' differs from the frame's '" + sensor_frame + "'");
+      else if (d.stamp != 0.0 && !(std::abs(d.stamp - stamp) <= 1e-3))
+        reject(i, "stamp " + formatFixed(d.stamp) + " differs from the frame's " + formatFixed(stamp));
+      else
+      {
+        ValidDetection v{&d, {}};
+        std::string histogram_problem;
+        if (!d.color_histogram.empty())
+        {
+          bool finite_non_negative = true;
+          double mass = 0.0;
+          for (float bin : d.color_histogram)
+          {
+            finite_non_negative = finite_non_negative && std::isfinite(bin) && bin >= 0.0f;
+            mass += bin;
+          }
+          if (!finite_non_negative)
+            histogram_problem = "colour histogram has negative or non-finite bins";
+          else if (!(mass > 0.0))
+            histogram_problem = "colour histogram is all zero";
+          else
+          {
+            if (feature_bank.empty())
+              feature_bank = HistogramFeatureBank(static_cast<int>(d.color_histogram.size()),
+                                                  params.adaboost_feature_bank_size, params.random_seed);
+            if (static_cast<int>(d.color_histogram.size()) != feature_bank.histogramSize())
+              histogram_problem = "colour histogram has " + std::to_string(d.color_histogram.size()) +
+                                  " bins, expected " + std::to_string(feature_bank.histogramSize());
+            else if (params.appearance_weight > 0.0)
+              feature_bank.compute(d.color_histogram, v.features);
+          }
+        }
+        if (histogram_problem.empty())
+          valid.push_back(std::move(v));
+        else
+          reject(i, histogram_problem);
+      }
+    }
+
+    // Duplicates: keep the more confident of two detections closer than duplicate_distance.
+    std::vector<char> keep(valid.size(), 1);
+    int duplicates = 0;
+    for (size_t i = 0; i < valid.size(); ++i)
+      for (size_t j = i + 1; j < valid.size() && keep[i]; ++j)
+      {
+        if (!keep[j])
+          continue;
+        if ((valid[i].detection->position - valid[j].detection->position).norm() < params.duplicate_distance)
+        {
+          const bool drop_i = valid[j].detection->confidence > valid[i].detection->confidence;
+          keep[drop_i ? i : j] = 0;
+          ++duplicates;
+        }
+      }
+    if (duplicates > 0)
+    {
+      std::vector<ValidDetection> unique;
+      for (size_t i = 0; i < valid.size(); ++i)
+        if (keep[i])
+          unique.push_back(std::move(valid[i]));
+      valid.swap(unique);
+      problems << (rejected ? "; " : "") << duplicates << " duplicate detection(s) closer than "
+               << params.duplicate_distance << " m merged";
+    }
+    if (rejected + duplicates > 0)
+    {
+      statistics.detections_rejected += rejected + duplicates;
+      warn("frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: skipped " +
+           std::to_string(rejected + duplicates) + " of " + std::to_string(detections.size()) +
+           " detections (" + problems.str() + ")");
+    }
+    return valid;
+  }
+
+  // New -> deleted, Visible -> Occluded, -> deleted, as of `now`.
+  void manageTracks(double now)
+  {
+    tracks.erase(std::remove_if(tracks.begin(), tracks.end(),
+                                [&](const Track& t) {
+                                  const double unseen = now - t.last_detection_time;
+                                  return unseen > params.delete_after ||
+                                         (t.state == TrackState::New && unseen > params.new_track_timeout);
+                                }),
+                 tracks.end());
+    for (Track& t : tracks)
+      if (t.state == TrackState::Visible && now - t.last_detection_time >= params.occluded_after)
+        t.state = TrackState::Occluded;
+  }
+
+  double logDetMeasurementNoise() const
+  {
+    const double variance = std::max(params.measurement_noise * params.measurement_noise, 1e-10);
+    return 2.0 * std::log(variance);
+  }
+
+  // Trains `track`'s classifier: detection `positive` of `valid`, and the nearest others as negatives.
+  void learnAppearance(Track& track, size_t positive, const std::vector<ValidDetection>& valid)
+  {
+    if (params.appearance_weight <= 0.0 || valid[positive].features.empty() || !track.classifier)
+      return;
+    std::vector<std::pair<double, size_t>> others;
+    for (size_t j = 0; j < valid.size(); ++j)
+      if (j != positive && !valid[j].features.empty())
+        others.emplace_back((valid[j].detection->position - valid[positive].detection->position).squaredNorm(), j);
+    const size_t negatives = std::min(others.size(), static_cast<size_t>(std::max(params.adaboost_max_negatives, 0)));
+    std::partial_sort(others.begin(), others.begin() + negatives, others.end());
+    // The positive weighs as much as all negatives together, so the boosting errors stay balanced.
+    track.classifier->update(valid[positive].features.data(), true, std::max<double>(1.0, negatives));
+    for (size_t k = 0; k < negatives; ++k)
+      track.classifier->update(valid[others[k].second].features.data(), false);
+  }
+
+  void associate(Track& track, const ValidDetection& v, double stamp, const std::string& sensor_frame)
+  {
+    const TrackerDetection& d = *v.detection;
+    track.filter.update(d.position, track.prediction);
+    track.last_detection_time = std::max(track.last_detection_time, stamp);
+    ++track.detections;
+    track.height += kHeightRate * (d.height - track.height);
+    track.confidence = d.confidence;
+    track.associated_in_last_frame = true;
+    track.sensor_frame = sensor_frame;
+    track.box = d.box;
+    if (track.state == TrackState::Occluded ||
+        (track.state == TrackState::New && track.detections >= params.detections_to_confirm))
+      track.state = TrackState::Visible;
+  }
+
+  void startTrack(const ValidDetection& v, double stamp, const std::string& sensor_frame)
+  {
+    const TrackerDetection& d = *v.detection;
+    Track track;
+    track.id = next_id++;
+    track.filter = UnscentedKalmanFilter(params.process_noise_acceleration, params.measurement_noise);
+    track.filter.initialize(d.position, params.measurement_noise, params.initial_velocity_sigma);
+    track.filter_time = stamp;
+    track.created = stamp;
+    track.last_detection_time = stamp;
+    track.detections = 1;
+    track.height = d.height;
+    track.confidence = d.confidence;
+    track.classifier = makeClassifier(track.id);
+    track.associated_in_last_frame = true;
+    track.sensor_frame = sensor_frame;
+    track.box = d.box;
+    track.state = params.detections_to_confirm <= 1 ? TrackState::Visible : TrackState::New;
+    tracks.push_back(std::move(track));
+    ++statistics.tracks_created;
+  }
+
+  void processFrame(double stamp, const std::string& sensor_frame, const std::vector<TrackerDetection>& detections)
+  {
+    if (!std::isfinite(stamp))
+    {
+      warn("ignoring a frame of '" + sensor_frame + "' with a non-finite stamp");
+      return;
+    }
+    if (sensor_frame.empty())
+    {
+      warn("ignoring a frame at " + formatFixed(stamp) + " s with no sensor frame");
+      return;
+    }
+    if (!params.sensor_frames.empty() &&
+        std::find(params.sensor_frames.begin(), params.sensor_frames.end(), sensor_frame) == params.sensor_frames.end())
+    {
+      warn("ignoring a frame of unknown sensor '" + sensor_frame + "' (not in sensor_frames)");
+      return;
+    }
+    if (!timeOk(stamp, sensor_frame))
+      return;
+    has_time = true;
+    newest_stamp = std::max(newest_stamp, stamp);
+    double& last_stamp = sensor_last_stamp.emplace(sensor_frame, stamp).first->second;
+    last_stamp = std::max(last_stamp, stamp);
+    ++statistics.frames_processed;
+
+    const std::vector<ValidDetection> valid = validate(stamp, sensor_frame, detections);
+    manageTracks(newest_stamp);
+
+    // Predict every track to the frame's stamp, or prepare a lagged measurement when it is ahead.
+    for (Track& t : tracks)
+    {
+      t.associated_in_last_frame = false;
+      if (stamp > t.filter_time)
+      {
+        t.filter.predict(stamp - t.filter_time);
+        t.filter_time = stamp;
+      }
+      t.prediction = t.filter.predictMeasurement(t.filter_time - stamp);
+    }
+
+    // Joint log-likelihood of every allowed pair; the assignment minimises its negative.
+    const int rows = static_cast<int>(tracks.size()), cols = static_cast<int>(valid.size());
+    std::vector<int> track_of_detection(cols, -1);
+    if (rows > 0 && cols > 0)
+    {
+      const double inf = std::numeric_limits<double>::infinity();
+      const double log_det_r = logDetMeasurementNoise();
+      const double max_distance_squared = params.max_association_distance * params.max_association_distance;
+      std::vector<double> detector_term(cols);
+      for (int j = 0; j < cols; ++j)
+        detector_term[j] = logTwiceSigmoid(valid[j].detection->confidence);
+      Eigen::MatrixXd cost(rows, cols);
+      for (int i = 0; i < rows; ++i)
+      {
+        const Track& t = tracks[i];
+        for (int j = 0; j < cols; ++j)
+        {
+          const Eigen::Vector2d& z = valid[j].detection->position;
+          const double d2 = t.prediction.mahalanobisSquared(z);
+          if (!(d2 <= params.gate_distance) || (z - t.prediction.mean).squaredNorm() > max_distance_squared)
+          {
+            cost(i, j) = inf;
+            continue;
+          }
+          const double motion = -0.5 * d2 - 0.5 * (t.prediction.log_det_covariance - log_det_r);
+          double appearance = 0.0;
+          if (params.appearance_weight > 0.0 && !valid[j].features.empty() && t.classifier &&
+              t.classifier->samples() > 0)
+            appearance = logTwiceSigmoid(2.0 * t.classifier->margin(valid[j].features.data()));
+          cost(i, j) = -(params.motion_weight * motion + params.appearance_weight * appearance +
+                         params.detector_weight * detector_term[j]);
+        }
+      }
+      const std::vector<int> assignment = solveLinearAssignment(cost);
+      for (int i = 0; i < rows; ++i)
+        if (assignment[i] >= 0)
+          track_of_detection[assignment[i]] = i;
+    }
+
+    for (int j = 0; j < cols; ++j)
+    {
+      if (track_of_detection[j] < 0)
+        continue;
+      Track& track = tracks[track_of_detection[j]];
+      learnAppearance(track, j, valid);
+      associate(track, valid[j], stamp, sensor_frame);
+    }
+
+    // New tracks from confident, unassociated detections away from every track.
+    for (int j = 0; j < cols; ++j)
+    {
+      if (track_of_detection[j] >= 0 || valid[j].detection->confidence < params.min_confidence_new_track)
+        continue;
+      const Eigen::Vector2d& z = valid[j].detection->position;
+      bool near_track = false;
+      for (const Track& t : tracks)
+        near_track = near_track || (positionAt(t, stamp) - z).norm() < params.min_distance_new_track;
+      if (near_track)
+        continue;
+      startTrack(valid[j], stamp, sensor_frame);
+      learnAppearance(tracks.back(), j, valid);
+    }
+  }
+
+  TrackOutput output(const Track& t, double stamp) const
+  {
+    TrackOutput out;
+    UnscentedKalmanFilter filter = t.filter;
+    if (stamp > t.filter_time)
+      filter.predict(stamp - t.filter_time);
+    const double now = std::max(stamp, t.filter_time);
+    out.id = t.id;
+    out.state = t.state;
+    const double unseen = std::max(now - t.last_detection_time, 0.0);
+    if (out.state == TrackState::Visible && unseen >= params.occluded_after)
+      out.state = TrackState::Occluded;
+    out.position = filter.position();
+    out.velocity = filter.velocity();
+    out.covariance = filter.covariance();
+    out.height = t.height;
+    out.age = std::max(now - t.created, 0.0);
+    out.time_since_detection = unseen;
+    out.confidence = t.confidence;
+    out.has_box = t.associated_in_last_frame;
+    out.sensor_frame = t.sensor_frame;
+    out.box = t.box;
+    return out;
+  }
+
+  std::vector<TrackOutput> outputs(double stamp) const
+  {
+    std::vector<TrackOutput> result;
+    for (const Track& t : tracks)
+    {
+      const double unseen = std::max(stamp, t.filter_time) - t.last_detection_time;
+      if (unseen > params.delete_after || (t.state == TrackState::New && unseen > params.new_track_timeout))
+        continue;
+      result.push_back(output(t, stamp));
+    }
+    std::sort(result.begin(), result.end(), [](const TrackOutput& a, const TrackOutput& b) { return a.id < b.id; });
+    return result;
+  }
+};
+
+Tracker::Tracker(const TrackerParams& params) : impl_(std::make_unique<Impl>(params)) {}
+
+Tracker::~Tracker() = default;
+
+void Tracker::setParams(const TrackerParams& params)
+{
+  const TrackerParams old = impl_->params;
+  impl_->params = params;
+  for (Impl::Track& t : impl_->tracks)
+    t.filter.setNoise(params.process_noise_acceleration, params.measurement_noise);
+  const bool appearance_changed = old.adaboost_weak_classifiers != params.adaboost_weak_classifiers ||
+                                  old.adaboost_selectors != params.adaboost_selectors ||
+                                  old.adaboost_feature_bank_size != params.adaboost_feature_bank_size ||
+                                  old.random_seed != params.random_seed;
+  if (appearance_changed)
+  {
+    impl_->feature_bank = HistogramFeatureBank();
+    for (Impl::Track& t : impl_->tracks)
+      t.classifier = impl_->makeClassifier(t.id);
+  }
+}
+
+const TrackerParams& Tracker::params() const { return impl_->params; }
+
+void Tracker::setWarningHandler(std::function<void(const std::string&)> handler)
+{
+  if (handler)
+    impl_->warn = std::move(handler);
+  else
+    impl_->warn = [](const std::string&) {};
+}
+
+void Tracker::processFrame(double stamp, const std::string& sensor_frame,
+                           const std::vector<TrackerDetection>& detections)
+{
+  impl_->processFrame(stamp, sensor_frame, detections);
+}
+
+std::vector<TrackOutput> Tracker::tracks(double stamp) const { return impl_->outputs(stamp); }
+
+std::vector<TrackOutput> Tracker::tracks() const { return impl_->outputs(impl_->newest_stamp); }
+
+void Tracker::reset() { impl_->resetState(); }
+
+const Tracker::Statistics& Tracker::statistics() const { return impl_->statistics; }
+}  // namespace rgbd_people_tracking

@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""rostest: a rendered scenario played with `rosbag play` through the running graph (detection
+module + tracker) gives tracks on /tracker/results whose CLEAR MOT scores match those of the
+deterministic offline run (`track_bag`) on the same bag.
+
+Parameters: ~scenario (built-in name, default ci_short), ~min_mota (default 0.5),
+~max_mota_gap (live vs offline, default 0.05).
+"""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import rospy
+import rostest
+from rgbd_people_tracking.harness import clear_mot, mot_files
+from rgbd_people_tracking.harness.evaluate import tracks_from_bag
+from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+from rgbd_people_tracking.msg import DetectionArray, TrackArray
+
+PKG = 'rgbd_people_tracking'
+
+
+def evaluate(scenario, tracks):
+    return clear_mot.evaluate_sequence(mot_files.read_ground_truth(scenario.ground_truth), tracks,
+                                       name=scenario.name,
+                                       frames=[f.frame for f in mot_files.read_frames_file(scenario.frames)])
+
+
+class ScenarioTracking(unittest.TestCase):
+    def setUp(self):
+        self.scenario = rendered_scenario(rospy.get_param('~scenario', 'ci_short'))
+        self.detections, self.tracks = [], []
+        rospy.Subscriber('/detector/output', DetectionArray, self.detections.append, queue_size=100)
+        rospy.Subscriber('/tracker/results', TrackArray, self.tracks.append, queue_size=100)
+
+    def test_live_run_tracks_like_offline_run(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            results_bag = os.path.join(tmp, 'results.bag')
+            recorder = subprocess.Popen(['rosbag', 'record', '--quiet', '-O', results_bag, '/tracker/results',
+                                         '__name:=results_recorder'])
+            time.sleep(3.0)  # recorder and graph subscribe
+            subprocess.run(['rosbag', 'play', '--clock', '--quiet', str(self.scenario.bag)], check=True)
+            time.sleep(2.0)  # the last frames leave the pipeline
+            recorder.send_signal(signal.SIGINT)
+            recorder.wait(timeout=30)
+            live = evaluate(self.scenario, tracks_from_bag(results_bag, self.scenario.frames).rows)
+
+            offline_file = os.path.join(tmp, 'offline.tracks.txt')
+            subprocess.run(['rosrun', PKG, 'track_bag', str(self.scenario.bag), '--out', offline_file, '--quiet'],
+                           check=True)
+            offline = evaluate(self.scenario, mot_files.read_tracks(offline_file))
+
+        frames = len(mot_files.read_frames_file(self.scenario.frames))
+        self.assertGreater(len(self.detections), 0.9 * frames, 'detector output frames')
+        for array in self.detections:
+            self.assertEqual(array.header.frame_id, 'odom')
+            for d in array.detections:
+                self.assertAlmostEqual(d.bottom.z, 0.0, delta=0.05)
+        self.assertGreater(len(self.tracks), 0.9 * frames, 'tracker output frames')
+        scores = (f'live MOTA {live.mota:.3f} MOTP {live.motp:.3f} IDSW {live.num_switches}; '
+                  f'offline MOTA {offline.mota:.3f} MOTP {offline.motp:.3f} IDSW {offline.num_switches}')
+        print(scores)
+        self.assertGreaterEqual(offline.mota, rospy.get_param('~min_mota', 0.5), scores)
+        self.assertLessEqual(abs(live.mota - offline.mota), rospy.get_param('~max_mota_gap', 0.05),
+                             f'live MOTA {live.mota:.3f} vs offline {offline.mota:.3f}')
+
+
+if __name__ == '__main__':
+    rospy.init_node('scenario_tracking_test')
+    rostest.rosrun(PKG, 'scenario_tracking', ScenarioTracking, sys.argv)

@@ -1,0 +1,696 @@
+// The tracker on synthetic detection streams generated here: people walking on the floor, seen at
+// 30 Hz with position noise, each with a colour histogram made from their clothes.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <random>
+#include <set>
+#include <string>
+
+#include "rgbd_people_tracking/tracking/linear_assignment.h"
+#include "rgbd_people_tracking/tracking/tracker.h"
+
+using namespace rgbd_people_tracking;
+
+namespace
+{
+constexpr int kBins = 4;
+constexpr double kRate = 30.0;
+
+std::vector<float> personHistogram(std::mt19937& random, const Eigen::Vector3d& shirt, const Eigen::Vector3d& trousers)
+{
+  std::normal_distribution<double> noise(0.0, 0.07);
+  std::uniform_real_distribution<double> part(0.0, 1.0);
+  const Eigen::Vector3d skin(0.85, 0.65, 0.55);
+  std::vector<float> histogram(kBins * kBins * kBins, 0.0f);
+  const int pixels = 300;
+  for (int p = 0; p < pixels; ++p)
+  {
+    const double u = part(random);
+    const Eigen::Vector3d base = u < 0.55 ? shirt : (u < 0.9 ? trousers : skin);
+    int index = 0;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double v = std::min(std::max(base[c] + noise(random), 0.0), 0.999);
+      index = index * kBins + static_cast<int>(v * kBins);
+    }
+    histogram[index] += 1.0f / pixels;
+  }
+  return histogram;
+}
+
+const Eigen::Vector3d kRed(0.8, 0.15, 0.15), kGreen(0.2, 0.7, 0.25), kBlue(0.15, 0.2, 0.6), kDark(0.15, 0.15, 0.15),
+    kYellow(0.85, 0.8, 0.2), kGrey(0.5, 0.5, 0.5);
+
+struct SimPerson
+{
+  std::function<Eigen::Vector2d(double)> path;
+  Eigen::Vector3d shirt = kRed, trousers = kBlue;
+  std::function<bool(double)> visible = [](double) { return true; };
+  std::function<double(double)> confidence = [](double) { return 1.5; };
+};
+
+SimPerson walker(Eigen::Vector2d start, Eigen::Vector2d velocity, Eigen::Vector3d shirt = kRed,
+                 Eigen::Vector3d trousers = kBlue)
+{
+  SimPerson p;
+  p.path = [start, velocity](double t) -> Eigen::Vector2d { return start + t * velocity; };
+  p.shirt = shirt;
+  p.trousers = trousers;
+  return p;
+}
+
+struct Frame
+{
+  double stamp = 0.0;
+  std::string sensor = "cam";
+  std::vector<TrackerDetection> detections;
+};
+
+// Frames of one sensor from t0 for `duration` s (empty frames when nobody is visible).
+std::vector<Frame> makeFrames(const std::vector<SimPerson>& people, double duration, unsigned seed,
+                              double noise_sigma = 0.03, const std::string& sensor = "cam", double t0 = 0.0,
+                              double rate = kRate)
+{
+  std::mt19937 random(seed);
+  std::normal_distribution<double> noise(0.0, noise_sigma);
+  std::vector<Frame> frames;
+  const int count = static_cast<int>(std::lround(duration * rate));
+  for (int k = 0; k < count; ++k)
+  {
+    Frame frame;
+    frame.stamp = t0 + k / rate;
+    frame.sensor = sensor;
+    for (const SimPerson& person : people)
+    {
+      if (!person.visible(frame.stamp))
+        continue;
+      TrackerDetection d;
+      d.stamp = frame.stamp;
+      d.sensor_frame = sensor;
+      d.position = person.path(frame.stamp) + Eigen::Vector2d(noise(random), noise(random));
+      d.height = 1.75;
+      d.distance = 3.0;
+      d.confidence = person.confidence(frame.stamp);
+      d.color_histogram = personHistogram(random, person.shirt, person.trousers);
+      d.box.width = 50;
+      d.box.height = 120;
+      frame.detections.push_back(d);
+    }
+    frames.push_back(frame);
+  }
+  return frames;
+}
+
+// Which track id each visible person had in each frame (-1: hidden, or no track within 0.5 m),
+// matched as CLEAR MOT does: a person keeps last frame's track while it is still within 0.5 m, the
+// others are matched optimally. Hidden people are not matched, as in the evaluator, so a track
+// coasting through an occlusion is not blamed for passing near the hidden person's true position.
+struct TrackedRun
+{
+  std::vector<std::vector<int>> ids;  // [person][frame]
+  std::vector<std::vector<TrackOutput>> outputs;
+
+  int previousId(size_t person) const
+  {
+    for (auto id = ids[person].rbegin(); id != ids[person].rend(); ++id)
+      if (*id >= 0)
+        return *id;
+    return -1;
+  }
+  int switches(size_t person) const
+  {
+    int count = 0, last = -1;
+    for (int id : ids[person])
+    {
+      if (id < 0)
+        continue;
+      count += (last >= 0 && id != last);
+      last = id;
+    }
+    return count;
+  }
+  int totalSwitches() const
+  {
+    int total = 0;
+    for (size_t p = 0; p < ids.size(); ++p)
+      total += switches(p);
+    return total;
+  }
+  double trackedFraction(size_t person, size_t from_frame = 0) const
+  {
+    int tracked = 0, total = 0;
+    for (size_t k = from_frame; k < ids[person].size(); ++k, ++total)
+      tracked += ids[person][k] >= 0;
+    return total ? double(tracked) / total : 0.0;
+  }
+};
+
+TrackedRun runFrames(Tracker& tracker, const std::vector<Frame>& frames, const std::vector<SimPerson>& people)
+{
+  TrackedRun run;
+  run.ids.assign(people.size(), {});
+  for (const Frame& frame : frames)
+  {
+    tracker.processFrame(frame.stamp, frame.sensor, frame.detections);
+    const std::vector<TrackOutput> tracks = tracker.tracks(frame.stamp);
+    Eigen::MatrixXd distance = Eigen::MatrixXd::Constant(people.size(), tracks.size(), INFINITY);
+    for (size_t p = 0; p < people.size(); ++p)
+      for (size_t t = 0; t < tracks.size() && people[p].visible(frame.stamp); ++t)
+      {
+        const double d = (tracks[t].position - people[p].path(frame.stamp)).norm();
+        if (d < 0.5)
+          distance(p, t) = d;
+      }
+    std::vector<int> match(people.size(), -1);
+    for (size_t p = 0; p < people.size(); ++p)
+    {
+      const int previous = run.previousId(p);
+      for (size_t t = 0; t < tracks.size() && previous >= 0; ++t)
+        if (tracks[t].id == previous && std::isfinite(distance(p, t)))
+        {
+          match[p] = static_cast<int>(t);
+          distance.row(p).setConstant(INFINITY);
+          distance.col(t).setConstant(INFINITY);
+        }
+    }
+    const std::vector<int> optimal = solveLinearAssignment(distance);
+    for (size_t p = 0; p < people.size(); ++p)
+    {
+      if (match[p] < 0)
+        match[p] = optimal[p];
+      run.ids[p].push_back(match[p] >= 0 ? tracks[match[p]].id : -1);
+    }
+    run.outputs.push_back(tracks);
+  }
+  return run;
+}
+
+struct WarningLog
+{
+  std::vector<std::string> messages;
+  std::function<void(const std::string&)> handler()
+  {
+    return [this](const std::string& m) { messages.push_back(m); };
+  }
+  int containing(const std::string& text) const
+  {
+    return static_cast<int>(std::count_if(messages.begin(), messages.end(),
+                                          [&](const std::string& m) { return m.find(text) != std::string::npos; }));
+  }
+};
+
+const TrackOutput* findTrack(const std::vector<TrackOutput>& tracks, int id)
+{
+  for (const TrackOutput& t : tracks)
+    if (t.id == id)
+      return &t;
+  return nullptr;
+}
+}  // namespace
+
+TEST(Tracker, SingleWalkerHasOneStableIdAndItsVelocity)
+{
+  const std::vector<SimPerson> people = {walker({-2.0, 1.0}, {1.0, 0.5})};
+  Tracker tracker;
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  const TrackedRun run = runFrames(tracker, makeFrames(people, 5.0, 1), people);
+
+  EXPECT_TRUE(warnings.messages.empty());
+  EXPECT_EQ(tracker.statistics().tracks_created, 1);
+  EXPECT_EQ(run.switches(0), 0);
+  EXPECT_EQ(run.trackedFraction(0), 1.0);
+  // New for the first detections_to_confirm - 1 frames, then Visible.
+  EXPECT_EQ(run.outputs[0].at(0).state, TrackState::New);
+  EXPECT_EQ(run.outputs[1].at(0).state, TrackState::New);
+  EXPECT_EQ(run.outputs[2].at(0).state, TrackState::Visible);
+
+  const std::vector<TrackOutput> tracks = tracker.tracks();
+  ASSERT_EQ(tracks.size(), 1u);
+  const double end = 149.0 / kRate;
+  EXPECT_EQ(tracks[0].state, TrackState::Visible);
+  EXPECT_LT((tracks[0].position - people[0].path(end)).norm(), 0.06);
+  EXPECT_LT((tracks[0].velocity - Eigen::Vector2d(1.0, 0.5)).norm(), 0.15);
+  EXPECT_NEAR(tracks[0].age, end, 1e-9);
+  EXPECT_NEAR(tracks[0].time_since_detection, 0.0, 1e-9);
+  EXPECT_TRUE(tracks[0].has_box);
+  EXPECT_EQ(tracks[0].sensor_frame, "cam");
+  EXPECT_NEAR(tracks[0].height, 1.75, 1e-6);
+
+  // Predicted ahead: moves with the velocity, grows its covariance, reports the time unseen.
+  const std::vector<TrackOutput> ahead = tracker.tracks(end + 0.1);
+  ASSERT_EQ(ahead.size(), 1u);
+  EXPECT_LT((ahead[0].position - people[0].path(end + 0.1)).norm(), 0.08);
+  EXPECT_GT(ahead[0].covariance(0, 0), tracks[0].covariance(0, 0));
+  EXPECT_NEAR(ahead[0].time_since_detection, 0.1, 1e-9);
+}
+
+TEST(Tracker, CrossingPeopleKeepTheirIds)
+{
+  // Perpendicular paths through the same point, the second person 0.3 s behind the first: they
+  // pass 0.21 m from each other.
+  const std::vector<SimPerson> people = {walker({-3.0, 0.0}, {1.0, 0.0}, kRed, kBlue),
+                                         walker({0.0, -3.3}, {0.0, 1.0}, kGreen, kDark)};
+  Tracker tracker;
+  const TrackedRun run = runFrames(tracker, makeFrames(people, 6.0, 2), people);
+  EXPECT_EQ(run.totalSwitches(), 0);
+  EXPECT_EQ(tracker.statistics().tracks_created, 2);
+  EXPECT_GE(run.trackedFraction(0), 0.99);
+  EXPECT_GE(run.trackedFraction(1), 0.99);
+}
+
+// Two people walk towards each other at 1.4 m/s, 0.2 m apart (the paper's closest case), meet and
+// both turn back; around the meeting the nearer one hides the other from the sensor for 0.6 s. The
+// motion model expects them to walk on, so without appearance the hidden person's track, coasting
+// on, takes over the visible person who turned back.
+std::vector<SimPerson> meetAndTurnBack()
+{
+  const double speed = 1.4, t_meet = 2.0;
+  auto bounce = [=](double y, double velocity) {
+    return [=](double t) -> Eigen::Vector2d {
+      const double x = velocity * (t < t_meet ? t - t_meet : t_meet - t);
+      return Eigen::Vector2d(x, y);
+    };
+  };
+  SimPerson a, b;
+  a.path = bounce(0.1, speed);
+  a.shirt = kRed;
+  a.trousers = kBlue;
+  b.path = bounce(-0.1, -speed);
+  b.shirt = kYellow;
+  b.trousers = kGrey;
+  b.visible = [=](double t) { return t < t_meet - 0.2 || t >= t_meet + 0.4; };
+  return {a, b};
+}
+
+int switchesMeetingAndTurningBack(const TrackerParams& params, int trials)
+{
+  const std::vector<SimPerson> people = meetAndTurnBack();
+  int switches = 0;
+  for (int trial = 0; trial < trials; ++trial)
+  {
+    Tracker tracker(params);
+    switches += runFrames(tracker, makeFrames(people, 4.0, 100 + trial), people).totalSwitches();
+  }
+  return switches;
+}
+
+TEST(Tracker, AppearanceKeepsIdsWhenPeopleMeetAndTurnBack)
+{
+  const int trials = 10;
+  TrackerParams all_terms;
+  TrackerParams motion_only;
+  motion_only.appearance_weight = 0.0;
+  const int with_appearance = switchesMeetingAndTurningBack(all_terms, trials);
+  const int without_appearance = switchesMeetingAndTurningBack(motion_only, trials);
+  RecordProperty("switches_all_terms", with_appearance);
+  RecordProperty("switches_motion_only", without_appearance);
+  std::cout << "meet and turn back, " << trials << " trials: " << with_appearance << " id switches with all terms, "
+            << without_appearance << " with motion only" << std::endl;
+  EXPECT_EQ(with_appearance, 0);
+  EXPECT_GE(without_appearance, trials / 2) << "the ablation case is no longer hard for the motion model";
+}
+
+TEST(Tracker, SideBySideWalkersThirtyCentimetresApart)
+{
+  const std::vector<SimPerson> people = {walker({-3.0, 0.15}, {1.0, 0.0}, kRed, kBlue),
+                                         walker({-3.0, -0.15}, {1.0, 0.0}, kGreen, kDark)};
+  Tracker tracker;
+  const TrackedRun run = runFrames(tracker, makeFrames(people, 6.0, 3), people);
+  EXPECT_EQ(tracker.statistics().tracks_created, 2);
+  EXPECT_EQ(run.totalSwitches(), 0);
+  EXPECT_GE(run.trackedFraction(0), 0.99);
+  EXPECT_GE(run.trackedFraction(1), 0.99);
+  EXPECT_EQ(tracker.tracks().size(), 2u);
+}
+
+TEST(Tracker, OccludedForOneSecondKeepsItsIdAndIsOccludedMeanwhile)
+{
+  SimPerson person = walker({-2.0, 0.0}, {1.0, 0.0});
+  person.visible = [](double t) { return t < 2.0 || t >= 3.0; };
+  const std::vector<SimPerson> people = {person};
+  Tracker tracker;
+  const std::vector<Frame> frames = makeFrames(people, 5.0, 4);
+  const TrackedRun run = runFrames(tracker, frames, people);
+
+  EXPECT_EQ(tracker.statistics().tracks_created, 1);
+  EXPECT_EQ(run.switches(0), 0);
+  const int id = run.ids[0][0];
+  for (size_t k = 0; k < frames.size(); ++k)
+  {
+    const double t = frames[k].stamp;
+    ASSERT_EQ(run.outputs[k].size(), 1u) << "at " << t << " s";
+    const TrackOutput& track = run.outputs[k][0];
+    EXPECT_EQ(track.id, id);
+    if (t > 2.0 + 0.2 + 1e-6 && t < 3.0 - 1e-6)
+    {
+      EXPECT_EQ(track.state, TrackState::Occluded) << "at " << t << " s";
+      EXPECT_FALSE(track.has_box);
+    }
+    else if (t > 0.1 && (t < 2.0 || t >= 3.0))
+    {
+      EXPECT_EQ(track.state, TrackState::Visible) << "at " << t << " s";
+    }
+  }
+}
+
+TEST(Tracker, UnseenTracksAreDeletedAfterDeleteAfter)
+{
+  SimPerson person = walker({0.0, 0.0}, {0.5, 0.0});
+  person.visible = [](double t) { return t < 1.0; };
+  const std::vector<SimPerson> people = {person};
+  Tracker tracker;
+  const std::vector<Frame> frames = makeFrames(people, 3.5, 5);
+  for (const Frame& frame : frames)
+  {
+    tracker.processFrame(frame.stamp, frame.sensor, frame.detections);
+    const double deletion = 1.0 - 1.0 / kRate + tracker.params().delete_after;  // last detection + delete_after
+    if (std::abs(frame.stamp - deletion) < 0.5 / kRate)
+      continue;
+    const size_t expected = frame.stamp < deletion ? 1u : 0u;
+    EXPECT_EQ(tracker.tracks(frame.stamp).size(), expected) << "at " << frame.stamp << " s";
+  }
+}
+
+TEST(Tracker, LowConfidenceDetectionsDoNotStartTracksButUpdateThem)
+{
+  SimPerson weak = walker({0.0, 0.0}, {1.0, 0.0});
+  weak.confidence = [](double) { return 0.2; };
+  {
+    const std::vector<SimPerson> people = {weak};
+    Tracker tracker;
+    runFrames(tracker, makeFrames(people, 3.0, 6), people);
+    EXPECT_EQ(tracker.statistics().tracks_created, 0);
+    EXPECT_TRUE(tracker.tracks().empty());
+  }
+  {
+    SimPerson fading = weak;
+    fading.confidence = [](double t) { return t < 1.0 ? 1.0 : 0.2; };
+    const std::vector<SimPerson> people = {fading};
+    Tracker tracker;
+    const TrackedRun run = runFrames(tracker, makeFrames(people, 3.0, 6), people);
+    EXPECT_EQ(tracker.statistics().tracks_created, 1);
+    EXPECT_EQ(run.trackedFraction(0), 1.0);
+    ASSERT_EQ(tracker.tracks().size(), 1u);
+    EXPECT_EQ(tracker.tracks()[0].state, TrackState::Visible);
+    EXPECT_NEAR(tracker.tracks()[0].confidence, 0.2, 1e-9);
+  }
+}
+
+TEST(Tracker, SingleFalsePositiveNeverBecomesVisible)
+{
+  Tracker tracker;
+  TrackerDetection ghost;
+  ghost.position = Eigen::Vector2d(1.0, 1.0);
+  ghost.height = 1.7;
+  ghost.confidence = 2.0;
+  tracker.processFrame(0.0, "cam", {ghost});
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  EXPECT_EQ(tracker.tracks()[0].state, TrackState::New);
+  for (int k = 1; k < 30; ++k)
+    tracker.processFrame(k / kRate, "cam", {});
+  EXPECT_TRUE(tracker.tracks().empty());
+}
+
+TEST(Tracker, OutOfOrderFramesFromTwoSensors)
+{
+  // Sensor A sees both people, sensor B only the first; B's frames arrive 120 ms late, so they are
+  // processed after A frames that are newer.
+  SimPerson only_a = walker({0.0, 2.0}, {-0.8, 0.0}, kGreen, kDark);
+  const std::vector<SimPerson> people = {walker({-2.0, 0.0}, {1.0, 0.3}), only_a};
+  std::vector<Frame> a = makeFrames(people, 4.0, 7, 0.03, "cam_a");
+  std::vector<Frame> b = makeFrames({people[0]}, 4.0, 8, 0.03, "cam_b", 0.5 / kRate);
+  struct Arrival
+  {
+    double time;
+    Frame frame;
+  };
+  std::vector<Arrival> arrivals;
+  for (const Frame& f : a)
+    arrivals.push_back({f.stamp + 0.01, f});
+  for (const Frame& f : b)
+    arrivals.push_back({f.stamp + 0.12, f});
+  std::stable_sort(arrivals.begin(), arrivals.end(), [](const Arrival& x, const Arrival& y) { return x.time < y.time; });
+  std::vector<Frame> ordered;
+  for (const Arrival& arrival : arrivals)
+    ordered.push_back(arrival.frame);
+
+  Tracker tracker;
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  const TrackedRun run = runFrames(tracker, ordered, people);
+  EXPECT_TRUE(warnings.messages.empty()) << warnings.messages.front();
+  EXPECT_EQ(tracker.statistics().frames_dropped, 0);
+  EXPECT_EQ(tracker.statistics().tracks_created, 2);
+  EXPECT_EQ(run.totalSwitches(), 0);
+  EXPECT_GE(run.trackedFraction(0), 0.99);
+  EXPECT_GE(run.trackedFraction(1), 0.99);
+  const double end = a.back().stamp;
+  const std::vector<TrackOutput> tracks = tracker.tracks(end);
+  ASSERT_EQ(tracks.size(), 2u);
+  const TrackOutput* first = findTrack(tracks, run.ids[0].back());
+  ASSERT_NE(first, nullptr);
+  EXPECT_LT((first->position - people[0].path(end)).norm(), 0.06);
+  EXPECT_LT((first->velocity - Eigen::Vector2d(1.0, 0.3)).norm(), 0.15);
+
+  // A frame delayed beyond max_detection_delay is dropped with a warning, and changes nothing.
+  // (A third sensor whose link lags by a second; its own stamps still increase, so no reset.)
+  for (const Frame& late : makeFrames({walker({5.0, 5.0}, {0.0, 0.0})}, 2.0 / kRate, 9, 0.0, "cam_c", end - 1.0))
+    tracker.processFrame(late.stamp, late.sensor, late.detections);
+  EXPECT_EQ(warnings.containing("dropping a frame of 'cam_c'"), 2);
+  EXPECT_EQ(tracker.statistics().frames_dropped, 2);
+  EXPECT_EQ(tracker.statistics().resets, 0);
+  const std::vector<TrackOutput> after = tracker.tracks(end);
+  ASSERT_EQ(after.size(), 2u);
+  EXPECT_EQ(after[0].id, tracks[0].id);
+  EXPECT_EQ(after[0].position, tracks[0].position);
+}
+
+TEST(Tracker, TimeGoingBackwardsResetsTheTracker)
+{
+  const std::vector<SimPerson> people = {walker({-2.0, 0.0}, {1.0, 0.0})};
+  const std::vector<Frame> frames = makeFrames(people, 3.0, 10);
+  Tracker tracker;
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  for (const Frame& f : frames)
+    tracker.processFrame(f.stamp, f.sensor, f.detections);
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  const int first_id = tracker.tracks()[0].id;
+
+  // The bag loops: the same frames again from t = 0.
+  for (size_t k = 0; k < 30; ++k)
+    tracker.processFrame(frames[k].stamp, frames[k].sensor, frames[k].detections);
+  EXPECT_EQ(warnings.containing("time went backwards"), 1);
+  EXPECT_EQ(warnings.containing("resetting the tracker"), 1);
+  EXPECT_EQ(tracker.statistics().resets, 1);
+  EXPECT_EQ(tracker.statistics().frames_dropped, 0);
+  const std::vector<TrackOutput> tracks = tracker.tracks();
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_GT(tracks[0].id, first_id);
+  EXPECT_EQ(tracks[0].state, TrackState::Visible);
+  EXPECT_LT((tracks[0].position - people[0].path(frames[29].stamp)).norm(), 0.1);
+  EXPECT_NEAR(tracks[0].age, frames[29].stamp, 1e-9);
+}
+
+TEST(Tracker, TwoSensorsOfALoopingBagCauseOneReset)
+{
+  // Sensor B's frames arrive 0.1 s after sensor A's, so when the bag loops A jumps back first and
+  // B's last frames of the first pass still arrive afterwards.
+  const std::vector<SimPerson> people = {walker({-2.0, 0.0}, {1.0, 0.0})};
+  const std::vector<Frame> a = makeFrames(people, 3.0, 13, 0.03, "cam_a");
+  const std::vector<Frame> b = makeFrames(people, 3.0, 14, 0.03, "cam_b", 0.5 / kRate);
+  std::vector<std::pair<double, Frame>> arrivals;
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    for (const Frame& f : a)
+      arrivals.emplace_back(pass * 3.0 + f.stamp, f);
+    for (const Frame& f : b)
+      arrivals.emplace_back(pass * 3.0 + f.stamp + 0.1, f);
+  }
+  std::stable_sort(arrivals.begin(), arrivals.end(),
+                   [](const std::pair<double, Frame>& x, const std::pair<double, Frame>& y) { return x.first < y.first; });
+  Tracker tracker;
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  int first_pass_id = -1;
+  for (const auto& arrival : arrivals)
+  {
+    if (arrival.first >= 3.0 && first_pass_id < 0)
+      first_pass_id = tracker.tracks().at(0).id;
+    tracker.processFrame(arrival.second.stamp, arrival.second.sensor, arrival.second.detections);
+  }
+  EXPECT_EQ(tracker.statistics().resets, 1);
+  EXPECT_EQ(warnings.containing("resetting the tracker"), 1);
+  // B's first-pass frames that arrived after A had looped (about 0.1 s of them) were dropped.
+  EXPECT_GE(tracker.statistics().frames_dropped, 2);
+  EXPECT_LE(tracker.statistics().frames_dropped, 4);
+  EXPECT_EQ(warnings.containing("continues the timeline from before the tracker was reset"),
+            tracker.statistics().frames_dropped);
+  const std::vector<TrackOutput> tracks = tracker.tracks();
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_GT(tracks[0].id, first_pass_id);
+  EXPECT_EQ(tracks[0].state, TrackState::Visible);
+  EXPECT_LT((tracks[0].position - people[0].path(b.back().stamp)).norm(), 0.1);
+  EXPECT_EQ(tracker.statistics().tracks_created, 2);
+}
+
+TEST(Tracker, BadInputIsSkippedWithAWarningAndTracksAreUnaffected)
+{
+  const std::vector<SimPerson> people = {walker({-2.0, 0.0}, {1.0, 0.0})};
+  std::vector<Frame> frames = makeFrames(people, 4.0, 11);
+  TrackerParams params;
+  params.sensor_frames = {"cam"};
+  Tracker tracker(params);
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+
+  const double nan = std::nan(""), inf = INFINITY;
+  int bad_frames = 0;
+  auto corrupt = [&](Frame& frame, int kind) {
+    TrackerDetection bad = frame.detections.at(0);
+    bad.position += Eigen::Vector2d(2.0, 2.0);  // far from the walker: would start a track if accepted
+    switch (kind)
+    {
+      case 0: bad.position.x() = nan; break;
+      case 1: bad.position = Eigen::Vector2d(1e7, 0.0); break;
+      case 2: bad.height = -1.0; break;
+      case 3: bad.height = inf; break;
+      case 4: bad.confidence = nan; break;
+      case 5: bad.color_histogram.resize(27); break;
+      case 6: bad.color_histogram[3] = nan; break;
+      case 7: bad.color_histogram[3] = -0.5f; break;
+      case 8: bad.sensor_frame = "another_cam"; break;
+      case 9:  // a twin of the walker's own detection
+        bad.position = frame.detections[0].position + Eigen::Vector2d(0.03, -0.02);
+        bad.confidence -= 0.1;
+        break;
+    }
+    frame.detections.push_back(bad);
+    ++bad_frames;
+  };
+  for (size_t k = 10, kind = 0; k < frames.size(); k += 9, kind = (kind + 1) % 10)
+    corrupt(frames[k], static_cast<int>(kind));
+
+  std::vector<Frame> stream;
+  for (size_t k = 0; k < frames.size(); ++k)
+  {
+    stream.push_back(frames[k]);
+    if (k == 40)
+    {
+      Frame nan_stamp = frames[k];
+      nan_stamp.stamp = nan;
+      stream.push_back(nan_stamp);
+      Frame no_sensor = frames[k];
+      no_sensor.sensor = "";
+      stream.push_back(no_sensor);
+      Frame unknown = frames[k];
+      unknown.sensor = "ghost_cam";
+      unknown.detections[0].sensor_frame = "ghost_cam";
+      unknown.detections[0].position += Eigen::Vector2d(3.0, 0.0);
+      stream.push_back(unknown);
+      Frame empty = frames[k];
+      empty.detections.clear();
+      stream.push_back(empty);
+    }
+  }
+  TrackedRun run;
+  run.ids.assign(1, {});
+  for (const Frame& frame : stream)
+  {
+    tracker.processFrame(frame.stamp, frame.sensor, frame.detections);
+    const std::vector<TrackOutput> tracks = tracker.tracks();
+    ASSERT_LE(tracks.size(), 1u) << "a bad detection started a track at " << frame.stamp;
+    for (const TrackOutput& t : tracks)
+      ASSERT_TRUE(t.position.allFinite() && t.covariance.allFinite() && t.velocity.allFinite());
+  }
+  EXPECT_EQ(tracker.statistics().tracks_created, 1);
+  EXPECT_EQ(static_cast<int>(tracker.statistics().detections_rejected), bad_frames);
+  EXPECT_EQ(warnings.containing("skipped 1 of 2 detections"), bad_frames);
+  for (const char* reason : {"non-finite position", "farther than max_abs_coordinate", "outside [0, max_person_height]",
+                             "non-finite confidence", "27 bins, expected 64", "negative or non-finite bins",
+                             "differs from the frame's 'cam'", "duplicate detection", "non-finite stamp",
+                             "no sensor frame", "unknown sensor 'ghost_cam'"})
+    EXPECT_GE(warnings.containing(reason), 1) << reason;
+
+  const std::vector<TrackOutput> tracks = tracker.tracks();
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_EQ(tracks[0].state, TrackState::Visible);
+  EXPECT_LT((tracks[0].position - people[0].path(frames.back().stamp)).norm(), 0.06);
+  EXPECT_LT((tracks[0].velocity - Eigen::Vector2d(1.0, 0.0)).norm(), 0.15);
+}
+
+TEST(Tracker, TwoDetectionsAtTheSamePlaceInTheFirstFrameMakeOneTrack)
+{
+  Tracker tracker;
+  tracker.setWarningHandler(nullptr);
+  TrackerDetection a;
+  a.position = Eigen::Vector2d(1.0, 1.0);
+  a.height = 1.7;
+  a.confidence = 1.0;
+  TrackerDetection b = a;
+  b.position.x() += 0.05;
+  b.confidence = 2.0;
+  tracker.processFrame(10.0, "cam", {a, b});
+  const std::vector<TrackOutput> tracks = tracker.tracks();
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_NEAR(tracks[0].confidence, 2.0, 1e-12);  // the more confident one is kept
+  EXPECT_NEAR(tracks[0].position.x(), 1.05, 1e-9);
+}
+
+TEST(Tracker, ChangingParametersLiveKeepsTheTracks)
+{
+  const std::vector<SimPerson> people = {walker({0.0, 0.0}, {1.0, 0.0}, kRed, kBlue),
+                                         walker({0.0, 2.0}, {1.0, 0.0}, kGreen, kDark)};
+  const std::vector<Frame> frames = makeFrames(people, 3.0, 15);
+  Tracker tracker;
+  for (size_t k = 0; k < frames.size(); ++k)
+  {
+    if (k == 40)
+    {
+      TrackerParams params = tracker.params();
+      params.adaboost_weak_classifiers = 20;  // restarts the classifiers
+      params.adaboost_selectors = 5;
+      params.gate_distance = 12.0;
+      params.measurement_noise = 0.05;
+      tracker.setParams(params);
+    }
+    if (k == 60)
+    {
+      TrackerParams params = tracker.params();
+      params.appearance_weight = 0.0;
+      tracker.setParams(params);
+    }
+    tracker.processFrame(frames[k].stamp, frames[k].sensor, frames[k].detections);
+  }
+  EXPECT_EQ(tracker.statistics().tracks_created, 2);
+  EXPECT_EQ(tracker.tracks().size(), 2u);
+  EXPECT_EQ(tracker.params().adaboost_selectors, 5);
+}
+
+TEST(Tracker, ResetForgetsTracksAndTime)
+{
+  const std::vector<SimPerson> people = {walker({0.0, 0.0}, {1.0, 0.0})};
+  Tracker tracker;
+  for (const Frame& f : makeFrames(people, 1.0, 12, 0.03, "cam", 100.0))
+    tracker.processFrame(f.stamp, f.sensor, f.detections);
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  tracker.reset();
+  EXPECT_TRUE(tracker.tracks().empty());
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  tracker.processFrame(0.0, "cam", {});  // earlier than before the reset: no warning, no drop
+  EXPECT_TRUE(warnings.messages.empty());
+  EXPECT_EQ(tracker.statistics().frames_dropped, 0);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
