@@ -70,10 +70,24 @@ demo: build
 	mkdir -p "$(ARTIFACTS)"
 	rosrun rgbd_people_tracking demo
 
-bench: build
+# Benchmarks print markdown tables (and keep them in $(ARTIFACTS)/bench); `make bench-detector` etc. run one.
+BENCHES := bench-detector bench-tracker bench-accuracy
+.PHONY: bench $(BENCHES)
+bench: $(BENCHES)
+
+bench-detector: build
 	$(ROS_ENV)
-	mkdir -p "$(ARTIFACTS)"
-	rosrun rgbd_people_tracking benchmark_detector
+	mkdir -p "$(ARTIFACTS)/bench"
+	rosrun rgbd_people_tracking benchmark_detector | tee "$(ARTIFACTS)/bench/detector.md"
+
+bench-tracker: build
+	$(ROS_ENV)
+	mkdir -p "$(ARTIFACTS)/bench"
+	rosrun rgbd_people_tracking benchmark_tracker | tee "$(ARTIFACTS)/bench/tracker.md"
+
+bench-accuracy: build
+	$(ROS_ENV)
+	rosrun rgbd_people_tracking benchmark_accuracy
 
 clean:
 	rm -rf "$(WS)"

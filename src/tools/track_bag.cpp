@@ -261,12 +261,6 @@ int main(int argc, char** argv)
 
   auto process = [&](const std::string& ns, const SensorFrame& f, size_t frame_index) {
     const auto info = camera_info[ns];
-    if (!info)
-    {
-      if (!quiet)
-        std::cerr << "track_bag: no camera_info yet on " << ns << "/rgb/camera_info; skipping a frame\n";
-      return;
-    }
     Cloud cloud;
     pcl::fromROSMsg(*f.cloud, cloud);
     Cloud voxels;
@@ -307,46 +301,50 @@ int main(int argc, char** argv)
     ++frames_done;
   };
 
-  for (const rosbag::MessageInstance& m : view)
-  {
-    std::string ns;
-    if (!(ns = topicNamespace(m.getTopic(), "/rgb/camera_info")).empty())
+  // A frame is processed once its cloud, its image and the sensor's camera_info are all there.
+  auto processReady = [&](const std::string& ns) {
+    auto& frames = pending[ns];
+    for (auto it = frames.begin(); it != frames.end();)
     {
-      camera_info[ns] = m.instantiate<sensor_msgs::CameraInfo>();
-      continue;
-    }
-    double stamp = 0.0;
-    SensorFrame* frame = nullptr;
-    if (!(ns = topicNamespace(m.getTopic(), "/rgb/image_color")).empty())
-    {
-      const auto image = m.instantiate<sensor_msgs::Image>();
-      ++image_count;
-      stamp = image->header.stamp.toSec();
-      image_index[{ ns, stamp }] = image->header.seq > 0 ? image->header.seq : image_count;
-      frame = &pending[ns][stamp];
-      frame->image = image;
-    }
-    else if (!(ns = topicNamespace(m.getTopic(), "/depth_registered/points")).empty())
-    {
-      const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
-      stamp = cloud->header.stamp.toSec();
-      frame = &pending[ns][stamp];
-      frame->cloud = cloud;
-    }
-    if (frame && frame->cloud && frame->image)
-    {
-      process(ns, *frame, image_index[{ ns, stamp }]);
-      pending[ns].erase(stamp);
-      // Frames whose partner never came are dropped once they are a second old.
-      while (!pending[ns].empty() && pending[ns].begin()->first < stamp - 1.0)
-        pending[ns].erase(pending[ns].begin());
-      if (!quiet && frames_done % 100 == 0)
+      if (!it->second.cloud || !it->second.image || !camera_info[ns])
+      {
+        ++it;
+        continue;
+      }
+      process(ns, it->second, image_index[{ ns, it->first }]);
+      it = frames.erase(it);
+      if (!quiet && frames_done > 0 && frames_done % 100 == 0)
       {
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::cerr << "track_bag: " << image_count << "/" << total_images << " images, " << frames_done / s
                   << " frames/s\n";
       }
     }
+    // Frames whose partner never came are dropped once they are a second older than the newest.
+    while (!frames.empty() && frames.begin()->first < frames.rbegin()->first - 1.0)
+      frames.erase(frames.begin());
+  };
+
+  for (const rosbag::MessageInstance& m : view)
+  {
+    std::string ns;
+    if (!(ns = topicNamespace(m.getTopic(), "/rgb/camera_info")).empty())
+      camera_info[ns] = m.instantiate<sensor_msgs::CameraInfo>();
+    else if (!(ns = topicNamespace(m.getTopic(), "/rgb/image_color")).empty())
+    {
+      const auto image = m.instantiate<sensor_msgs::Image>();
+      ++image_count;
+      const double stamp = image->header.stamp.toSec();
+      image_index[{ ns, stamp }] = image->header.seq > 0 ? image->header.seq : image_count;
+      pending[ns][stamp].image = image;
+    }
+    else if (!(ns = topicNamespace(m.getTopic(), "/depth_registered/points")).empty())
+    {
+      const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
+      pending[ns][cloud->header.stamp.toSec()].cloud = cloud;
+    }
+    if (!ns.empty())
+      processReady(ns);
   }
   out.close();
   if (std::rename((out_path + ".partial").c_str(), out_path.c_str()) != 0)

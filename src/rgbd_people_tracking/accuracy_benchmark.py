@@ -1,0 +1,88 @@
+"""`benchmark_accuracy`: the paper's Table 3 and Table 6 on the built-in scenarios, and an ablation.
+
+For each scenario (rendered once through the scenario cache) runs the deterministic offline
+pipeline (`track_bag`: the same detector and tracker code as the nodelets) and the CLEAR MOT
+evaluator, then prints markdown tables and writes them, with pictures, into
+$RGBD_PT_ARTIFACTS/bench/accuracy (default ./artifacts/bench/accuracy).
+
+    benchmark_accuracy [--scenarios simple complex obstacles three_sensors] [--frames N] [--no-ablation]
+
+Ablation (paper: "motion only, motion + detector confidence, all three terms"): the tracker's
+association weights are switched off through `track_bag --set tracker.KEY=VALUE`.
+"""
+import argparse
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+PKG = 'rgbd_people_tracking'
+PAPER_TABLE3 = {'simple': (82.2, 95.8, 2.5, 1.6, 3), 'complex': (83.5, 90.9, 4.7, 4.4, 1),
+                'obstacles': (83.3, 94.3, 4.7, 0.9, 3), 'three_sensors': (73.7, 71.8, 7.7, 20.0, 19)}
+ABLATIONS = {
+    'motion only': ['tracker.appearance_weight=0', 'tracker.detector_weight=0'],
+    'motion + detector': ['tracker.appearance_weight=0'],
+    'motion + detector + appearance': [],
+}
+
+
+def run_track_bag(bag, out, settings):
+    command = ['rosrun', PKG, 'track_bag', str(bag), '--out', str(out), '--quiet']
+    for setting in settings:
+        command += ['--set', setting]
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog='benchmark_accuracy', description=__doc__.split('\n')[0])
+    parser.add_argument('--scenarios', nargs='+', default=['simple', 'complex', 'obstacles', 'three_sensors'])
+    parser.add_argument('--frames', type=int, help='only the first N frames of each scenario')
+    parser.add_argument('--no-ablation', action='store_true')
+    args = parser.parse_args(argv)
+
+    from .harness import clear_mot, evaluate, mot_files
+    from .harness.scenario_cache import rendered_scenario
+
+    out = Path(os.environ.get('RGBD_PT_ARTIFACTS', 'artifacts')) / 'bench' / 'accuracy'
+    out.mkdir(parents=True, exist_ok=True)
+    results, ablation = [], {}
+    for index, name in enumerate(args.scenarios, start=1):
+        print(f'[{index}/{len(args.scenarios)}] {name}: rendering (cached when unchanged)', file=sys.stderr, flush=True)
+        scenario = rendered_scenario(name, frames=args.frames, progress=True)
+        ground_truth = mot_files.read_ground_truth(scenario.ground_truth)
+        frames = [f.frame for f in mot_files.read_frames_file(scenario.frames)]
+        variants = ABLATIONS if not args.no_ablation else {'motion + detector + appearance': []}
+        for label, settings in variants.items():
+            print(f'    tracking: {label}', file=sys.stderr, flush=True)
+            tracks_path = out / f'{name}_{label.replace(" + ", "_").replace(" ", "_")}.tracks.txt'
+            run_track_bag(scenario.bag, tracks_path, settings)
+            result = clear_mot.evaluate_sequence(ground_truth, mot_files.read_tracks(tracks_path), name=name,
+                                                 frames=frames)
+            ablation.setdefault(name, {})[label] = result
+            if not settings:
+                results.append(result)
+                evaluate.main([str(scenario.ground_truth), str(tracks_path), '--name', name, '--frames',
+                               str(scenario.frames), '--out', str(out / name)])
+
+    lines = ['## Table 3 / Table 6: CLEAR MOT of the full tracker (offline `track_bag`, deterministic)', '',
+             evaluate.format_table(results), '',
+             '| sequence | paper MOTP % | paper MOTA % | paper FP % | paper FN % | paper ID sw |',
+             '|---|---:|---:|---:|---:|---:|']
+    for r in results:
+        if r.name in PAPER_TABLE3:
+            lines.append(f'| {r.name} | ' + ' | '.join(str(v) for v in PAPER_TABLE3[r.name]) + ' |')
+    if not args.no_ablation:
+        lines += ['', '## Ablation: association terms (MOTA % / ID switches)', '',
+                  '| sequence | ' + ' | '.join(ABLATIONS) + ' |', '|---|' + '---:|' * len(ABLATIONS)]
+        for name, by_label in ablation.items():
+            cells = [f'{100 * by_label[label].mota:.1f} / {by_label[label].num_switches}' for label in ABLATIONS]
+            lines.append(f'| {name} | ' + ' | '.join(cells) + ' |')
+    report = '\n'.join(lines) + '\n'
+    (out / 'accuracy.md').write_text(report)
+    print(report)
+    print(f'written to {out}', file=sys.stderr)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
