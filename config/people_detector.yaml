@@ -6,7 +6,10 @@ ground_source: topic         # topic: ground_initialization/output; tf: floor of
 # ground_plane: [a, b, c, d] # with ground_source: parameter, the plane in the sensor frame
 max_image_delay: 0.02        # s: how far the RGB image's stamp may be from the cloud's
 voxel_size: 0.06             # of the incoming voxel cloud (m)
-ground_threshold: 0.06       # points within this of the floor are removed (m)
+ground_threshold: 0.12       # points within this of the floor are removed (m): two voxels, as PCL
+refine_ground: true          # refit the plane to each frame's floor points (as PCL does) ...
+max_ground_change_deg: 10.0  # ... refusing a refit farther than this from the given plane
+max_ground_change_m: 0.2
 cluster_tolerance: 0.12      # (live) Euclidean clustering tolerance (m), about twice the voxel size
 min_cluster_points: 30       # at 0.06 m voxels
 max_cluster_points: 5000
@@ -15,8 +18,10 @@ max_height: 2.3              # (live) tallest person (m)
 min_width: 0.1               # (live) narrowest person cluster (m)
 max_width: 8.0               # (live) widest person cluster before sub-clustering (m)
 heads_minimum_distance: 0.3  # (live) closest two heads may be (m)
-confidence_threshold: 0.0    # (live) HOG score a person needs (OpenCV default classifier)
+# confidence_threshold:       # (live) HOG score a person needs; default -1.0 with OpenCV's classifier,
+                             # -1.5 with svm_file (the two score on different scales)
 portrait: false              # sensor mounted vertically (image rotated 90 degrees)
 svm_file: ""                 # a PCL-format linear SVM yaml instead of OpenCV's default people detector
                              # (e.g. PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml, threshold -1.5)
 histogram_bins_per_channel: 4  # colour histogram sent to the tracker: 4^3 = 64 floats per person
+max_feet_height: 0.35        # fully_visible needs a point of the person this close to the floor (m)

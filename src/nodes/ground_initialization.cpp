@@ -4,7 +4,9 @@
 // ~mode: auto (default: file if ~input_file, else tf if the base frame is linked to the camera,
 //        else click when a display is available, else estimate), click, estimate, tf, file.
 // ~input_file / ~output_file: yaml `ground_plane: [a, b, c, d]`; the output is written atomically.
-// ~sensor_height: prior for estimate (m, < 0 unknown). ~base_frame: for tf (default base_link).
+// ~sensor_height: prior for estimate (m, < 0 unknown). ~up_axis: the sensor's up direction in its
+//        optical frame for estimate: -y (default, landscape), x or -x (portrait), ...
+// ~base_frame: for tf (default base_link).
 // ~keep_alive: stay up so detectors started later still get the latched plane (default false:
 //        exit once ~wait_for_subscribers subscribers have connected).
 #include <opencv2/highgui.hpp>
@@ -17,6 +19,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include <cstdlib>
+#include <map>
 #include <vector>
 
 #include "rgbd_people_tracking/GroundPlaneStamped.h"
@@ -127,6 +130,14 @@ int main(int argc, char** argv)
   GroundPlaneEstimatorParams estimator_params;
   estimator_params.height_prior = params.getDouble("sensor_height", -1.0, -1.0, 20.0);
   estimator_params.max_tilt_deg = params.getDouble("max_tilt_deg", estimator_params.max_tilt_deg, 1.0, 89.0);
+  const std::string up_axis = params.getString("up_axis", "-y");
+  const std::map<std::string, Eigen::Vector3f> axes = { { "x", Eigen::Vector3f::UnitX() },  { "-x", -Eigen::Vector3f::UnitX() },
+                                                        { "y", Eigen::Vector3f::UnitY() },  { "-y", -Eigen::Vector3f::UnitY() },
+                                                        { "z", Eigen::Vector3f::UnitZ() },  { "-z", -Eigen::Vector3f::UnitZ() } };
+  if (axes.count(up_axis))
+    estimator_params.up_prior = axes.at(up_axis);
+  else
+    ROS_ERROR("ground_initialization: ~up_axis '%s' is not one of x, -x, y, -y, z, -z; using -y", up_axis.c_str());
 
   if (mode != "auto" && mode != "click" && mode != "estimate" && mode != "tf" && mode != "file")
   {

@@ -23,7 +23,10 @@ PeopleDetectorParams loadPeopleDetectorParams(const ParamReader& params)
 {
   PeopleDetectorParams p;
   p.voxel_size = params.getDouble("voxel_size", p.voxel_size, 0.005, 1.0);
-  p.ground_threshold = params.getDouble("ground_threshold", p.voxel_size, 0.0, 1.0);
+  p.ground_threshold = params.getDouble("ground_threshold", 2.0 * p.voxel_size, 0.0, 1.0);
+  p.refine_ground = params.getBool("refine_ground", p.refine_ground);
+  p.max_ground_change_deg = params.getDouble("max_ground_change_deg", p.max_ground_change_deg, 0.0, 90.0);
+  p.max_ground_change_m = params.getDouble("max_ground_change_m", p.max_ground_change_m, 0.0, 10.0);
   p.cluster_tolerance = params.getDouble("cluster_tolerance", 2.0 * p.voxel_size, 0.01, 2.0);
   p.min_cluster_points = params.getInt("min_cluster_points", p.min_cluster_points, 1, 1000000);
   p.max_cluster_points = params.getInt("max_cluster_points", p.max_cluster_points, 1, 10000000);
@@ -32,10 +35,13 @@ PeopleDetectorParams loadPeopleDetectorParams(const ParamReader& params)
   p.min_width = params.getDouble("min_width", p.min_width, 0.0, 10.0);
   p.max_width = params.getDouble("max_width", p.max_width, 0.05, 20.0);
   p.heads_minimum_distance = params.getDouble("heads_minimum_distance", p.heads_minimum_distance, 0.01, 5.0);
-  p.confidence_threshold = params.getDouble("confidence_threshold", p.confidence_threshold, -100.0, 100.0);
-  p.portrait = params.getBool("portrait", p.portrait);
   p.svm_file = params.getString("svm_file", p.svm_file);
+  // The two classifiers score on different scales: the default threshold follows the classifier.
+  p.confidence_threshold = params.getDouble(
+      "confidence_threshold", p.svm_file.empty() ? kDefaultOpenCvHogThreshold : kDefaultPclSvmThreshold, -100.0, 100.0);
+  p.portrait = params.getBool("portrait", p.portrait);
   p.histogram_bins_per_channel = params.getInt("histogram_bins_per_channel", p.histogram_bins_per_channel, 1, 16);
+  p.max_feet_height = params.getDouble("max_feet_height", p.max_feet_height, 0.0, 2.0);
   if (p.max_height <= p.min_height)
   {
     params.complain("people_detector: max_height must exceed min_height; using 1.3 to 2.3 m");

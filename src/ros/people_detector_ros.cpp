@@ -260,10 +260,14 @@ bool PeopleDetectorRos::tryProcess(const RosCloudConstPtr& cloud)
 
   const CameraIntrinsics intrinsics = intrinsicsFromCameraInfo(*info);
   std::vector<PersonDetection> people;
+  DetectionReport report;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    people = detector_->detect(*cloud, bgr->image, intrinsics, *ground, nullptr);
+    people = detector_->detect(*cloud, bgr->image, intrinsics, *ground, nullptr, &report);
   }
+  if (report.status != DetectionStatus::kOk)
+    ROS_WARN_THROTTLE(5.0, "people_detector: no detection in the cloud on %s (frame '%s'): %s",
+                      cloud_sub_.getTopic().c_str(), cloud->header.frame_id.c_str(), report.reason.c_str());
   std_msgs::Header header;
   header.stamp = stamp;
   header.frame_id = cloud->header.frame_id;

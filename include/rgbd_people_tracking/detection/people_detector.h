@@ -12,9 +12,9 @@
 namespace rgbd_people_tracking
 {
 // Default HOG thresholds. OpenCV's default people detector scores the five people of
-// five_people.pcd from -0.41 up and the other candidates (far, half-occluded people) at
-// -2.3 and below; -1.0 sits in that gap and passes about 97 % of synthetic people at 1 %
-// false positives. PCL's SVM needs PCL's own threshold (its reference run uses -1.5).
+// five_people.pcd at -0.06 to 2.30 (down to -0.54 on the cloud subsampled to QQVGA) and the two
+// other candidates (far, half-seen clusters) at -2.18 and below: -1.0 leaves a margin of about
+// 0.5 to the people and 1.2 to the rest. PCL's SVM has its own scale: its reference run uses -1.5.
 constexpr float kDefaultOpenCvHogThreshold = -1.0f;
 constexpr float kDefaultPclSvmThreshold = -1.5f;
 
@@ -31,7 +31,9 @@ struct PeopleDetectorParams
   float min_height = 1.3f, max_height = 2.3f;  // person height over the floor (m)
   float min_width = 0.1f, max_width = 8.0f;    // cluster width across the view (m)
   float heads_minimum_distance = 0.3f;         // closest two heads may be (m)
-  float confidence_threshold = kDefaultOpenCvHogThreshold;  // HOG score needed to be published
+  // HOG score needed to be published: kDefaultOpenCvHogThreshold for OpenCV's detector; set
+  // kDefaultPclSvmThreshold with a PCL svm_file (the scales differ).
+  float confidence_threshold = kDefaultOpenCvHogThreshold;
   bool portrait = false;             // sensor mounted vertically (image rotated 90 degrees)
   std::string svm_file;              // PCL-format linear SVM yaml; empty: OpenCV's default people detector
   int histogram_bins_per_channel = 4;
@@ -94,6 +96,8 @@ private:
   // detectOrganized's, kept for its reusable scratch space (so one detector must not run
   // detectOrganized from two threads at once; detect() has no such state).
   mutable VoxelFilter voxel_filter_;
+  mutable Cloud voxels_;
+  mutable cv::Mat image_;
 };
 
 // The BGR image stored in an organized cloud's colours. Points without depth keep their colour

@@ -79,11 +79,11 @@ struct PersonDetection
   int num_points = 0;
 };
 
-// Wall-clock time of each stage of one detect() call, milliseconds. image_ms is the RGB image
-// taken from an organized cloud's colours (detectOrganized only); total_ms covers every stage.
+// Wall-clock time of each stage of one detect() call, milliseconds. voxel_ms is detectOrganized's
+// voxel filter (with the RGB image taken from the cloud's colours in the same pass); total_ms
+// covers the whole call.
 struct DetectionTimings
 {
   double voxel_ms = 0, ground_ms = 0, clustering_ms = 0, subclustering_ms = 0, hog_ms = 0, total_ms = 0;
-  double image_ms = 0;
 };
 }  // namespace rgbd_people_tracking

@@ -2,12 +2,22 @@
 #pragma once
 
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "rgbd_people_tracking/detection/types.h"
 
 namespace rgbd_people_tracking
 {
+namespace detail
+{
+struct VoxelSum  // a voxel's running sums while filtering
+{
+  float x = 0.0f, y = 0.0f, z = 0.0f;
+  std::uint32_t r = 0, g = 0, b = 0, n = 0;
+};
+}  // namespace detail
+
 struct VoxelFilterParams
 {
   float voxel_size = 0.06f;  // m
@@ -32,10 +42,18 @@ public:
   // voxels in the order their first point appears.
   void filter(const Cloud& input, Cloud& output) const;
 
+  // The same, and in the same pass over the points the organized cloud's colours into `bgr`
+  // (CV_8UC3, height x width: the RGB frame, see imageFromOrganizedCloud); `bgr` is released
+  // when the cloud is not organized.
+  void filter(const Cloud& input, Cloud& output, cv::Mat* bgr) const;
+
 private:
   VoxelFilterParams params_;
-  // Scratch space reused between calls (the hash table), so a frame costs no allocation.
+  // Scratch space reused between calls (the hash table, the sums), so a frame costs no allocation.
   mutable std::vector<std::uint64_t> slot_keys_;
   mutable std::vector<std::int32_t> slot_voxels_;
+  mutable std::vector<detail::VoxelSum> sums_;
+  mutable std::vector<std::uint64_t> above_key_;
+  mutable std::vector<std::int32_t> above_voxel_;
 };
 }  // namespace rgbd_people_tracking

@@ -1,0 +1,344 @@
+#include "rgbd_people_tracking/detection/hog_classifier.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+#include <pcl/people/hog.h>
+#include <stdexcept>
+
+#include "rgbd_people_tracking/detection/flat_yaml.h"
+
+namespace rgbd_people_tracking
+{
+namespace
+{
+constexpr int kPclHogCell = 8;
+constexpr int kPclHogOrientations = 9;
+
+// PCL's PersonClassifier::copyMakeBorder + resize, kept as PCL wrote them (its choice of
+// neighbours and weights, and the last rows/columns it cannot interpolate left black): the SVM
+// was trained on windows made this way, and its scores move with any change. `box` is the
+// window in `source`'s pixels; outside `source` the window is black. Reads `source` in place
+// instead of copying the padded box first.
+cv::Mat pclResize(const cv::Mat& source, const cv::Rect& box, int width, int height)
+{
+  cv::Mat output(height, width, CV_8UC3, cv::Scalar::all(0));
+  static const unsigned char kBlack[3] = {0, 0, 0};
+  const float scale1 = float(height) / float(box.height);
+  const float scale2 = float(width) / float(box.width);
+  const float inv1 = 1 / scale1, inv2 = 1 / scale2;
+  // Per output column: PCL's two neighbours (floor, ceil) in `source`, -1 outside it, and the weight.
+  struct Column
+  {
+    int floor_col, ceil_col;
+    float w2;
+    bool valid;
+  };
+  std::vector<Column> columns(width);
+  for (int j = 0; j < width; j++)
+  {
+    const float a1 = inv2 * float(j);
+    const int c2 = int(std::ceil(a1)), f2 = int(std::floor(a1));
+    Column& c = columns[j];
+    c.valid = !(f2 < 0 || c2 < 0 || f2 >= box.width || c2 >= box.width);
+    c.w2 = a1 - float(f2);
+    const int fc = f2 + box.x, cc = c2 + box.x;
+    c.floor_col = fc >= 0 && fc < source.cols ? fc : -1;
+    c.ceil_col = cc >= 0 && cc < source.cols ? cc : -1;
+  }
+  auto row = [&](int r) { return r >= 0 && r < source.rows ? source.ptr<unsigned char>(r) : nullptr; };
+  auto pixel = [](const unsigned char* row_ptr, int col) {
+    return row_ptr && col >= 0 ? row_ptr + 3 * col : kBlack;
+  };
+  for (int i = 0; i < height; i++)
+  {
+    const float a0 = inv1 * float(i);
+    const int c1 = int(std::ceil(a0)), f1 = int(std::floor(a0));
+    if (f1 < 0 || c1 < 0 || f1 >= box.height || c1 >= box.height) continue;
+    const float w1 = a0 - float(f1);
+    const unsigned char* row_c1 = row(c1 + box.y);
+    const unsigned char* row_f1 = row(f1 + box.y);
+    unsigned char* out = output.ptr<unsigned char>(i);
+    for (int j = 0; j < width; j++)
+    {
+      const Column& c = columns[j];
+      if (!c.valid) continue;
+      const float w2 = c.w2;
+      const unsigned char* g1 = pixel(row_c1, c.floor_col);
+      const unsigned char* g3 = pixel(row_f1, c.floor_col);
+      const unsigned char* g4 = pixel(row_f1, c.ceil_col);
+      for (int ch = 0; ch < 3; ++ch)
+        out[3 * j + ch] = static_cast<unsigned char>(
+            int((1 - w1) * ((1 - w2) * g1[ch] + w2 * g4[ch]) + w1 * ((1 - w2) * g3[ch] + w2 * g4[ch])));
+    }
+  }
+  return output;
+}
+
+struct AreaTap
+{
+  int out;
+  int src;
+  float weight;
+};
+
+// Which source pixels (clamped into [0, limit): edge replication) each output pixel averages,
+// with their covered fractions: a window of `length` source pixels from `offset` onto `out_length`.
+std::vector<AreaTap> areaTaps(int offset, int length, int out_length, int limit)
+{
+  std::vector<AreaTap> taps;
+  const double scale = double(length) / out_length;
+  for (int o = 0; o < out_length; ++o)
+  {
+    const double a = o * scale, b = (o + 1) * scale;
+    for (int j = int(std::floor(a)); j < int(std::ceil(b)); ++j)
+    {
+      const double w = (std::min(b, j + 1.0) - std::max(a, double(j))) / scale;
+      if (w > 1e-7) taps.push_back({o, std::clamp(offset + j, 0, limit - 1), float(w)});
+    }
+  }
+  return taps;
+}
+
+// The window `box` of `source` (edge-replicated outside it) averaged down (or spread up) to
+// width x height: what cv::resize's INTER_AREA computes, without copying the padded crop and
+// several times faster on these non-integer ratios. Rows first, over contiguous memory.
+cv::Mat areaResize(const cv::Mat& source, const cv::Rect& box, int width, int height)
+{
+  const std::vector<AreaTap> rows = areaTaps(box.y, box.height, height, source.rows);
+  const std::vector<AreaTap> cols = areaTaps(box.x, box.width, width, source.cols);
+  int first_col = source.cols, last_col = 0;
+  for (const AreaTap& t : cols)
+  {
+    first_col = std::min(first_col, t.src);
+    last_col = std::max(last_col, t.src);
+  }
+  const int span = (last_col - first_col + 1) * 3;
+  std::vector<float> acc(span), out_row(std::size_t(width) * 3);
+  cv::Mat output(height, width, CV_8UC3);
+  std::size_t r = 0;
+  for (int y = 0; y < height; ++y)
+  {
+    std::fill(acc.begin(), acc.end(), 0.0f);
+    for (; r < rows.size() && rows[r].out == y; ++r)
+    {
+      const unsigned char* src = source.ptr<unsigned char>(rows[r].src) + first_col * 3;
+      const float w = rows[r].weight;
+      for (int k = 0; k < span; ++k) acc[k] += w * float(src[k]);
+    }
+    std::fill(out_row.begin(), out_row.end(), 0.0f);
+    for (const AreaTap& t : cols)
+    {
+      const float* a = &acc[std::size_t(t.src - first_col) * 3];
+      float* o = &out_row[std::size_t(t.out) * 3];
+      o[0] += t.weight * a[0];
+      o[1] += t.weight * a[1];
+      o[2] += t.weight * a[2];
+    }
+    unsigned char* out = output.ptr<unsigned char>(y);
+    for (int k = 0; k < width * 3; ++k) out[k] = cv::saturate_cast<unsigned char>(out_row[k]);
+  }
+  return output;
+}
+
+// A box of a width x height image, in the pixels of that image turned by `rotation`.
+cv::Rect rotateRect(const cv::Rect& r, ImageRotation rotation, int width, int height)
+{
+  switch (rotation)
+  {
+    case ImageRotation::kCounterClockwise90:  // (u, v) -> (v, width - 1 - u)
+      return cv::Rect(r.y, width - r.x - r.width, r.height, r.width);
+    case ImageRotation::kClockwise90:  // (u, v) -> (height - 1 - v, u)
+      return cv::Rect(height - r.y - r.height, r.x, r.height, r.width);
+    case ImageRotation::kNone:
+      break;
+  }
+  return r;
+}
+}  // namespace
+
+int pclHogDescriptorSize(int window_width, int window_height)
+{
+  const int cells_x = window_width / kPclHogCell - 2, cells_y = window_height / kPclHogCell - 2;
+  if (cells_x <= 0 || cells_y <= 0) return 0;
+  return cells_x * cells_y * kPclHogOrientations * 4;
+}
+
+PclSvmModel loadPclSvmYaml(const std::string& path)
+{
+  try
+  {
+    const FlatYaml yaml = FlatYaml::read(path);
+    PclSvmModel model;
+    model.window_height = yaml.integer("window_height");
+    model.window_width = yaml.integer("window_width");
+    model.bias = static_cast<float>(yaml.number("b"));
+    const std::vector<double> weights = yaml.numbers("weights");
+    const int line = yaml.value("window_width").line;
+    if (model.window_width < 3 * kPclHogCell || model.window_height < 3 * kPclHogCell ||
+        model.window_width % kPclHogCell || model.window_height % kPclHogCell)
+      throw std::runtime_error(path + " line " + std::to_string(line) + ": the window must be a multiple of " +
+                               std::to_string(kPclHogCell) + " pixels and at least " +
+                               std::to_string(3 * kPclHogCell) + " each way, got " +
+                               std::to_string(model.window_width) + "x" + std::to_string(model.window_height));
+    const int expected = pclHogDescriptorSize(model.window_width, model.window_height);
+    if (int(weights.size()) != expected)
+      throw std::runtime_error(path + " line " + std::to_string(yaml.value("weights").line) + ": `weights` has " +
+                               std::to_string(weights.size()) + " values, PCL's HOG of a " +
+                               std::to_string(model.window_width) + "x" + std::to_string(model.window_height) +
+                               " window has " + std::to_string(expected));
+    model.weights.assign(weights.begin(), weights.end());
+    return model;
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw std::runtime_error(std::string("PCL SVM file: ") + e.what());
+  }
+}
+
+ImageBox personWindow(float person_pixel_height, float centre_u, float centre_v, int window_width, int window_height)
+{
+  // PersonClassifier::evaluate: std::floor(x + 0.5) rounding, and width / 2 in integers.
+  ImageBox box;
+  box.height = int(std::floor((person_pixel_height * window_height) / (0.75 * window_height) + 0.5));
+  box.width = int(std::floor((person_pixel_height * window_width) / (0.75 * window_height) + 0.5));
+  box.x = int(std::floor(centre_u - box.width / 2 + 0.5));
+  box.y = int(std::floor(centre_v - box.height / 2 + 0.5));
+  return box;
+}
+
+Eigen::Vector2f rotatePixel(const Eigen::Vector2f& px, ImageRotation rotation, int width, int height)
+{
+  switch (rotation)
+  {
+    case ImageRotation::kCounterClockwise90:  // the right column becomes the top row
+      return Eigen::Vector2f(px.y(), float(width - 1) - px.x());
+    case ImageRotation::kClockwise90:  // the left column becomes the top row
+      return Eigen::Vector2f(float(height - 1) - px.y(), px.x());
+    case ImageRotation::kNone:
+      break;
+  }
+  return px;
+}
+
+ImageBox unrotateBox(const ImageBox& box, ImageRotation rotation, int width, int height)
+{
+  ImageBox out = box;
+  switch (rotation)
+  {
+    case ImageRotation::kCounterClockwise90:
+      out.x = width - box.y - box.height;
+      out.y = box.x;
+      out.width = box.height;
+      out.height = box.width;
+      break;
+    case ImageRotation::kClockwise90:
+      out.x = box.y;
+      out.y = height - box.x - box.width;
+      out.width = box.height;
+      out.height = box.width;
+      break;
+    case ImageRotation::kNone:
+      break;
+  }
+  return out;
+}
+
+HogClassifier::HogClassifier(const std::string& svm_file)
+{
+  if (svm_file.empty())
+  {
+    opencv_hog_ = cv::HOGDescriptor();  // 64x128, 16-pixel blocks, 8-pixel cells, 9 bins (Dalal-Triggs)
+    opencv_weights_ = cv::HOGDescriptor::getDefaultPeopleDetector();
+    window_width_ = opencv_hog_.winSize.width;
+    window_height_ = opencv_hog_.winSize.height;
+    if (opencv_weights_.size() != opencv_hog_.getDescriptorSize() + 1)
+      throw std::runtime_error("OpenCV's default people detector has an unexpected size");
+  }
+  else
+  {
+    pcl_svm_ = loadPclSvmYaml(svm_file);
+    window_width_ = pcl_svm_.window_width;
+    window_height_ = pcl_svm_.window_height;
+    // pcl::people::HOG fills a static lookup table on first use, unguarded: do it here, before
+    // detectors on several threads (one per sensor) can race for it.
+    scorePclWindow(cv::Mat(window_height_, window_width_, CV_8UC3, cv::Scalar::all(0)));
+  }
+}
+
+std::string HogClassifier::name() const
+{
+  return usesPclSvm() ? "PCL linear SVM on PCL's HOG" : "OpenCV default people detector (HOG 64x128)";
+}
+
+double HogClassifier::score(const cv::Mat& bgr, const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
+                            const Eigen::Vector2f& centre_px, ImageRotation rotation, ImageBox* window) const
+{
+  const Eigen::Vector2f top = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
+  const Eigen::Vector2f bottom = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
+  const Eigen::Vector2f centre = rotatePixel(centre_px, rotation, bgr.cols, bgr.rows);
+  const float pixel_height = bottom.y() - top.y();
+  const ImageBox upright = personWindow(pixel_height, centre.x(), centre.y(), window_width_, window_height_);
+  const ImageBox in_image = unrotateBox(upright, rotation, bgr.cols, bgr.rows);
+  if (window) *window = in_image;
+  if (!(pixel_height > 0.0f) || upright.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return scoreWindow(prepareWindow(bgr, in_image, rotation));
+}
+
+cv::Mat HogClassifier::prepareWindow(const cv::Mat& bgr, const ImageBox& box, ImageRotation rotation) const
+{
+  // Padded where it leaves the image: black for PCL (as its copyMakeBorder does), edge-replicated
+  // for OpenCV's detector (a black border reads as a strong edge to it).
+  const cv::Rect wanted(box.x, box.y, box.width, box.height);
+  const cv::Rect inside = wanted & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (inside.area() == 0) return cv::Mat(window_height_, window_width_, CV_8UC3, cv::Scalar::all(0));
+  cv::Mat source = bgr(inside);
+  cv::Rect window(wanted.x - inside.x, wanted.y - inside.y, wanted.width, wanted.height);
+  if (rotation != ImageRotation::kNone)
+  {
+    cv::Mat turned;
+    cv::rotate(source, turned,
+               rotation == ImageRotation::kCounterClockwise90 ? cv::ROTATE_90_COUNTERCLOCKWISE : cv::ROTATE_90_CLOCKWISE);
+    window = rotateRect(window, rotation, source.cols, source.rows);
+    source = turned;
+  }
+  // Area averaging for OpenCV's detector: the crops are mostly 2-5 times the window, and
+  // bilinear sampling at that ratio aliases the gradients HOG measures.
+  return usesPclSvm() ? pclResize(source, window, window_width_, window_height_)
+                      : areaResize(source, window, window_width_, window_height_);
+}
+
+double HogClassifier::scoreWindow(const cv::Mat& prepared) const
+{
+  if (usesPclSvm()) return scorePclWindow(prepared);
+  std::vector<float> descriptor;
+  opencv_hog_.compute(prepared, descriptor);
+  double s = opencv_weights_.back();
+  for (std::size_t i = 0; i < descriptor.size(); ++i) s += double(descriptor[i]) * opencv_weights_[i];
+  return s;
+}
+
+double HogClassifier::scorePclWindow(const cv::Mat& prepared) const
+{
+  // PersonClassifier::evaluate: channels r, g, b as column-major float planes in [0, 1].
+  const int h = prepared.rows, w = prepared.cols, delta = h * w;
+  std::vector<float> image(std::size_t(delta) * 3);
+  for (int row = 0; row < h; ++row)
+  {
+    const cv::Vec3b* px = prepared.ptr<cv::Vec3b>(row);
+    for (int col = 0; col < w; ++col)
+    {
+      image[row + h * col] = float(px[col][2]) / 255;
+      image[row + h * col + delta] = float(px[col][1]) / 255;
+      image[row + h * col + delta * 2] = float(px[col][0]) / 255;
+    }
+  }
+  std::vector<float> descriptor(pcl_svm_.weights.size(), 0.0f);
+  pcl::people::HOG hog;
+  hog.compute(image.data(), h, w, 3, kPclHogCell, kPclHogOrientations, true, descriptor.data());
+  double confidence = 0.0;
+  for (std::size_t i = 0; i < descriptor.size(); ++i) confidence += pcl_svm_.weights[i] * descriptor[i];
+  return confidence - pcl_svm_.bias;
+}
+}  // namespace rgbd_people_tracking

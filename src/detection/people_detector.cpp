@@ -1,0 +1,382 @@
+#include "rgbd_people_tracking/detection/people_detector.h"
+
+#include <algorithm>
+#include <limits>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "rgbd_people_tracking/detection/euclidean_clustering.h"
+#include "rgbd_people_tracking/detection/ground_plane_estimator.h"
+#include "rgbd_people_tracking/detection/head_based_subclustering.h"
+#include "rgbd_people_tracking/detection/hog_classifier.h"
+
+namespace rgbd_people_tracking
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point start)
+{
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kMinSensorHeight = 0.05f;  // a "floor" through the sensor is no floor
+
+bool isBlack(const cv::Mat& bgr)
+{
+  for (int r = 0; r < bgr.rows; ++r)
+  {
+    const unsigned char* p = bgr.ptr<unsigned char>(r);
+    const int n = bgr.cols * bgr.channels();
+    for (int i = 0; i < n; ++i)
+      if (p[i]) return false;
+  }
+  return true;
+}
+
+bool project(const CameraIntrinsics& k, const Eigen::Vector3f& p, Eigen::Vector2f& px)
+{
+  if (!(p.z() > 1e-3f)) return false;
+  px = Eigen::Vector2f(float(k.fx * p.x() / p.z() + k.cx), float(k.fy * p.y() / p.z() + k.cy));
+  return px.allFinite();
+}
+
+float angleDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
+{
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0f, 1.0f)) * 180.0f / kPi;
+}
+
+std::string sizeText(int w, int h)
+{
+  return std::to_string(w) + "x" + std::to_string(h);
+}
+
+std::vector<float> colourHistogram(const Cloud& voxels, const std::vector<int>& voxel_of_point,
+                                   const PersonCluster& cluster, int bins, const cv::Mat& bgr,
+                                   const CameraIntrinsics& intrinsics)
+{
+  std::vector<float> hist(std::size_t(bins) * bins * bins, 0.0f);
+  auto add = [&](int r, int g, int b) {
+    hist[std::size_t((r * bins) >> 8) * bins * bins + std::size_t((g * bins) >> 8) * bins + ((b * bins) >> 8)] += 1.0f;
+  };
+  bool coloured = false;
+  for (int i : cluster.indices)
+  {
+    const PointT& p = voxels.points[voxel_of_point[i]];
+    if (p.r || p.g || p.b)
+    {
+      coloured = true;
+      break;
+    }
+  }
+  float total = 0.0f;
+  for (int i : cluster.indices)
+  {
+    const PointT& p = voxels.points[voxel_of_point[i]];
+    if (coloured)
+    {
+      add(p.r, p.g, p.b);
+      total += 1.0f;
+      continue;
+    }
+    // A cloud without colour: look the points up in the image instead.
+    Eigen::Vector2f px;
+    if (!project(intrinsics, p.getVector3fMap(), px)) continue;
+    const int u = int(std::lround(px.x())), v = int(std::lround(px.y()));
+    if (u < 0 || v < 0 || u >= bgr.cols || v >= bgr.rows) continue;
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(v, u);
+    add(c[2], c[1], c[0]);
+    total += 1.0f;
+  }
+  if (total > 0.0f)
+    for (float& h : hist) h /= total;
+  return hist;
+}
+}  // namespace
+
+const char* toString(DetectionStatus status)
+{
+  switch (status)
+  {
+    case DetectionStatus::kOk: return "ok";
+    case DetectionStatus::kEmptyCloud: return "empty cloud";
+    case DetectionStatus::kNoFinitePoints: return "no finite points";
+    case DetectionStatus::kNotOrganized: return "cloud not organized";
+    case DetectionStatus::kNoColour: return "no colour";
+    case DetectionStatus::kImageMismatch: return "image mismatch";
+    case DetectionStatus::kInvalidIntrinsics: return "invalid intrinsics";
+    case DetectionStatus::kInvalidGround: return "invalid ground plane";
+    case DetectionStatus::kInvalidParameters: return "invalid parameters";
+  }
+  return "unknown";
+}
+
+PeopleDetector::PeopleDetector(const PeopleDetectorParams& params)
+  : params_(params), classifier_(std::make_unique<HogClassifier>(params.svm_file))
+{
+}
+
+PeopleDetector::~PeopleDetector() = default;
+
+void PeopleDetector::setParams(const PeopleDetectorParams& params)
+{
+  if (params.svm_file != params_.svm_file)
+    classifier_ = std::make_unique<HogClassifier>(params.svm_file);  // a throw leaves the old one
+  params_ = params;
+}
+
+std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const cv::Mat& bgr,
+                                                    const CameraIntrinsics& intrinsics, const GroundPlane& ground,
+                                                    DetectionTimings* timings, DetectionReport* report) const
+{
+  const Clock::time_point start = Clock::now();
+  DetectionTimings local_timings;
+  DetectionTimings& t = timings ? *timings : local_timings;
+  t = DetectionTimings();
+  DetectionReport local_report;
+  DetectionReport& r = report ? *report : local_report;
+  r = DetectionReport();
+  r.ground = ground;
+  r.input_points = int(voxels.size());
+  auto fail = [&](DetectionStatus status, const std::string& reason) {
+    r.status = status;
+    r.reason = reason;
+    t.total_ms = msSince(start);
+    return std::vector<PersonDetection>();
+  };
+
+  if (!ground.valid()) return fail(DetectionStatus::kInvalidGround, "the ground plane has a zero or non-finite normal");
+  const float sensor_height = std::fabs(ground.coefficients[3]) / ground.coefficients.head<3>().norm();
+  if (sensor_height < kMinSensorHeight)
+    return fail(DetectionStatus::kInvalidGround, "the ground plane passes through the sensor");
+  if (!(intrinsics.fx > 0 && intrinsics.fy > 0 && std::isfinite(intrinsics.cx) && std::isfinite(intrinsics.cy) &&
+        std::isfinite(intrinsics.fx) && std::isfinite(intrinsics.fy) && intrinsics.width > 0 && intrinsics.height > 0))
+    return fail(DetectionStatus::kInvalidIntrinsics, "the camera intrinsics are not valid (fx, fy, size must be > 0)");
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    return fail(DetectionStatus::kImageMismatch, "the RGB image is missing or not 8-bit, 3-channel");
+  if (bgr.cols != intrinsics.width || bgr.rows != intrinsics.height)
+    return fail(DetectionStatus::kImageMismatch, "the image is " + sizeText(bgr.cols, bgr.rows) +
+                                                     " but the camera info is for " +
+                                                     sizeText(intrinsics.width, intrinsics.height));
+  if (!(params_.voxel_size > 0 && params_.cluster_tolerance > 0 && params_.ground_threshold >= 0 &&
+        params_.histogram_bins_per_channel >= 1 && params_.histogram_bins_per_channel <= 64))
+    return fail(DetectionStatus::kInvalidParameters,
+                "voxel_size and cluster_tolerance must be > 0, histogram_bins_per_channel in 1..64");
+  if (voxels.empty()) return fail(DetectionStatus::kEmptyCloud, "the cloud is empty");
+  if (isBlack(bgr)) return fail(DetectionStatus::kNoColour, "the RGB image is all black (a cloud without colour?)");
+
+  // Ground removal: points within the band are floor, points under it are noise or reflections.
+  Clock::time_point stage = Clock::now();
+  const Eigen::Vector3f normal = ground.coefficients.head<3>();
+  const float inv_norm = 1.0f / normal.norm();
+  const float sign = ground.coefficients[3] > 0.0f ? 1.0f : -1.0f;
+  const Eigen::Vector3f up = sign * normal * inv_norm;
+  const float offset = sign * ground.coefficients[3] * inv_norm;
+  std::vector<Eigen::Vector3f> floor_points;
+  std::vector<int> kept;
+  kept.reserve(voxels.size());
+  int finite = 0;
+  for (std::size_t i = 0; i < voxels.size(); ++i)
+  {
+    const PointT& p = voxels.points[i];
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) continue;
+    ++finite;
+    const Eigen::Vector3f q(p.x, p.y, p.z);
+    const float h = up.dot(q) + offset;
+    if (std::fabs(h) <= params_.ground_threshold)
+      floor_points.push_back(q);
+    else if (h > 0.0f)
+      kept.push_back(int(i));
+  }
+  if (finite == 0) return fail(DetectionStatus::kNoFinitePoints, "every point of the cloud is NaN or infinite");
+
+  // PCL refits the plane to the floor points when there are enough of them (300 at 6 cm voxels).
+  GroundPlane used = ground;
+  if (params_.refine_ground && float(floor_points.size()) >= 300.0f * 0.06f / params_.voxel_size)
+  {
+    GroundPlane refit;
+    if (fitPlaneLeastSquares(floor_points, refit))
+    {
+      const float refit_height = refit.coefficients[3] / refit.coefficients.head<3>().norm();
+      if (angleDeg(refit.upNormal(), up) <= params_.max_ground_change_deg &&
+          std::fabs(refit_height - offset) <= params_.max_ground_change_m)
+        used = refit;
+    }
+  }
+  r.ground = used;
+  const GroundFrame frame(used);
+  std::vector<FloorPoint> points(kept.size());
+  std::vector<Eigen::Vector3f> positions(kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k)
+  {
+    const PointT& p = voxels.points[kept[k]];
+    points[k].position = Eigen::Vector3f(p.x, p.y, p.z);
+    points[k].height = frame.heightOf(points[k].position);
+    points[k].floor = frame.floorOf(points[k].position);
+    positions[k] = points[k].position;
+  }
+  r.no_ground_points = int(kept.size());
+  t.ground_ms = msSince(stage);
+
+  stage = Clock::now();
+  const std::vector<std::vector<int>> clusters = euclideanClusters(
+      positions, params_.cluster_tolerance, params_.min_cluster_points, params_.max_cluster_points);
+  r.clusters = int(clusters.size());
+  t.clustering_ms = msSince(stage);
+
+  stage = Clock::now();
+  SubclusteringParams sub;
+  sub.min_height = params_.min_height;
+  sub.max_height = params_.max_height;
+  sub.heads_minimum_distance = params_.heads_minimum_distance;
+  sub.bin_size = params_.voxel_size;
+  sub.min_points = params_.min_cluster_points;
+  std::vector<PersonCluster> candidates;
+  for (PersonCluster& c : headBasedSubclustering(points, clusters, frame, sub))
+  {
+    const bool tall_enough = c.height > params_.min_height && c.height < params_.max_height;
+    const bool wide_enough = c.width() >= params_.min_width && c.width() <= params_.max_width;
+    if (tall_enough && wide_enough) candidates.push_back(std::move(c));
+  }
+  r.candidates = int(candidates.size());
+  t.subclustering_ms = msSince(stage);
+
+  stage = Clock::now();
+  // Portrait: turn the image so that the floor's up direction points to its top.
+  ImageRotation rotation = ImageRotation::kNone;
+  if (params_.portrait) rotation = up.x() > 0.0f ? ImageRotation::kCounterClockwise90 : ImageRotation::kClockwise90;
+  std::vector<PersonDetection> detections;
+  for (const PersonCluster& c : candidates)
+  {
+    Eigen::Vector2f top_px, bottom_px, centre_px;
+    if (!project(intrinsics, c.top, top_px) || !project(intrinsics, c.bottom, bottom_px) ||
+        !project(intrinsics, c.centre, centre_px))
+      continue;
+    const double confidence = classifier_->score(bgr, top_px, bottom_px, centre_px, rotation);
+    if (!std::isfinite(confidence)) continue;
+    if (!params_.keep_rejected && !(confidence > params_.confidence_threshold)) continue;
+
+    PersonDetection d;
+    d.centroid = c.centre;
+    d.top = c.top;
+    d.bottom = c.bottom;
+    d.height = c.height;
+    d.distance = c.centre.norm();
+    d.confidence = float(confidence);
+    d.num_points = c.size();
+    // The person box: head top to floor point, as wide as the cluster's points project (each
+    // point a voxel wide), so it hugs the person the way a ground-truth box does; the HOG window
+    // (half as wide as tall) is the classifier's business.
+    const Eigen::Vector2f top_r = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
+    const Eigen::Vector2f bottom_r = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
+    float left = std::numeric_limits<float>::max(), right = std::numeric_limits<float>::lowest();
+    for (int index : c.indices)
+    {
+      const Eigen::Vector3f& q = points[index].position;
+      Eigen::Vector2f q_px;
+      if (!project(intrinsics, q, q_px)) continue;
+      const float half_voxel_px = 0.5f * params_.voxel_size * float(intrinsics.fx) / q.z();
+      const Eigen::Vector2f q_r = rotatePixel(q_px, rotation, bgr.cols, bgr.rows);
+      left = std::min(left, q_r.x() - half_voxel_px);
+      right = std::max(right, q_r.x() + half_voxel_px);
+    }
+    if (!(right > left)) continue;
+    ImageBox upright;
+    upright.height = int(std::lround(bottom_r.y() - top_r.y()));
+    upright.width = int(std::lround(right - left));
+    upright.x = int(std::lround(left));
+    upright.y = int(std::lround(top_r.y()));
+    const ImageBox full = unrotateBox(upright, rotation, bgr.cols, bgr.rows);
+    const cv::Rect clipped = cv::Rect(full.x, full.y, full.width, full.height) & cv::Rect(0, 0, bgr.cols, bgr.rows);
+    d.box.x = clipped.x;
+    d.box.y = clipped.y;
+    d.box.width = clipped.width;
+    d.box.height = clipped.height;
+    const bool box_inside = clipped.width == full.width && clipped.height == full.height;
+    d.fully_visible = box_inside && c.lowest <= params_.max_feet_height;
+    d.histogram_bins_per_channel = params_.histogram_bins_per_channel;
+    d.color_histogram = colourHistogram(voxels, kept, c, params_.histogram_bins_per_channel, bgr, intrinsics);
+    detections.push_back(std::move(d));
+  }
+  std::stable_sort(detections.begin(), detections.end(),
+                   [](const PersonDetection& a, const PersonDetection& b) { return a.confidence > b.confidence; });
+  t.hog_ms = msSince(stage);
+  t.total_ms = msSince(start);
+  return detections;
+}
+
+std::vector<PersonDetection> PeopleDetector::detectOrganized(const Cloud& organized,
+                                                             const CameraIntrinsics& intrinsics,
+                                                             const GroundPlane& ground,
+                                                             const VoxelFilterParams& voxel_params,
+                                                             DetectionTimings* timings, DetectionReport* report) const
+{
+  const Clock::time_point start = Clock::now();
+  DetectionTimings local_timings;
+  DetectionTimings& t = timings ? *timings : local_timings;
+  DetectionReport local_report;
+  DetectionReport& r = report ? *report : local_report;
+  auto fail = [&](DetectionStatus status, const std::string& reason) {
+    t = DetectionTimings();
+    r = DetectionReport();
+    r.status = status;
+    r.reason = reason;
+    r.ground = ground;
+    r.input_points = int(organized.size());
+    t.total_ms = msSince(start);
+    return std::vector<PersonDetection>();
+  };
+  if (organized.empty()) return fail(DetectionStatus::kEmptyCloud, "the cloud is empty");
+  if (organized.height <= 1 || std::size_t(organized.width) * organized.height != organized.size())
+    return fail(DetectionStatus::kNotOrganized,
+                "the cloud is not organized (" + sizeText(organized.width, organized.height) +
+                    "); the image is taken from an organized cloud's colours");
+  if (int(organized.width) != intrinsics.width || int(organized.height) != intrinsics.height)
+    return fail(DetectionStatus::kImageMismatch, "the cloud is " + sizeText(organized.width, organized.height) +
+                                                     " but the camera info is for " +
+                                                     sizeText(intrinsics.width, intrinsics.height));
+
+  const Clock::time_point stage = Clock::now();
+  Cloud& voxels = voxels_;
+  cv::Mat& bgr = image_;
+  try
+  {
+    voxel_filter_.setParams(voxel_params);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    return fail(DetectionStatus::kInvalidParameters, e.what());
+  }
+  voxel_filter_.filter(organized, voxels, &bgr);  // the image comes in the same pass
+  const double voxel_ms = msSince(stage);
+  if (voxels.empty())
+    return fail(DetectionStatus::kNoFinitePoints, "no point of the cloud is finite and within the depth range");
+
+  std::vector<PersonDetection> people = detect(voxels, bgr, intrinsics, ground, &t, &r);
+  r.input_points = int(organized.size());
+  t.voxel_ms = voxel_ms;
+  t.total_ms = msSince(start);
+  return people;
+}
+
+cv::Mat imageFromOrganizedCloud(const Cloud& organized)
+{
+  cv::Mat bgr(int(organized.height), int(organized.width), CV_8UC3);
+  if (organized.size() != std::size_t(organized.width) * organized.height) return cv::Mat();
+  for (int v = 0; v < bgr.rows; ++v)
+  {
+    const PointT* p = &organized.points[std::size_t(v) * organized.width];
+    unsigned char* out = bgr.ptr<unsigned char>(v);
+    for (int u = 0; u < bgr.cols; ++u, out += 3)
+    {
+      out[0] = p[u].b;
+      out[1] = p[u].g;
+      out[2] = p[u].r;
+    }
+  }
+  return bgr;
+}
+}  // namespace rgbd_people_tracking

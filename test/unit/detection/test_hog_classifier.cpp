@@ -1,0 +1,259 @@
+// The HOG classifiers: PCL's SVM scored exactly as PCL's PersonClassifier, OpenCV's default
+// detector, the window geometry, portrait rotation, and SVM file errors.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+#include <pcl/people/person_classifier.h>
+#include <sstream>
+
+#include "rgbd_people_tracking/detection/cloud_io.h"
+#include "rgbd_people_tracking/detection/hog_classifier.h"
+#include "rgbd_people_tracking/detection/people_detector.h"
+
+using namespace rgbd_people_tracking;
+
+namespace
+{
+const std::string kDataDir = SHARED_DATA_DIR;
+const std::string kCloudFile = kDataDir + "/five_people.pcd";
+const std::string kSvmFile = kDataDir + "/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+
+bool fileExists(const std::string& path)
+{
+  return std::ifstream(path).good();
+}
+
+#define REQUIRE_FILE(path) \
+  if (!fileExists(path)) GTEST_SKIP() << "missing test data file " << (path)
+
+std::string writeTemp(const std::string& text)
+{
+  char name[] = "/tmp/svm_yaml_XXXXXX";
+  const int fd = mkstemp(name);
+  EXPECT_GE(fd, 0);
+  close(fd);
+  std::ofstream(name) << text;
+  return name;
+}
+
+std::string weightsList(int n, const std::string& last = "0.01")
+{
+  std::ostringstream s;
+  s << "[";
+  for (int i = 0; i < n; ++i) s << (i ? ", " : "") << (i + 1 == n ? last : "0.01");
+  s << "]";
+  return s.str();
+}
+
+std::string svmErrorOf(const std::string& text)
+{
+  const std::string path = writeTemp(text);
+  std::string message;
+  try
+  {
+    loadPclSvmYaml(path);
+  }
+  catch (const std::runtime_error& e)
+  {
+    message = e.what();
+  }
+  EXPECT_NE(message.find(path), std::string::npos) << "the error names the file: " << message;
+  std::remove(path.c_str());
+  return message;
+}
+
+TEST(PclSvmFile, LoadsTheSharedModel)
+{
+  REQUIRE_FILE(kSvmFile);
+  const PclSvmModel model = loadPclSvmYaml(kSvmFile);
+  EXPECT_EQ(model.window_width, 64);
+  EXPECT_EQ(model.window_height, 128);
+  EXPECT_FLOAT_EQ(model.bias, 4.1021f);
+  EXPECT_EQ(model.weights.size(), 3024u);
+  EXPECT_EQ(pclHogDescriptorSize(64, 128), 3024);
+  EXPECT_FLOAT_EQ(model.weights.front(), 0.14246f);
+}
+
+TEST(PclSvmFile, MalformedFilesGiveErrorsNamingFileAndProblem)
+{
+  const std::string header = "window_height: 128\nwindow_width: 64\nb: 4.1\n";
+  EXPECT_NE(svmErrorOf(header + "weights: " + weightsList(3000) + "\n").find("has 3000 values"), std::string::npos);
+  EXPECT_NE(svmErrorOf(header + "weights: " + weightsList(3024, "abc") + "\n").find("item 3024 is not a number"),
+            std::string::npos);
+  EXPECT_NE(svmErrorOf("window_height: 128\nwindow_width: 64\nweights: " + weightsList(3024) + "\n")
+                .find("no `b` field"),
+            std::string::npos);
+  EXPECT_NE(svmErrorOf("window_height: 128\nwindow_width: 60\nb: 1\nweights: [1]\n").find("multiple of 8"),
+            std::string::npos);
+  EXPECT_NE(svmErrorOf("window_height: tall\nwindow_width: 64\nb: 1\nweights: [1]\n").find("line 1"),
+            std::string::npos);
+  EXPECT_NE(svmErrorOf("").find("no `window_height` field"), std::string::npos);
+
+  const std::string missing = "/nonexistent/dir/svm.yaml";
+  try
+  {
+    HogClassifier classifier(missing);
+    FAIL() << "no exception for a missing file";
+  }
+  catch (const std::runtime_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("cannot open " + missing), std::string::npos) << e.what();
+  }
+}
+
+TEST(PersonWindow, FollowsPclRounding)
+{
+  // PersonClassifier::evaluate with a 300 px tall person centred at (320.3, 240.7): the window
+  // is 300 / 0.75 = 400 px tall, 200 px wide, its corner at floor(x - 100 + 0.5), floor(y - 200 + 0.5).
+  const ImageBox w = personWindow(300.0f, 320.3f, 240.7f, 64, 128);
+  EXPECT_EQ(w.height, 400);
+  EXPECT_EQ(w.width, 200);
+  EXPECT_EQ(w.x, 220);
+  EXPECT_EQ(w.y, 41);
+  const ImageBox odd = personWindow(100.0f, 50.0f, 60.0f, 64, 128);  // 133 x 67: width / 2 rounds down
+  EXPECT_EQ(odd.height, 133);
+  EXPECT_EQ(odd.width, 67);
+  EXPECT_EQ(odd.x, 50 - 33);
+  EXPECT_EQ(odd.y, 60 - 66);
+}
+
+TEST(ImageRotation, PixelsAndBoxesRoundTrip)
+{
+  const int w = 640, h = 480;
+  for (ImageRotation r : {ImageRotation::kCounterClockwise90, ImageRotation::kClockwise90})
+  {
+    // The four corners of the image map onto the corners of the turned (480 x 640) image.
+    for (const Eigen::Vector2f& corner : {Eigen::Vector2f(0, 0), Eigen::Vector2f(w - 1, 0),
+                                          Eigen::Vector2f(0, h - 1), Eigen::Vector2f(w - 1, h - 1)})
+    {
+      const Eigen::Vector2f q = rotatePixel(corner, r, w, h);
+      EXPECT_TRUE((q.x() == 0 || q.x() == h - 1) && (q.y() == 0 || q.y() == w - 1)) << q.transpose();
+    }
+    ImageBox upright;
+    upright.x = 30;
+    upright.y = 100;
+    upright.width = 50;
+    upright.height = 120;
+    const ImageBox in_image = unrotateBox(upright, r, w, h);
+    EXPECT_EQ(in_image.width, 120);
+    EXPECT_EQ(in_image.height, 50);
+    // The box's corner pixels turn into the upright box's corners.
+    const Eigen::Vector2f a = rotatePixel(Eigen::Vector2f(in_image.x, in_image.y), r, w, h);
+    const Eigen::Vector2f b = rotatePixel(
+        Eigen::Vector2f(in_image.x + in_image.width - 1, in_image.y + in_image.height - 1), r, w, h);
+    EXPECT_EQ(std::min(a.x(), b.x()), upright.x);
+    EXPECT_EQ(std::min(a.y(), b.y()), upright.y);
+    EXPECT_EQ(std::max(a.x(), b.x()), upright.x + upright.width - 1);
+    EXPECT_EQ(std::max(a.y(), b.y()), upright.y + upright.height - 1);
+  }
+}
+
+cv::Mat testImage()
+{
+  cv::Mat image(480, 640, CV_8UC3);
+  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::GaussianBlur(image, image, cv::Size(9, 9), 3);
+  cv::rectangle(image, cv::Rect(300, 100, 60, 250), cv::Scalar(20, 200, 90), cv::FILLED);
+  return image;
+}
+
+TEST(HogClassifier, RotatedImageGivesTheSameWindowAndScore)
+{
+  const cv::Mat image = testImage();
+  cv::Mat turned;  // what a sensor on its side sees: the head at the image's right
+  cv::rotate(image, turned, cv::ROTATE_90_CLOCKWISE);
+  std::vector<HogClassifier> classifiers(1);
+  if (fileExists(kSvmFile)) classifiers.emplace_back(kSvmFile);
+  for (const HogClassifier& classifier : classifiers)
+  {
+    const Eigen::Vector2f top(330, 90), bottom(331, 360), centre(330.5f, 225);
+    ImageBox window;
+    const double upright = classifier.score(image, top, bottom, centre, ImageRotation::kNone, &window);
+    // In the turned image pixel (u, v) is at (H-1-v, u).
+    auto turn = [](const Eigen::Vector2f& p) { return Eigen::Vector2f(479 - p.y(), p.x()); };
+    ImageBox turned_window;
+    const double sideways = classifier.score(turned, turn(top), turn(bottom), turn(centre),
+                                             ImageRotation::kCounterClockwise90, &turned_window);
+    EXPECT_NEAR(sideways, upright, 1e-6) << classifier.name();
+    EXPECT_EQ(turned_window.width, window.height);
+    EXPECT_EQ(turned_window.height, window.width);
+    const cv::Mat a = classifier.prepareWindow(image, window, ImageRotation::kNone);
+    const cv::Mat b = classifier.prepareWindow(turned, turned_window, ImageRotation::kCounterClockwise90);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << classifier.name();
+  }
+}
+
+TEST(HogClassifier, OpenCvWindowIsAreaAveragedAndEdgeReplicated)
+{
+  const cv::Mat image = testImage();
+  const HogClassifier classifier;
+  ASSERT_EQ(classifier.windowWidth(), 64);
+  ASSERT_EQ(classifier.windowHeight(), 128);
+  // Inside the image: the same as cv::resize with INTER_AREA.
+  ImageBox inside;
+  inside.x = 100;
+  inside.y = 20;
+  inside.width = 150;
+  inside.height = 300;
+  cv::Mat expected;
+  cv::resize(image(cv::Rect(100, 20, 150, 300)), expected, cv::Size(64, 128), 0, 0, cv::INTER_AREA);
+  EXPECT_LE(cv::norm(classifier.prepareWindow(image, inside, ImageRotation::kNone), expected, cv::NORM_INF), 1.0);
+  // Half outside on the left: the padding repeats the image's first column.
+  ImageBox left = inside;
+  left.x = -75;
+  cv::Mat padded;
+  cv::copyMakeBorder(image(cv::Rect(0, 20, 75, 300)), padded, 0, 0, 75, 0, cv::BORDER_REPLICATE);
+  cv::resize(padded, expected, cv::Size(64, 128), 0, 0, cv::INTER_AREA);
+  EXPECT_LE(cv::norm(classifier.prepareWindow(image, left, ImageRotation::kNone), expected, cv::NORM_INF), 1.0);
+  // Entirely outside: black, and scored without a crash.
+  ImageBox away = inside;
+  away.x = 5000;
+  EXPECT_EQ(cv::countNonZero(classifier.prepareWindow(image, away, ImageRotation::kNone).reshape(1)), 0);
+  EXPECT_TRUE(std::isfinite(classifier.scoreWindow(classifier.prepareWindow(image, away, ImageRotation::kNone))));
+  // A person with no height in the image has no score.
+  EXPECT_TRUE(std::isnan(classifier.score(image, Eigen::Vector2f(10, 50), Eigen::Vector2f(10, 50),
+                                          Eigen::Vector2f(10, 50), ImageRotation::kNone)));
+}
+
+TEST(HogClassifier, PclSvmScoresEqualPclPersonClassifier)
+{
+  REQUIRE_FILE(kSvmFile);
+  REQUIRE_FILE(kCloudFile);
+  const Cloud::Ptr cloud = loadPcdFile(kCloudFile);
+  const cv::Mat image = imageFromOrganizedCloud(*cloud);
+  pcl::PointCloud<pcl::RGB>::Ptr rgb(new pcl::PointCloud<pcl::RGB>);
+  rgb->width = cloud->width;
+  rgb->height = cloud->height;
+  for (const auto& p : cloud->points)
+  {
+    pcl::RGB c;
+    c.r = p.r;
+    c.g = p.g;
+    c.b = p.b;
+    rgb->push_back(c);
+  }
+  rgb->width = cloud->width;
+  rgb->height = cloud->height;
+  pcl::people::PersonClassifier<pcl::RGB> pcl_classifier;
+  ASSERT_TRUE(pcl_classifier.loadSVMFromFile(kSvmFile));
+  const HogClassifier ours(kSvmFile);
+  // Windows around the five people (centre u, v and pixel height), one cut by the image border.
+  const float windows[][3] = {{96, 272, 400}, {190, 283, 340}, {413, 280, 320}, {342, 271, 300}, {528, 300, 450},
+                              {372, 243, 180}, {20, 250, 200}};
+  for (const auto& w : windows)
+  {
+    Eigen::Vector3f centre(w[0], w[1], 1), top(w[0], w[1] - w[2] / 2, 1), bottom(w[0], w[1] + w[2] / 2, 1);
+    const double reference = pcl_classifier.evaluate(rgb, bottom, top, centre, false);
+    const double score = ours.score(image, top.head<2>(), bottom.head<2>(), centre.head<2>(), ImageRotation::kNone);
+    EXPECT_NEAR(score, reference, 1e-5) << "window at " << w[0] << ", " << w[1];
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

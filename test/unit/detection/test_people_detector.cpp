@@ -1,0 +1,546 @@
+// The people detector on the real five_people.pcd frame (both classifiers, landscape and
+// portrait), on rendered scenes (ground removal, clustering, head-based sub-clustering), and
+// on bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numeric>
+
+#include "rgbd_people_tracking/detection/cloud_io.h"
+#include "rgbd_people_tracking/detection/hog_classifier.h"
+#include "rgbd_people_tracking/detection/people_detector.h"
+
+using namespace rgbd_people_tracking;
+
+namespace
+{
+const std::string kDataDir = SHARED_DATA_DIR;
+const std::string kCloudFile = kDataDir + "/five_people.pcd";
+const std::string kSvmFile = kDataDir + "/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+
+// shared/data/README.md: the plane and the five people PCL's reference run accepts (> -1.5).
+const GroundPlane kFivePeopleGround(Eigen::Vector4f(-0.0103586f, 0.997011f, 0.0765573f, -1.26614f));
+const std::vector<Eigen::Vector3f> kFivePeople = {
+    {-0.924f, 0.202f, 2.166f}, {-0.597f, 0.225f, 2.416f}, {0.470f, 0.201f, 2.644f},
+    {0.123f, 0.157f, 2.883f},  {0.758f, 0.231f, 1.928f}};
+
+bool fileExists(const std::string& path)
+{
+  return std::ifstream(path).good();
+}
+
+#define REQUIRE_FILE(path)                                                   \
+  if (!fileExists(path)) GTEST_SKIP() << "missing test data file " << (path)
+
+// The people matched one to one with the expected centres, each within `tolerance`.
+::testing::AssertionResult sameCentres(const std::vector<PersonDetection>& people,
+                                       const std::vector<Eigen::Vector3f>& expected, float tolerance)
+{
+  if (people.size() != expected.size())
+    return ::testing::AssertionFailure() << people.size() << " people, expected " << expected.size();
+  std::vector<bool> used(people.size(), false);
+  for (const Eigen::Vector3f& e : expected)
+  {
+    int best = -1;
+    for (std::size_t i = 0; i < people.size(); ++i)
+      if (!used[i] && (people[i].centroid - e).norm() < tolerance &&
+          (best < 0 || (people[i].centroid - e).norm() < (people[best].centroid - e).norm()))
+        best = int(i);
+    if (best < 0) return ::testing::AssertionFailure() << "nobody within " << tolerance << " m of " << e.transpose();
+    used[best] = true;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+class FivePeople : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    REQUIRE_FILE(kCloudFile);
+    cloud_ = loadPcdFile(kCloudFile);
+  }
+  Cloud::Ptr cloud_;
+  const CameraIntrinsics intrinsics_;  // Kinect VGA, as in the README
+};
+
+TEST_F(FivePeople, PclSvmFindsExactlyTheFivePeople)
+{
+  REQUIRE_FILE(kSvmFile);
+  PeopleDetectorParams params;
+  params.svm_file = kSvmFile;
+  params.confidence_threshold = kDefaultPclSvmThreshold;  // -1.5, as the reference run
+  const PeopleDetector detector(params);
+  DetectionReport report;
+  const auto people = detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams(), nullptr,
+                                               &report);
+  EXPECT_EQ(report.status, DetectionStatus::kOk) << report.reason;
+  EXPECT_TRUE(sameCentres(people, kFivePeople, 0.15f));
+  for (const auto& p : people) EXPECT_GT(p.confidence, -1.5f);
+}
+
+TEST_F(FivePeople, OpenCvDefaultClassifierFindsExactlyTheFivePeople)
+{
+  const PeopleDetector detector;  // OpenCV's people detector at its default threshold
+  ASSERT_FALSE(detector.classifier().usesPclSvm());
+  const auto people = detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
+  EXPECT_TRUE(sameCentres(people, kFivePeople, 0.15f));
+}
+
+TEST_F(FivePeople, DefaultThresholdSeparatesPeopleFromTheOtherCandidatesWithMargin)
+{
+  PeopleDetectorParams params;
+  params.keep_rejected = true;
+  const PeopleDetector detector(params);
+  const auto candidates = detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
+  ASSERT_EQ(candidates.size(), 7u);  // the reference run's 7 clusters
+  // Best first: five people, then the two far half-seen clusters.
+  for (int i = 0; i < 5; ++i) EXPECT_GT(candidates[i].confidence, kDefaultOpenCvHogThreshold + 0.5f);
+  for (int i = 5; i < 7; ++i) EXPECT_LT(candidates[i].confidence, kDefaultOpenCvHogThreshold - 0.5f);
+  for (std::size_t i = 1; i < candidates.size(); ++i)
+    EXPECT_GE(candidates[i - 1].confidence, candidates[i].confidence);
+}
+
+TEST_F(FivePeople, DetectionsCarryGeometryBoxAndColourHistogram)
+{
+  PeopleDetectorParams params;
+  params.histogram_bins_per_channel = 4;
+  const PeopleDetector detector(params);
+  DetectionTimings timings;
+  const auto people = detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams(), &timings);
+  ASSERT_EQ(people.size(), 5u);
+  for (const auto& p : people)
+  {
+    EXPECT_GT(p.height, 1.6f);
+    EXPECT_LT(p.height, 1.9f);
+    EXPECT_NEAR((p.top - p.bottom).norm(), p.height, 1e-3);
+    EXPECT_NEAR(p.distance, p.centroid.norm(), 1e-4);
+    EXPECT_NEAR(kFivePeopleGround.heightAbove(p.bottom), 0.0f, 0.05f);  // on the (refitted) floor
+    EXPECT_GT(p.num_points, 30);
+    EXPECT_FALSE(p.box.empty());
+    EXPECT_GE(p.box.x, 0);
+    EXPECT_GE(p.box.y, 0);
+    EXPECT_LE(p.box.x + p.box.width, 640);
+    EXPECT_LE(p.box.y + p.box.height, 480);
+    ASSERT_EQ(p.color_histogram.size(), 64u);
+    EXPECT_NEAR(std::accumulate(p.color_histogram.begin(), p.color_histogram.end(), 0.0f), 1.0f, 1e-4);
+  }
+  // The leftmost person is cut by the image border, the three in the middle are whole.
+  int fully_visible = 0;
+  for (const auto& p : people) fully_visible += p.fully_visible;
+  EXPECT_EQ(fully_visible, 3);
+  EXPECT_GT(timings.voxel_ms, 0.0);
+  EXPECT_GT(timings.clustering_ms, 0.0);
+  EXPECT_GT(timings.hog_ms, 0.0);
+  EXPECT_GE(timings.total_ms, timings.voxel_ms + timings.ground_ms + timings.clustering_ms + timings.subclustering_ms +
+                                  timings.hog_ms - 1e-6);
+}
+
+TEST_F(FivePeople, ReportsTheRefittedFloor)
+{
+  const PeopleDetector detector;
+  DetectionReport report;
+  detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams(), nullptr, &report);
+  ASSERT_TRUE(report.ground.valid());
+  const float angle = std::acos(std::min(1.0f, report.ground.upNormal().dot(kFivePeopleGround.upNormal())));
+  EXPECT_LT(angle * 180.0f / float(M_PI), 3.0f);
+  EXPECT_NEAR(report.ground.heightAbove(Eigen::Vector3f::Zero()), 1.266f, 0.03f);
+  EXPECT_GT(report.no_ground_points, 5000);
+}
+
+TEST_F(FivePeople, InfAndNanPointsDoNotChangeTheResult)
+{
+  Cloud noisy = *cloud_;
+  const float inf = std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < noisy.size(); i += 97)
+  {
+    PointT& p = noisy.points[i];
+    if (i % 3 == 0) p.x = inf;
+    else if (i % 3 == 1) p.z = -inf;
+    else p.y = std::numeric_limits<float>::quiet_NaN();
+  }
+  const PeopleDetector detector;
+  DetectionReport report;
+  const auto people = detector.detectOrganized(noisy, intrinsics_, kFivePeopleGround, VoxelFilterParams(), nullptr,
+                                               &report);
+  EXPECT_EQ(report.status, DetectionStatus::kOk);
+  EXPECT_TRUE(sameCentres(people, kFivePeople, 0.15f));
+}
+
+// The frame as a sensor turned by 90 degrees (clockwise, seen from behind) records it: pixel
+// (u, v) moves to (H-1-v, u), points (x, y, z) become (-y, x, z).
+Cloud rotateClockwise(const Cloud& in)
+{
+  Cloud out;
+  out.width = in.height;
+  out.height = in.width;
+  out.points.resize(in.size());
+  for (std::uint32_t v2 = 0; v2 < out.height; ++v2)
+    for (std::uint32_t u2 = 0; u2 < out.width; ++u2)
+    {
+      PointT p = in.points[std::size_t(in.height - 1 - u2) * in.width + v2];
+      const float x = p.x;
+      p.x = -p.y;
+      p.y = x;
+      out.points[std::size_t(v2) * out.width + u2] = p;
+    }
+  out.is_dense = in.is_dense;
+  return out;
+}
+
+TEST_F(FivePeople, PortraitSensorFindsTheSamePeopleWithTheSameScores)
+{
+  const Cloud portrait = rotateClockwise(*cloud_);
+  CameraIntrinsics k;
+  k.width = 480;
+  k.height = 640;
+  k.cx = 479 - 239.5;
+  k.cy = 319.5;
+  const Eigen::Vector4f& g = kFivePeopleGround.coefficients;
+  const GroundPlane ground(Eigen::Vector4f(-g.y(), g.x(), g.z(), g.w()));
+
+  PeopleDetectorParams params;
+  params.keep_rejected = true;
+  const auto landscape = PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround,
+                                                                VoxelFilterParams());
+  params.portrait = true;
+  params.keep_rejected = false;
+  const auto people = PeopleDetector(params).detectOrganized(portrait, k, ground, VoxelFilterParams());
+  std::vector<PersonDetection> back = people;
+  for (auto& p : back) p.centroid = Eigen::Vector3f(p.centroid.y(), -p.centroid.x(), p.centroid.z());
+  EXPECT_TRUE(sameCentres(back, kFivePeople, 0.15f));
+  // The upright patch is the landscape one, so the scores agree.
+  for (const auto& p : back)
+  {
+    float closest = std::numeric_limits<float>::max(), confidence = 0;
+    for (const auto& q : landscape)
+      if ((q.centroid - p.centroid).norm() < closest)
+      {
+        closest = (q.centroid - p.centroid).norm();
+        confidence = q.confidence;
+      }
+    EXPECT_LT(closest, 0.01f);
+    EXPECT_NEAR(p.confidence, confidence, 0.05f);
+    EXPECT_GT(p.box.width, p.box.height);  // people lie on their side in the portrait image
+  }
+}
+
+TEST_F(FivePeople, LowerResolutionsStillFindThePeople)
+{
+  const PeopleDetector detector;
+  for (int factor : {2, 4})
+  {
+    const Cloud small = subsampleOrganized(*cloud_, factor);
+    const auto people = detector.detectOrganized(small, subsampledIntrinsics(intrinsics_, factor), kFivePeopleGround,
+                                                 VoxelFilterParams());
+    EXPECT_TRUE(sameCentres(people, kFivePeople, 0.15f)) << "subsampled by " << factor;
+  }
+}
+
+// --- Rendered scenes: a Kinect-like camera 1.3 m above a floor, people as a body cylinder,
+// a narrower neck-and-shoulders cylinder and a head sphere. No data files needed.
+struct RenderedPerson
+{
+  float x, z;           // floor position in the camera frame
+  float height = 1.75f;
+  float radius = 0.2f;  // body
+};
+
+Cloud renderScene(const std::vector<RenderedPerson>& people, float camera_height = 1.3f)
+{
+  struct Cylinder
+  {
+    float x, z, radius, bottom, top;  // heights over the floor
+    std::uint8_t r, g, b;
+  };
+  struct Sphere
+  {
+    Eigen::Vector3f centre;
+    float radius;
+  };
+  const float head_radius = 0.12f;
+  std::vector<Cylinder> cylinders;
+  std::vector<Sphere> heads;
+  for (std::size_t i = 0; i < people.size(); ++i)
+  {
+    const RenderedPerson& p = people[i];
+    const std::uint8_t shade = std::uint8_t(40 + 60 * i);
+    cylinders.push_back({p.x, p.z, p.radius, 0.0f, p.height - 0.22f, shade, 30, 200});
+    cylinders.push_back({p.x, p.z, head_radius, p.height - 0.3f, p.height - head_radius, 200, 30, shade});
+    heads.push_back({Eigen::Vector3f(p.x, camera_height - (p.height - head_radius), p.z), head_radius});
+  }
+  const CameraIntrinsics k;
+  Cloud cloud;
+  cloud.width = k.width;
+  cloud.height = k.height;
+  cloud.points.resize(std::size_t(k.width) * k.height);
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u)
+    {
+      const Eigen::Vector3f d(float((u - k.cx) / k.fx), float((v - k.cy) / k.fy), 1.0f);
+      float best = std::numeric_limits<float>::infinity();
+      std::uint8_t r = 60, g = 60, b = 60;  // background: colour, no depth
+      if (d.y() > 0)
+      {
+        best = camera_height / d.y();  // the floor, y = camera_height
+        r = g = b = 120;
+      }
+      for (const Cylinder& c : cylinders)
+      {
+        const float a = d.x() * d.x() + d.z() * d.z();
+        const float bq = -2 * (d.x() * c.x + d.z() * c.z);
+        const float cq = c.x * c.x + c.z * c.z - c.radius * c.radius;
+        const float disc = bq * bq - 4 * a * cq;
+        if (disc < 0) continue;
+        const float t = (-bq - std::sqrt(disc)) / (2 * a);
+        const float height = camera_height - t * d.y();
+        if (t > 0 && t < best && height >= c.bottom && height <= c.top)
+        {
+          best = t;
+          r = c.r;
+          g = c.g;
+          b = c.b;
+        }
+      }
+      for (const Sphere& s : heads)
+      {
+        const float bd = d.dot(s.centre), cd = s.centre.squaredNorm() - s.radius * s.radius;
+        const float disc = bd * bd - d.squaredNorm() * cd;
+        if (disc < 0) continue;
+        const float t = (bd - std::sqrt(disc)) / d.squaredNorm();
+        if (t > 0 && t < best)
+        {
+          best = t;
+          r = 220;
+          g = 180;
+          b = 150;
+        }
+      }
+      PointT& pt = cloud.points[std::size_t(v) * k.width + u];
+      pt.r = r;
+      pt.g = g;
+      pt.b = b;
+      if (std::isfinite(best) && best * d.z() <= 9.0f)
+        pt.getVector3fMap() = d * best;
+      else
+        pt.x = pt.y = pt.z = std::numeric_limits<float>::quiet_NaN();
+    }
+  return cloud;
+}
+
+const GroundPlane kRenderedFloor(Eigen::Vector4f(0.0f, -1.0f, 0.0f, 1.3f));
+
+std::vector<PersonDetection> candidatesIn(const Cloud& cloud, DetectionReport* report = nullptr)
+{
+  PeopleDetectorParams params;
+  params.keep_rejected = true;  // rendered cylinders are not for HOG to judge
+  return PeopleDetector(params).detectOrganized(cloud, CameraIntrinsics(), kRenderedFloor, VoxelFilterParams(),
+                                                nullptr, report);
+}
+
+bool hasCandidateNear(const std::vector<PersonDetection>& people, float x, float z, float tolerance)
+{
+  for (const auto& p : people)
+    if (std::hypot(p.bottom.x() - x, p.bottom.z() - z) < tolerance) return true;
+  return false;
+}
+
+TEST(RenderedScene, SeparatePeopleBecomeCandidatesWithTheirHeights)
+{
+  const Cloud cloud = renderScene({{-1.0f, 3.0f, 1.80f}, {0.8f, 4.0f, 1.65f}});
+  DetectionReport report;
+  const auto people = candidatesIn(cloud, &report);
+  ASSERT_EQ(report.status, DetectionStatus::kOk) << report.reason;
+  ASSERT_EQ(people.size(), 2u);
+  EXPECT_TRUE(hasCandidateNear(people, -1.0f, 3.0f, 0.15f));
+  EXPECT_TRUE(hasCandidateNear(people, 0.8f, 4.0f, 0.15f));
+  for (const auto& p : people)
+  {
+    const float expected = p.bottom.z() < 3.5f ? 1.80f : 1.65f;
+    EXPECT_NEAR(p.height, expected, 0.05f);
+    EXPECT_TRUE(p.fully_visible);
+  }
+  // The floor is removed: what is left is the two people.
+  EXPECT_LT(report.no_ground_points, 1000);
+}
+
+TEST(RenderedScene, HeadBasedSubclusteringSplitsTwoTouchingPeople)
+{
+  // Bodies touch (0.4 m apart, radius 0.2 m): one Euclidean cluster with two heads.
+  const Cloud cloud = renderScene({{-0.2f, 3.0f, 1.75f}, {0.2f, 3.0f, 1.70f}});
+  DetectionReport report;
+  const auto people = candidatesIn(cloud, &report);
+  EXPECT_EQ(report.clusters, 1);
+  ASSERT_EQ(people.size(), 2u);
+  EXPECT_TRUE(hasCandidateNear(people, -0.2f, 3.0f, 0.12f));
+  EXPECT_TRUE(hasCandidateNear(people, 0.2f, 3.0f, 0.12f));
+}
+
+TEST(RenderedScene, HeadsCloserThanTheMinimumDistanceStayOnePerson)
+{
+  PeopleDetectorParams params;
+  params.keep_rejected = true;
+  params.heads_minimum_distance = 0.5f;  // the two heads above are 0.4 m apart
+  const Cloud cloud = renderScene({{-0.2f, 3.0f, 1.75f}, {0.2f, 3.0f, 1.70f}});
+  const auto people =
+      PeopleDetector(params).detectOrganized(cloud, CameraIntrinsics(), kRenderedFloor, VoxelFilterParams());
+  EXPECT_EQ(people.size(), 1u);
+}
+
+TEST(RenderedScene, TooShortOrTooTallClustersAreNotPeople)
+{
+  const Cloud cloud = renderScene({{-1.0f, 3.0f, 1.0f}, {0.0f, 3.0f, 1.75f}, {1.0f, 3.0f, 2.6f}});
+  const auto people = candidatesIn(cloud);
+  ASSERT_EQ(people.size(), 1u);
+  EXPECT_TRUE(hasCandidateNear(people, 0.0f, 3.0f, 0.15f));
+}
+
+// --- Bad input: no crash, no people, and a reason.
+class BadInput : public ::testing::Test
+{
+protected:
+  BadInput() : cloud_(renderScene({{0.0f, 3.0f, 1.75f}})) {}
+  DetectionStatus statusOf(const Cloud& cloud, const CameraIntrinsics& k, const GroundPlane& ground)
+  {
+    DetectionReport report;
+    const auto people = detector_.detectOrganized(cloud, k, ground, VoxelFilterParams(), nullptr, &report);
+    EXPECT_TRUE(people.empty());
+    if (report.status != DetectionStatus::kOk)
+    {
+      EXPECT_FALSE(report.reason.empty());
+    }
+    return report.status;
+  }
+  Cloud cloud_;
+  PeopleDetector detector_;
+  const CameraIntrinsics k_;
+};
+
+TEST_F(BadInput, EmptyCloud)
+{
+  EXPECT_EQ(statusOf(Cloud(), k_, kRenderedFloor), DetectionStatus::kEmptyCloud);
+  DetectionReport report;
+  EXPECT_TRUE(detector_.detect(Cloud(), cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(90)), k_, kRenderedFloor, nullptr,
+                               &report)
+                  .empty());
+  EXPECT_EQ(report.status, DetectionStatus::kEmptyCloud);
+}
+
+TEST_F(BadInput, AllPointsNanOrInf)
+{
+  Cloud bad = cloud_;
+  for (std::size_t i = 0; i < bad.size(); ++i)
+    bad.points[i].z = i % 2 ? std::numeric_limits<float>::quiet_NaN() : std::numeric_limits<float>::infinity();
+  EXPECT_EQ(statusOf(bad, k_, kRenderedFloor), DetectionStatus::kNoFinitePoints);
+
+  Cloud voxels;
+  voxels.points.resize(10);
+  for (auto& p : voxels.points) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  voxels.width = 10;
+  voxels.height = 1;
+  DetectionReport report;
+  detector_.detect(voxels, cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(90)), k_, kRenderedFloor, nullptr, &report);
+  EXPECT_EQ(report.status, DetectionStatus::kNoFinitePoints);
+}
+
+TEST_F(BadInput, UnorganizedCloudForDetectOrganized)
+{
+  Cloud flat = cloud_;
+  flat.width = std::uint32_t(flat.size());
+  flat.height = 1;
+  EXPECT_EQ(statusOf(flat, k_, kRenderedFloor), DetectionStatus::kNotOrganized);
+}
+
+TEST_F(BadInput, UnorganizedVoxelCloudIsWhatDetectExpects)
+{
+  Cloud voxels;
+  cv::Mat bgr;
+  VoxelFilter().filter(cloud_, voxels, &bgr);
+  ASSERT_EQ(voxels.height, 1u);
+  PeopleDetectorParams params;
+  params.keep_rejected = true;
+  DetectionReport report;
+  const auto people = PeopleDetector(params).detect(voxels, bgr, k_, kRenderedFloor, nullptr, &report);
+  EXPECT_EQ(report.status, DetectionStatus::kOk);
+  EXPECT_EQ(people.size(), 1u);
+}
+
+TEST_F(BadInput, CloudWithoutColour)
+{
+  Cloud grey = cloud_;
+  for (auto& p : grey.points) p.rgba = 0;
+  EXPECT_EQ(statusOf(grey, k_, kRenderedFloor), DetectionStatus::kNoColour);
+}
+
+TEST_F(BadInput, ImageSizeDisagreesWithIntrinsics)
+{
+  CameraIntrinsics qvga = k_.scaledTo(320, 240);
+  EXPECT_EQ(statusOf(cloud_, qvga, kRenderedFloor), DetectionStatus::kImageMismatch);
+  Cloud voxels;
+  VoxelFilter().filter(cloud_, voxels);
+  DetectionReport report;
+  detector_.detect(voxels, cv::Mat(240, 320, CV_8UC3, cv::Scalar::all(90)), k_, kRenderedFloor, nullptr, &report);
+  EXPECT_EQ(report.status, DetectionStatus::kImageMismatch);
+  EXPECT_NE(report.reason.find("320x240"), std::string::npos) << report.reason;
+  detector_.detect(voxels, cv::Mat(480, 640, CV_8UC1, cv::Scalar::all(90)), k_, kRenderedFloor, nullptr, &report);
+  EXPECT_EQ(report.status, DetectionStatus::kImageMismatch);
+  detector_.detect(voxels, cv::Mat(), k_, kRenderedFloor, nullptr, &report);
+  EXPECT_EQ(report.status, DetectionStatus::kImageMismatch);
+}
+
+TEST_F(BadInput, InvalidGroundPlane)
+{
+  EXPECT_EQ(statusOf(cloud_, k_, GroundPlane()), DetectionStatus::kInvalidGround);
+  EXPECT_EQ(statusOf(cloud_, k_, GroundPlane(Eigen::Vector4f(0, std::nanf(""), 0, 1))), DetectionStatus::kInvalidGround);
+  EXPECT_EQ(statusOf(cloud_, k_, GroundPlane(Eigen::Vector4f(0, -1, 0, 0))), DetectionStatus::kInvalidGround);
+}
+
+TEST_F(BadInput, InvalidIntrinsics)
+{
+  CameraIntrinsics k = k_;
+  k.fx = 0;
+  Cloud voxels;
+  cv::Mat bgr;
+  VoxelFilter().filter(cloud_, voxels, &bgr);
+  DetectionReport report;
+  EXPECT_TRUE(detector_.detect(voxels, bgr, k, kRenderedFloor, nullptr, &report).empty());
+  EXPECT_EQ(report.status, DetectionStatus::kInvalidIntrinsics);
+}
+
+TEST_F(BadInput, InvalidVoxelParameters)
+{
+  VoxelFilterParams voxel;
+  voxel.voxel_size = 0;
+  DetectionReport report;
+  EXPECT_TRUE(detector_.detectOrganized(cloud_, k_, kRenderedFloor, voxel, nullptr, &report).empty());
+  EXPECT_EQ(report.status, DetectionStatus::kInvalidParameters);
+}
+
+TEST(PeopleDetectorSvm, MissingOrMalformedSvmFileThrowsNamingTheFile)
+{
+  PeopleDetectorParams params;
+  params.svm_file = "/nonexistent/svm.yaml";
+  try
+  {
+    PeopleDetector detector(params);
+    FAIL() << "no exception";
+  }
+  catch (const std::runtime_error& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/svm.yaml"), std::string::npos) << e.what();
+  }
+  // setParams keeps the working classifier when the new file fails.
+  PeopleDetector detector;
+  EXPECT_THROW(detector.setParams(params), std::runtime_error);
+  EXPECT_TRUE(detector.params().svm_file.empty());
+  EXPECT_FALSE(detector.classifier().usesPclSvm());
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
