@@ -32,3 +32,4 @@ duplicate_distance: 0.1          # m: two detections of one frame closer than th
 max_abs_coordinate: 1000.0       # m
 max_person_height: 3.0           # m
 sensor_timeout: 1.0                # wall-clock s without detections before /diagnostics calls a sensor stale
+predicted_box_timeout: 0.6       # s: a confirmed track unseen this long still gets a (thin) box where it is predicted

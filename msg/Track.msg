@@ -11,6 +11,8 @@ float32 height                  # metres
 float64 age                     # seconds since the track was created
 float64 time_since_detection    # seconds since the last associated detection
 float32 confidence              # detector confidence of the last associated detection
-bool has_box                    # box is valid (the person was seen in this frame)
+bool has_box                    # box is valid for this frame's image (sensor_frame)
+bool box_predicted              # the box is where the predicted position projects (not seen in this
+                                # frame: occluded or missed), not an associated detection's box
 string sensor_frame             # sensor whose image the box refers to
 sensor_msgs/RegionOfInterest box

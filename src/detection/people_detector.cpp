@@ -284,8 +284,18 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
       right = std::max(right, q_r.x() + half_voxel_px);
     }
     if (!(right > left)) continue;
+    // A person partly hidden or cut by the image edge projects narrower than a person is: then the
+    // box takes a person's usual width (a quarter of the height) centred under the head.
+    const float pixel_height = bottom_r.y() - top_r.y();
+    const float usual_width = kPersonWidthToHeight * pixel_height;
+    if (right - left < 0.8f * usual_width)
+    {
+      const float head_x = 0.5f * (top_r.x() + bottom_r.x());
+      left = head_x - 0.5f * usual_width;
+      right = head_x + 0.5f * usual_width;
+    }
     ImageBox upright;
-    upright.height = int(std::lround(bottom_r.y() - top_r.y()));
+    upright.height = int(std::lround(pixel_height));
     upright.width = int(std::lround(right - left));
     upright.x = int(std::lround(left));
     upright.y = int(std::lround(top_r.y()));

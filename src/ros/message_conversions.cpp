@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "rgbd_people_tracking/detection/people_detector.h"
+
 namespace rgbd_people_tracking
 {
 namespace
@@ -129,6 +131,62 @@ Track trackToMsg(const TrackOutput& track)
   msg.sensor_frame = track.sensor_frame;
   msg.box = toRoi(track.box);
   return msg;
+}
+
+ImageBox projectPersonBox(const Eigen::Vector2d& floor_position, double height,
+                          const Eigen::Isometry3d& sensor_from_fixed, const CameraIntrinsics& k)
+{
+  const Eigen::Vector3d foot = sensor_from_fixed * Eigen::Vector3d(floor_position.x(), floor_position.y(), 0.0);
+  const Eigen::Vector3d head = sensor_from_fixed * Eigen::Vector3d(floor_position.x(), floor_position.y(), height);
+  if (foot.z() < 0.3 || head.z() < 0.3)
+    return ImageBox();
+  const Eigen::Vector2d foot_px(k.fx * foot.x() / foot.z() + k.cx, k.fy * foot.y() / foot.z() + k.cy);
+  const Eigen::Vector2d head_px(k.fx * head.x() / head.z() + k.cx, k.fy * head.y() / head.z() + k.cy);
+  const Eigen::Vector2d axis = foot_px - head_px;
+  const double length = axis.norm(), breadth = kPersonWidthToHeight * length;
+  const Eigen::Vector2d centre = 0.5 * (foot_px + head_px);
+  // Upright in the image (landscape) or lying sideways (a sensor mounted in portrait).
+  const bool upright = std::abs(axis.y()) >= std::abs(axis.x());
+  const double w = upright ? breadth : length, h = upright ? length : breadth;
+  if (centre.x() < 0 || centre.y() < 0 || centre.x() >= k.width || centre.y() >= k.height)
+    return ImageBox();
+  const int x0 = std::max(0, int(std::lround(centre.x() - w / 2))), y0 = std::max(0, int(std::lround(centre.y() - h / 2)));
+  const int x1 = std::min(k.width, int(std::lround(centre.x() + w / 2)));
+  const int y1 = std::min(k.height, int(std::lround(centre.y() + h / 2)));
+  return x1 > x0 && y1 > y0 ? ImageBox{ x0, y0, x1 - x0, y1 - y0 } : ImageBox();
+}
+
+TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const DetectionArray& frame,
+                            const Eigen::Isometry3d* sensor_from_fixed, double predicted_box_timeout)
+{
+  std_msgs::Header header;
+  header.stamp = frame.header.stamp;
+  header.frame_id = frame.header.frame_id;
+  TrackArray out = trackArrayToMsg(tracks, header);
+  CameraIntrinsics k;
+  k.fx = frame.intrinsics[0];
+  k.cx = frame.intrinsics[2];
+  k.fy = frame.intrinsics[4];
+  k.cy = frame.intrinsics[5];
+  k.width = static_cast<int>(frame.image_width);
+  k.height = static_cast<int>(frame.image_height);
+  for (Track& t : out.tracks)
+  {
+    t.has_box = t.has_box && t.sensor_frame == frame.sensor_frame;
+    if (t.has_box || t.state == Track::NEW || !sensor_from_fixed || k.fx <= 0.0 ||
+        t.time_since_detection > predicted_box_timeout)
+      continue;
+    const ImageBox box =
+        projectPersonBox(Eigen::Vector2d(t.position.x, t.position.y), t.height > 0.5f ? t.height : 1.7,
+                         *sensor_from_fixed, k);
+    if (box.empty())
+      continue;
+    t.has_box = true;
+    t.box_predicted = true;
+    t.sensor_frame = frame.sensor_frame;
+    t.box = toRoi(box);
+  }
+  return out;
 }
 
 TrackArray trackArrayToMsg(const std::vector<TrackOutput>& tracks, const std_msgs::Header& header)

@@ -95,4 +95,8 @@ TrackerParams loadTrackerParams(const ParamReader& params)
   }
   return p;
 }
+double loadPredictedBoxTimeout(const ParamReader& params)
+{
+  return params.getDouble("predicted_box_timeout", 0.6, 0.0, 3600.0);
+}
 }  // namespace rgbd_people_tracking

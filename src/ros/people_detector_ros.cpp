@@ -172,6 +172,8 @@ std::optional<GroundPlane> PeopleDetectorRos::currentGround(const std::string& s
 
 void PeopleDetectorRos::cloudCallback(const RosCloudConstPtr& cloud)
 {
+  ROS_DEBUG_NAMED("zero_copy", "people_detector: receive cloud %p stamp %lu", static_cast<const void*>(cloud.get()),
+                  static_cast<unsigned long>(cloud->header.stamp));
   if (!tryProcess(cloud))
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -273,6 +275,8 @@ bool PeopleDetectorRos::tryProcess(const RosCloudConstPtr& cloud)
   header.frame_id = cloud->header.frame_id;
   DetectionArray::Ptr out(new DetectionArray(
       makeDetectionArray(people, header, fixed_frame_, fixed_from_sensor, intrinsics, *ground)));
+  ROS_DEBUG_NAMED("zero_copy", "people_detector: publish detections %p stamp %lu", static_cast<const void*>(out.get()),
+                  static_cast<unsigned long>(stamp.toNSec()));
   detections_pub_.publish(out);
   return true;
 }

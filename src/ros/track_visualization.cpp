@@ -101,23 +101,17 @@ visualization_msgs::MarkerArray makeTrackMarkers(const TrackArray& tracks, const
   return out;
 }
 
-void drawTracks(cv::Mat& bgr, const TrackArray& tracks, const std::string& image_frame,
-                const std::function<ImageBox(const Track&)>& project)
+void drawTracks(cv::Mat& bgr, const TrackArray& tracks, const std::string& image_frame)
 {
   for (const Track& t : tracks.tracks)
   {
-    ImageBox box;
-    const bool seen_here = t.has_box && t.sensor_frame == image_frame;
-    if (seen_here)
-      box = ImageBox{ int(t.box.x_offset), int(t.box.y_offset), int(t.box.width), int(t.box.height) };
-    else if (project)
-      box = project(t);
-    if (box.empty())
+    if (!t.has_box || t.sensor_frame != image_frame || t.box.width == 0 || t.box.height == 0)
       continue;
     const std_msgs::ColorRGBA c = colorForId(t.id);
     const cv::Scalar color(255 * c.b, 255 * c.g, 255 * c.r);
-    const int thickness = seen_here && t.state != Track::OCCLUDED ? 3 : 1;
-    cv::rectangle(bgr, cv::Rect(box.x, box.y, box.width, box.height), color, thickness);
+    const int thickness = t.box_predicted || t.state == Track::OCCLUDED ? 1 : 3;
+    const cv::Rect box(t.box.x_offset, t.box.y_offset, t.box.width, t.box.height);
+    cv::rectangle(bgr, box, color, thickness);
     cv::putText(bgr, std::to_string(t.id), cv::Point(box.x + 2, std::max(12, box.y - 4)), cv::FONT_HERSHEY_SIMPLEX,
                 0.6, color, 2);
   }

@@ -23,6 +23,7 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   trails_ = TrackTrails(static_cast<size_t>(params.getInt("trail_length", 60, 2, 100000)));
   const std::string image_topic = params.getString("image_topic", "/camera/rgb/image_color");
   sensor_timeout_ = params.getDouble("sensor_timeout", sensor_timeout_, 0.05, 3600.0);
+  predicted_box_timeout_ = loadPredictedBoxTimeout(params);
 
   tracker_.setWarningHandler([](const std::string& warning) { ROS_WARN_THROTTLE(5.0, "tracker: %s", warning.c_str()); });
 
@@ -110,6 +111,8 @@ void TrackerRos::imageCallback(const sensor_msgs::ImageConstPtr& image)
 
 void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
 {
+  ROS_DEBUG_NAMED("zero_copy", "tracker: receive detections %p stamp %lu", static_cast<const void*>(detections.get()),
+                  static_cast<unsigned long>(detections->header.stamp.toNSec()));
   if (detections->header.frame_id != fixed_frame_)
   {
     ROS_WARN_THROTTLE(5.0, "tracker: detections from '%s' are in frame '%s', not the fixed frame '%s'; ignoring them",
@@ -117,6 +120,19 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     return;
   }
   const double stamp = detections->header.stamp.toSec();
+  Eigen::Isometry3d sensor_from_fixed;  // for the boxes of people this sensor should see but did not detect
+  bool have_transform = false;
+  try
+  {
+    sensor_from_fixed = tf2::transformToEigen(
+        tf_buffer_.lookupTransform(detections->sensor_frame, fixed_frame_, detections->header.stamp));
+    have_transform = true;
+  }
+  catch (const tf2::TransformException& e)
+  {
+    ROS_WARN_THROTTLE(10.0, "tracker: no transform %s -> %s, so no predicted boxes for unseen people: %s",
+                      fixed_frame_.c_str(), detections->sensor_frame.c_str(), e.what());
+  }
   TrackArray::Ptr results(new TrackArray);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -127,12 +143,8 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections));
     if (tracker_.statistics().resets != resets_before)
       trails_.clear();  // the core reset itself (time went backwards); the trails follow
-    std_msgs::Header header;
-    header.stamp = detections->header.stamp;
-    header.frame_id = fixed_frame_;
-    *results = trackArrayToMsg(tracker_.tracks(), header);
-    for (Track& t : results->tracks)  // boxes only make sense for the sensor of this frame
-      t.has_box = t.has_box && t.sensor_frame == detections->sensor_frame;
+    *results = tracksAfterFrame(tracker_.tracks(), *detections, have_transform ? &sensor_from_fixed : nullptr,
+                                predicted_box_timeout_);
     trails_.update(*results);
     if (markers_pub_.getNumSubscribers() > 0)
       markers_pub_.publish(makeTrackMarkers(*results, trails_));
@@ -164,35 +176,7 @@ void TrackerRos::publishImage(const TrackArray& tracks, const DetectionArray& de
     ROS_WARN_THROTTLE(5.0, "tracker: cannot draw on the image (%s): %s", image->encoding.c_str(), e.what());
     return;
   }
-  Eigen::Isometry3d sensor_from_fixed = Eigen::Isometry3d::Identity();
-  bool have_transform = true;
-  try
-  {
-    sensor_from_fixed = tf2::transformToEigen(
-        tf_buffer_.lookupTransform(detections.sensor_frame, fixed_frame_, detections.header.stamp));
-  }
-  catch (const tf2::TransformException&)
-  {
-    have_transform = false;
-  }
-  const auto& K = detections.intrinsics;
-  auto project = [&](const Track& t) -> ImageBox {
-    if (!have_transform || K[0] <= 0.0)
-      return ImageBox();
-    const double height = t.height > 0.5f ? t.height : 1.7;
-    const Eigen::Vector3d foot = sensor_from_fixed * Eigen::Vector3d(t.position.x, t.position.y, 0.0);
-    const Eigen::Vector3d head = sensor_from_fixed * Eigen::Vector3d(t.position.x, t.position.y, height);
-    if (foot.z() < 0.3 || head.z() < 0.3)
-      return ImageBox();
-    const double u_foot = K[0] * foot.x() / foot.z() + K[2], v_foot = K[4] * foot.y() / foot.z() + K[5];
-    const double u_head = K[0] * head.x() / head.z() + K[2], v_head = K[4] * head.y() / head.z() + K[5];
-    const double h = std::hypot(u_foot - u_head, v_foot - v_head);
-    ImageBox box{ int((u_foot + u_head) / 2 - h / 4), int(std::min(v_head, v_foot)), int(h / 2), int(h) };
-    const bool inside = box.x + box.width > 0 && box.y + box.height > 0 && box.x < int(detections.image_width) &&
-                        box.y < int(detections.image_height);
-    return inside ? box : ImageBox();
-  };
-  drawTracks(canvas->image, tracks, detections.sensor_frame, project);
+  drawTracks(canvas->image, tracks, detections.sensor_frame);
   image_pub_.publish(canvas->toImageMsg());
 }
 }  // namespace rgbd_people_tracking

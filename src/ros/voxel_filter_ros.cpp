@@ -54,6 +54,10 @@ void VoxelFilterRos::cloudCallback(const RosCloudConstPtr& cloud)
     filter_.filter(*cloud, *output);
   }
   output->header = cloud->header;
+  // The architecture benchmark enables this logger to show that a nodelet in the same manager receives
+  // this very object (the same address), i.e. that no copy happens between nodelets.
+  ROS_DEBUG_NAMED("zero_copy", "voxel_filter: publish cloud %p stamp %lu", static_cast<const void*>(output.get()),
+                  static_cast<unsigned long>(output->header.stamp));
   if (!cloud->empty() && output->empty())
     ROS_WARN_THROTTLE(5.0, "voxel_filter: no finite point within %.1f to %.1f m in the cloud on %s",
                       filter_.params().min_depth, filter_.params().max_depth, cloud_sub_.getTopic().c_str());

@@ -161,6 +161,7 @@ int main(int argc, char** argv)
   VoxelFilterParams voxel_params;
   PeopleDetectorParams detector_params;
   TrackerParams tracker_params;
+  double predicted_box_timeout = 0.0;
   try
   {
     auto complain = [](const std::string& m) { std::cerr << "track_bag: " << m << "\n"; };
@@ -170,6 +171,7 @@ int main(int argc, char** argv)
     voxel_params = loadVoxelFilterParams(ParamReader(voxel_source, complain));
     detector_params = loadPeopleDetectorParams(ParamReader(detector_source, complain));
     tracker_params = loadTrackerParams(ParamReader(tracker_source, complain));
+    predicted_box_timeout = loadPredictedBoxTimeout(ParamReader(tracker_source, complain));
   }
   catch (const std::exception& e)
   {
@@ -289,13 +291,14 @@ int main(int argc, char** argv)
     header.frame_id = f.cloud->header.frame_id;
     const DetectionArray array = makeDetectionArray(people, header, fixed_frame, fixed_from_sensor, intrinsics, ground);
     tracker.processFrame(stamp.toSec(), array.sensor_frame, trackerDetectionsFromMsg(array));
-    for (const TrackOutput& track : tracker.tracks())
+    const Eigen::Isometry3d sensor_from_fixed = fixed_from_sensor.inverse();
+    for (const Track& track : tracksAfterFrame(tracker.tracks(), array, &sensor_from_fixed, predicted_box_timeout).tracks)
     {
-      if (!track.has_box || track.sensor_frame != array.sensor_frame || track.state == TrackState::New)
+      if (!track.has_box || track.state == Track::NEW)
         continue;
-      out << frame_index << ',' << track.id << ',' << track.box.x << ',' << track.box.y << ',' << track.box.width
-          << ',' << track.box.height << ',' << track.confidence << ',' << track.position.x() << ','
-          << track.position.y() << ",0\n";
+      out << frame_index << ',' << track.id << ',' << track.box.x_offset << ',' << track.box.y_offset << ','
+          << track.box.width << ',' << track.box.height << ',' << track.confidence << ',' << track.position.x << ','
+          << track.position.y << ",0\n";
       ++lines;
     }
     ++frames_done;

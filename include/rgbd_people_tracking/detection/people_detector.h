@@ -17,6 +17,9 @@ namespace rgbd_people_tracking
 // 0.5 to the people and 1.2 to the rest. PCL's SVM has its own scale: its reference run uses -1.5.
 constexpr float kDefaultOpenCvHogThreshold = -1.0f;
 constexpr float kDefaultPclSvmThreshold = -1.5f;
+// Width of a person's image box over its height (arms and gait included), when the person's
+// points do not show it (partly hidden, cut by the image edge, or only predicted by the tracker).
+constexpr float kPersonWidthToHeight = 0.25f;
 
 struct PeopleDetectorParams
 {

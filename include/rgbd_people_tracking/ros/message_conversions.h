@@ -36,4 +36,16 @@ std::vector<TrackerDetection> trackerDetectionsFromMsg(const DetectionArray& arr
 
 Track trackToMsg(const TrackOutput& track);
 TrackArray trackArrayToMsg(const std::vector<TrackOutput>& tracks, const std_msgs::Header& header);
+
+// The image box of a person `height` tall standing at `floor_position` (fixed frame), in a camera at
+// `sensor_from_fixed`; empty when the person is behind the camera or outside the image.
+ImageBox projectPersonBox(const Eigen::Vector2d& floor_position, double height,
+                          const Eigen::Isometry3d& sensor_from_fixed, const CameraIntrinsics& intrinsics);
+
+// The tracks as published after one sensor frame: a track has a box in that sensor's image only,
+// its associated detection's box, or else (confirmed tracks unseen for at most
+// `predicted_box_timeout` s, when `sensor_from_fixed` is known) the box its predicted position
+// projects to (box_predicted).
+TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const DetectionArray& frame,
+                            const Eigen::Isometry3d* sensor_from_fixed, double predicted_box_timeout);
 }  // namespace rgbd_people_tracking

@@ -12,4 +12,6 @@ namespace rgbd_people_tracking
 VoxelFilterParams loadVoxelFilterParams(const ParamReader& params);
 PeopleDetectorParams loadPeopleDetectorParams(const ParamReader& params);
 TrackerParams loadTrackerParams(const ParamReader& params);
+// How long (s) an unseen confirmed track keeps a predicted box in the published tracks.
+double loadPredictedBoxTimeout(const ParamReader& params);
 }  // namespace rgbd_people_tracking

@@ -4,7 +4,6 @@
 
 #include <map>
 #include <deque>
-#include <functional>
 #include <opencv2/core.hpp>
 #include <std_msgs/ColorRGBA.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -33,9 +32,6 @@ private:
 
 visualization_msgs::MarkerArray makeTrackMarkers(const TrackArray& tracks, const TrackTrails& trails);
 
-// Draws each track on `bgr`: its detection box when it has one from this image, else its
-// predicted box from `project` (a person of the track's height standing at its position, in pixels;
-// returns an empty box when out of view).
-void drawTracks(cv::Mat& bgr, const TrackArray& tracks, const std::string& image_frame,
-                const std::function<ImageBox(const Track&)>& project);
+// Draws each track that has a box in this image: thick when detected, thin when predicted or occluded.
+void drawTracks(cv::Mat& bgr, const TrackArray& tracks, const std::string& image_frame);
 }  // namespace rgbd_people_tracking

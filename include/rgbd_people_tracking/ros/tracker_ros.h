@@ -40,6 +40,7 @@ private:
   ros::Subscriber detections_sub_, image_sub_;
   ros::Publisher results_pub_, markers_pub_, image_pub_, diagnostics_pub_;
   ros::WallTimer diagnostics_timer_;
+  double predicted_box_timeout_ = 0.0;
   double sensor_timeout_ = 1.0;  // wall-clock s without detections before a sensor is reported stale
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<TrackerConfig>> reconfigure_server_;

@@ -10,6 +10,7 @@ options or any source file of the renderer change (a hash of them is stored besi
 """
 import hashlib
 import os
+import shutil
 import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -64,8 +65,11 @@ def rendered_scenario(name_or_path, frames=None, resolution=None, directory=None
     if stamp.is_file() and stamp.read_text().strip() == fingerprint and all(
             p.is_file() for p in (result.bag, result.ground_truth, result.frames)):
         return result
-    out.mkdir(parents=True, exist_ok=True)
-    stamp.unlink(missing_ok=True)
-    render_scenario(scenario, out, progress=sys.stderr.isatty() if progress is None else progress)
-    stamp.write_text(fingerprint + '\n')
+    # Render beside the cache entry and swap it in, so an interrupted render never looks complete.
+    staging = out.with_name(f'{out.name}.rendering-{os.getpid()}')
+    shutil.rmtree(staging, ignore_errors=True)
+    render_scenario(scenario, staging, progress=sys.stderr.isatty() if progress is None else progress)
+    (staging / 'fingerprint.txt').write_text(fingerprint + '\n')
+    shutil.rmtree(out, ignore_errors=True)
+    staging.rename(out)
     return result
