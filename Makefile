@@ -28,23 +28,23 @@ help:
 deps: $(WS)/.apt-done $(VENV)/.requirements-done
 
 $(WS)/.apt-done: dependencies/apt.txt
-	mkdir -p "$(WS)"
+	@mkdir -p "$(WS)"
 	missing=$$(grep -v '^#' dependencies/apt.txt | xargs -n1 | while read p; do \
 	  dpkg-query -W -f='$${Status}\n' "$$p" 2>/dev/null | grep -q 'ok installed' || echo "$$p"; done)
 	if [ -n "$$missing" ]; then
 	  echo "Installing Debian packages: $$missing"
 	  $(SUDO) apt-get update -qq
-	  DEBIAN_FRONTEND=noninteractive $(SUDO) -E apt-get install -y -qq --no-install-recommends $$missing
+	  $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing
 	fi
 	touch "$@"
 
 $(VENV)/.requirements-done: dependencies/requirements.txt $(WS)/.apt-done
-	[ -x "$(VENV)/bin/python" ] || /usr/bin/python3 -m venv --system-site-packages "$(VENV)"
+	@[ -x "$(VENV)/bin/python" ] || /usr/bin/python3 -m venv --system-site-packages "$(VENV)"
 	"$(VENV)/bin/pip" install -q --disable-pip-version-check -r dependencies/requirements.txt
 	touch "$@"
 
 build: deps
-	mkdir -p "$(WS)/src" "$(ARTIFACTS)"
+	@mkdir -p "$(WS)/src" "$(ARTIFACTS)"
 	ln -sfn "$(SRC)" "$(WS)/src/rgbd_people_tracking"
 	export PATH="$(VENV)/bin:/usr/bin:$$PATH"
 	echo "Building in $(WS) (log: $(ARTIFACTS)/build.log)"
@@ -53,7 +53,7 @@ build: deps
 	  { grep -E -B2 -A8 'error|Error' "$(ARTIFACTS)/build.log" | head -80; echo "catkin_make failed (see $(ARTIFACTS)/build.log)"; exit 1; }
 
 test: build
-	$(ROS_ENV)
+	@$(ROS_ENV)
 	mkdir -p "$(ARTIFACTS)"
 	rm -rf "$(WS)/build/test_results"
 	(cd "$(WS)" && catkin_make -j$(JOBS) tests) > "$(ARTIFACTS)/build-tests.log" 2>&1 || { tail -50 "$(ARTIFACTS)/build-tests.log"; exit 1; }
@@ -66,7 +66,7 @@ test: build
 	python test/summarize_results.py "$(WS)/build/test_results"
 
 demo: build
-	$(ROS_ENV)
+	@$(ROS_ENV)
 	mkdir -p "$(ARTIFACTS)"
 	rosrun rgbd_people_tracking demo
 
@@ -76,18 +76,18 @@ BENCHES := bench-detector bench-tracker bench-accuracy
 bench: $(BENCHES)
 
 bench-detector: build
-	$(ROS_ENV)
+	@$(ROS_ENV)
 	mkdir -p "$(ARTIFACTS)/bench"
 	rosrun rgbd_people_tracking benchmark_detector | tee "$(ARTIFACTS)/bench/detector.md"
 
 bench-tracker: build
-	$(ROS_ENV)
+	@$(ROS_ENV)
 	mkdir -p "$(ARTIFACTS)/bench"
 	rosrun rgbd_people_tracking benchmark_tracker | tee "$(ARTIFACTS)/bench/tracker.md"
 
 bench-accuracy: build
-	$(ROS_ENV)
+	@$(ROS_ENV)
 	rosrun rgbd_people_tracking benchmark_accuracy
 
 clean:
-	rm -rf "$(WS)"
+	@rm -rf "$(WS)"

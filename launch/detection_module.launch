@@ -19,6 +19,7 @@
   <arg name="depth_images" default="false"/>            <!-- build the cloud from depth + RGB images -->
   <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>  <!-- or pcl/VoxelGrid -->
   <arg name="respawn" default="false"/>
+  <arg name="respawn_delay" default="0"/>               <!-- s before a crashed stage is restarted -->
   <arg name="output" default="log"/>
 
   <arg name="nodelet_mode" value="$(eval ('load ' if use_nodelets else 'standalone '))"/>
@@ -27,7 +28,7 @@
   <group ns="$(arg camera)">
     <!-- depth_image_proc: organized XYZRGB cloud from the registered depth image and the RGB image -->
     <node if="$(arg depth_images)" pkg="nodelet" type="nodelet" name="points_xyzrgb" output="$(arg output)"
-          args="$(arg nodelet_mode) depth_image_proc/point_cloud_xyzrgb $(arg nodelet_manager)" respawn="$(arg respawn)">
+          args="$(arg nodelet_mode) depth_image_proc/point_cloud_xyzrgb $(arg nodelet_manager)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
       <remap from="rgb/image_rect_color" to="rgb/image_color"/>
       <remap from="depth_registered/image_rect" to="depth_registered/image_raw"/>
     </node>
@@ -42,7 +43,7 @@
       <param name="keep_alive" value="$(arg respawn)"/>
     </node>
 
-    <node pkg="nodelet" type="nodelet" name="voxel_grid" output="$(arg output)" respawn="$(arg respawn)"
+    <node pkg="nodelet" type="nodelet" name="voxel_grid" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
           args="$(arg nodelet_mode) $(arg voxel_filter) $(arg nodelet_manager)">
       <rosparam file="$(find rgbd_people_tracking)/config/voxel_filter.yaml" command="load"/>
       <!-- pcl/VoxelGrid's own names for the same settings -->
@@ -53,7 +54,7 @@
       <remap from="~input" to="depth_registered/points"/>
     </node>
 
-    <node pkg="nodelet" type="nodelet" name="people_detector" output="$(arg output)" respawn="$(arg respawn)"
+    <node pkg="nodelet" type="nodelet" name="people_detector" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
           args="$(arg nodelet_mode) rgbd_people_tracking/people_detector $(arg nodelet_manager)">
       <rosparam file="$(find rgbd_people_tracking)/config/people_detector.yaml" command="load"/>
       <param name="fixed_frame" value="$(arg fixed_frame)"/>
