@@ -71,7 +71,7 @@ demo: build
 	rosrun rgbd_people_tracking demo
 
 # Benchmarks print markdown tables (and keep them in $(ARTIFACTS)/bench); `make bench-detector` etc. run one.
-BENCHES := bench-detector bench-tracker bench-accuracy
+BENCHES := bench-detector bench-tracker bench-render bench-accuracy bench-architecture
 .PHONY: bench $(BENCHES)
 bench: $(BENCHES)
 
@@ -85,9 +85,18 @@ bench-tracker: build
 	mkdir -p "$(ARTIFACTS)/bench"
 	rosrun rgbd_people_tracking benchmark_tracker | tee "$(ARTIFACTS)/bench/tracker.md"
 
+bench-render: build
+	@$(ROS_ENV)
+	mkdir -p "$(ARTIFACTS)/bench"
+	python -m rgbd_people_tracking.harness.benchmark | tee "$(ARTIFACTS)/bench/render.md"
+
 bench-accuracy: build
 	@$(ROS_ENV)
 	rosrun rgbd_people_tracking benchmark_accuracy
+
+bench-architecture: build
+	@$(ROS_ENV)
+	rosrun rgbd_people_tracking benchmark_architecture
 
 clean:
 	@rm -rf "$(WS)"

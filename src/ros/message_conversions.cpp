@@ -26,18 +26,25 @@ sensor_msgs::RegionOfInterest toRoi(const ImageBox& box)
   roi.height = std::max(0, box.height);
   return roi;
 }
+
+// From a row-major 3x3 camera matrix (CameraInfo.K, DetectionArray.intrinsics).
+template <typename Matrix>
+CameraIntrinsics intrinsicsFromMatrix(const Matrix& K, uint32_t width, uint32_t height)
+{
+  CameraIntrinsics k;
+  k.fx = K[0];
+  k.cx = K[2];
+  k.fy = K[4];
+  k.cy = K[5];
+  k.width = static_cast<int>(width);
+  k.height = static_cast<int>(height);
+  return k;
+}
 }  // namespace
 
 CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
 {
-  CameraIntrinsics k;
-  k.fx = info.K[0];
-  k.cx = info.K[2];
-  k.fy = info.K[4];
-  k.cy = info.K[5];
-  k.width = static_cast<int>(info.width);
-  k.height = static_cast<int>(info.height);
-  return k;
+  return intrinsicsFromMatrix(info.K, info.width, info.height);
 }
 
 GroundPlane groundPlaneFromMsg(const GroundPlaneStamped& msg)
@@ -163,13 +170,7 @@ TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const Detect
   header.stamp = frame.header.stamp;
   header.frame_id = frame.header.frame_id;
   TrackArray out = trackArrayToMsg(tracks, header);
-  CameraIntrinsics k;
-  k.fx = frame.intrinsics[0];
-  k.cx = frame.intrinsics[2];
-  k.fy = frame.intrinsics[4];
-  k.cy = frame.intrinsics[5];
-  k.width = static_cast<int>(frame.image_width);
-  k.height = static_cast<int>(frame.image_height);
+  const CameraIntrinsics k = intrinsicsFromMatrix(frame.intrinsics, frame.image_width, frame.image_height);
   for (Track& t : out.tracks)
   {
     t.has_box = t.has_box && t.sensor_frame == frame.sensor_frame;

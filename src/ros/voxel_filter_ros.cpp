@@ -1,5 +1,7 @@
 #include "rgbd_people_tracking/ros/voxel_filter_ros.h"
 
+#include <pcl/console/print.h>
+#include <pcl_conversions/pcl_conversions.h>
 #include <pcl_ros/point_cloud.h>
 
 #include "rgbd_people_tracking/ros/parameters.h"
@@ -20,8 +22,9 @@ VoxelFilterRos::VoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh) :
   reconfigure_server_->setCallback(boost::bind(&VoxelFilterRos::reconfigure, this, boost::placeholders::_1,
                                                boost::placeholders::_2));
 
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);  // the missing-field case is reported above
   output_pub_ = private_nh_.advertise<Cloud>("output", 1);
-  cloud_sub_ = private_nh_.subscribe<Cloud>("input", 1, &VoxelFilterRos::cloudCallback, this);
+  cloud_sub_ = private_nh_.subscribe("input", 1, &VoxelFilterRos::cloudCallback, this);
 }
 
 void VoxelFilterRos::reconfigure(VoxelFilterConfig& config, uint32_t)
@@ -40,11 +43,32 @@ void VoxelFilterRos::reconfigure(VoxelFilterConfig& config, uint32_t)
   filter_.setParams(p);
 }
 
-void VoxelFilterRos::cloudCallback(const RosCloudConstPtr& cloud)
+void VoxelFilterRos::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& message)
 {
+  // The input arrives serialized (driver, bag, depth_image_proc), so checking its fields before
+  // the conversion costs nothing; the output goes on as a shared pointer.
+  bool has_xyz[3] = { false, false, false }, has_rgb = false;
+  for (const sensor_msgs::PointField& f : message->fields)
+  {
+    for (int i = 0; i < 3; ++i)
+      has_xyz[i] = has_xyz[i] || f.name == std::string(1, char('x' + i));
+    has_rgb = has_rgb || f.name == "rgb" || f.name == "rgba";
+  }
+  if (!has_xyz[0] || !has_xyz[1] || !has_xyz[2])
+  {
+    ROS_ERROR_THROTTLE(5.0, "voxel_filter: the cloud on %s has no x, y, z fields; ignoring it",
+                       cloud_sub_.getTopic().c_str());
+    return;
+  }
+  if (!has_rgb)
+    ROS_WARN_THROTTLE(30.0, "voxel_filter: the cloud on %s has no rgb field; the voxels are black (the detector "
+                            "takes colours from the RGB image)", cloud_sub_.getTopic().c_str());
+  Cloud converted;
+  pcl::fromROSMsg(*message, converted);
+  const Cloud* cloud = &converted;
   if (cloud->empty())
     ROS_WARN_THROTTLE(5.0, "voxel_filter: received an empty cloud on %s (frame '%s'); publishing an empty one",
-                      cloud_sub_.getTopic().c_str(), cloud->header.frame_id.c_str());
+                      cloud_sub_.getTopic().c_str(), message->header.frame_id.c_str());
   else if (!cloud->isOrganized())
     ROS_WARN_THROTTLE(30.0, "voxel_filter: the cloud on %s is not organized (%ux%u); filtering it anyway, more "
                             "slowly", cloud_sub_.getTopic().c_str(), cloud->width, cloud->height);
@@ -53,7 +77,7 @@ void VoxelFilterRos::cloudCallback(const RosCloudConstPtr& cloud)
     std::lock_guard<std::mutex> lock(mutex_);
     filter_.filter(*cloud, *output);
   }
-  output->header = cloud->header;
+  output->header = pcl_conversions::toPCL(message->header);
   // The architecture benchmark enables this logger to show that a nodelet in the same manager receives
   // this very object (the same address), i.e. that no copy happens between nodelets.
   ROS_DEBUG_NAMED("zero_copy", "voxel_filter: publish cloud %p stamp %lu", static_cast<const void*>(output.get()),

@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
 
 #include "rgbd_people_tracking/VoxelFilterConfig.h"
 #include "rgbd_people_tracking/detection/voxel_filter.h"
@@ -22,7 +23,7 @@ public:
   VoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh);
 
 private:
-  void cloudCallback(const RosCloudConstPtr& cloud);
+  void cloudCallback(const sensor_msgs::PointCloud2ConstPtr& message);
   void reconfigure(VoxelFilterConfig& config, uint32_t level);
 
   ros::NodeHandle nh_, private_nh_;

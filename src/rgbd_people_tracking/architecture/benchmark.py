@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from .graph_runs import run_scenario
+from .latency_probe import latencies_ms
 from .topic_bandwidth import TrafficCounter
 from .virtual_hosts import VirtualHosts, network_namespaces_available
 
@@ -64,9 +65,11 @@ class RateResult:
     detector_frames: int = 0
     tracker_frames: int = 0
     per_sensor: dict = field(default_factory=dict)
-    latency_ms: list = field(default_factory=list)   # sensor stamp -> /tracker/results, per frame
+    latency_ms: list = field(default_factory=list)   # sensor -> /tracker/results (wall clock), per frame
     wall_seconds: float = 0.0
     error: str = ''
+    runs: int = 1
+    run_fps: list = field(default_factory=list)      # detector fps of each run when combined
 
     @property
     def input_seconds(self):
@@ -80,6 +83,31 @@ class RateResult:
     def latency(self, percentile):
         return float(np.percentile(self.latency_ms, percentile)) if self.latency_ms else float('nan')
 
+    def fps_text(self):
+        """Detector fps, with the spread over repeated runs."""
+        text = f'{self.fps(self.detector_frames):.1f}'
+        if len(self.run_fps) > 1:
+            text += f' ({min(self.run_fps):.1f} to {max(self.run_fps):.1f})'
+        return text
+
+    @staticmethod
+    def combine(results):
+        """Repeated runs of one configuration as one result: frames summed, latencies pooled."""
+        ok = [r for r in results if not r.error]
+        if not ok:
+            return results[0]
+        combined = RateResult(ok[0].label, sum(r.input_frames for r in ok),
+                              detector_frames=sum(r.detector_frames for r in ok),
+                              tracker_frames=sum(r.tracker_frames for r in ok),
+                              per_sensor={k: sum(r.per_sensor.get(k, 0) for r in ok) for k in ok[0].per_sensor},
+                              latency_ms=[x for r in ok for x in r.latency_ms],
+                              wall_seconds=sum(r.wall_seconds for r in ok), runs=len(ok),
+                              run_fps=[r.fps(r.detector_frames) for r in ok])
+        failed = [r.error for r in results if r.error]
+        if failed:
+            combined.label += f' ({len(failed)} of {len(results)} runs failed: {failed[0]})'
+        return combined
+
 
 def frames_per_sensor(scenario, cameras):
     from ..harness import mot_files
@@ -87,16 +115,21 @@ def frames_per_sensor(scenario, cameras):
     return {c: sum(1 for f in frames if f.namespace == c) for c in cameras}
 
 
-def rate_result(label, scenario, cameras, run):
+def latency_probe(work, cameras):
+    """A latency_probe process for run_scenario(probes=...), and where it writes."""
+    out = Path(work) / 'arrivals.json'
+    return ('latency_probe', [sys.executable, '-m', f'{__package__}.latency_probe', '--cameras', *cameras,
+                              '--out', str(out)]), out
+
+
+def rate_result(label, scenario, cameras, run, arrivals_file):
     inputs = frames_per_sensor(scenario, cameras)
     result = RateResult(label, sum(inputs.values()), per_sensor=dict.fromkeys(cameras, 0), wall_seconds=run.wall_seconds)
     recorded = run.run
-    last_input_ns = max(a.stamp_ns for arrivals in recorded.detections.values() for a in arrivals) \
-        if recorded.detections else None
     result.detector_frames = recorded.detection_frames()
     result.tracker_frames = len(recorded.tracks)
     result.per_sensor = {c: recorded.detection_frames(f'{c}_rgb_optical_frame') for c in cameras}
-    result.latency_ms = [1e3 * x for x in recorded.latencies(recorded.tracks, until_ns=last_input_ns)]
+    result.latency_ms = latencies_ms(json.loads(Path(arrivals_file).read_text()), cameras)
     return result
 
 
@@ -115,6 +148,7 @@ def zero_copy_hops(log_text):
 
 
 def zero_copy_environment(work_dir):
+    Path(work_dir).mkdir(parents=True, exist_ok=True)
     config = Path(work_dir) / 'rosconsole_zero_copy.config'
     config.write_text('log4j.logger.ros=INFO\nlog4j.logger.ros.roscpp.superdebug=WARN\n'
                       f'log4j.logger.{ZERO_COPY_LOGGER}=DEBUG\n')
@@ -123,25 +157,36 @@ def zero_copy_environment(work_dir):
 
 # --- the runs ------------------------------------------------------------------------------------------
 
-def measure_table2(out_dir, frames, log):
+def measure_table2(out_dir, frames, repeats, log):
+    """Each configuration `repeats` times, the configurations interleaved so that the machine's other
+    load spreads over all of them."""
     from ..harness.scenario_cache import rendered_scenario
-    results, zero_copy = {}, {}
+    scenarios = {}
     for resolution in RESOLUTIONS:
         log(f'rendering {BENCHMARK_SCENARIO.name} at {resolution} (cached after the first time)')
-        scenario = rendered_scenario(BENCHMARK_SCENARIO, frames=frames, resolution=resolution)
-        for mode in ('nodes', 'nodelets'):
-            label = f'{mode} {resolution}'
-            work = out_dir / 'runs' / f'table2_{mode}_{resolution}'
-            log(f'Table 2: {label}')
-            try:
-                run = run_scenario(scenario, work, ['camera'], use_nodelets=(mode == 'nodelets'),
-                                   extra_args={'depth_images': 'true'}, graph_env=zero_copy_environment(work))
-                results[(mode, resolution)] = rate_result(label, scenario, ['camera'], run)
-                zero_copy[(mode, resolution)] = zero_copy_hops((run.log_dir / 'graph.log').read_text(errors='replace'))
-            except Exception as err:  # one failed run should not cost the others
-                results[(mode, resolution)] = RateResult(label, frames, error=_short_error(err))
-                log(traceback.format_exc())
-    return results, zero_copy
+        scenarios[resolution] = rendered_scenario(BENCHMARK_SCENARIO, frames=frames, resolution=resolution)
+    runs, zero_copy = {}, {}
+    for repeat in range(repeats):
+        for resolution in RESOLUTIONS:
+            for mode in ('nodes', 'nodelets'):
+                label = f'{mode} {resolution}'
+                work = out_dir / 'runs' / f'table2_{mode}_{resolution}_run{repeat + 1}'
+                log(f'Table 2: {label}, run {repeat + 1} of {repeats}')
+                try:
+                    probe, arrivals = latency_probe(work, ['camera'])
+                    run = run_scenario(scenarios[resolution], work, ['camera'], use_nodelets=(mode == 'nodelets'),
+                                       extra_args={'depth_images': 'true'}, graph_env=zero_copy_environment(work),
+                                       probes=[probe])
+                    result = rate_result(label, scenarios[resolution], ['camera'], run, arrivals)
+                    hops = zero_copy_hops((run.log_dir / 'graph.log').read_text(errors='replace'))
+                    for topic, (both, same, example) in hops.items():
+                        total = zero_copy.setdefault((mode, resolution), {}).get(topic, (0, 0, None))
+                        zero_copy[(mode, resolution)][topic] = (total[0] + both, total[1] + same, total[2] or example)
+                except Exception as err:  # one failed run should not cost the others
+                    result = RateResult(label, frames, error=_short_error(err))
+                    log(traceback.format_exc())
+                runs.setdefault((mode, resolution), []).append(result)
+    return {key: RateResult.combine(results) for key, results in runs.items()}, zero_copy
 
 
 def measure_table1(out_dir, frames, log):
@@ -164,30 +209,35 @@ def measure_table1(out_dir, frames, log):
     return traffic
 
 
-def measure_table5(out_dir, frames, log):
+def measure_table5(out_dir, frames, repeats, log):
     from ..harness.scenario_cache import rendered_scenario
     scenario = rendered_scenario('three_sensors', frames=frames)
     cameras = ['cam1', 'cam2', 'cam3']
     setups = [('one stream', ['cam1'], False), ('three streams, one host', cameras, False),
               ('three streams, three hosts', cameras, True)]
-    results = {}
-    for label, streams, distributed in setups:
-        work = out_dir / 'runs' / ('table5_' + label.replace(', ', '_').replace(' ', '_'))
-        log(f'Table 5: {label}')
-        try:
-            if distributed:
-                available, why = network_namespaces_available()
-                if not available:
-                    raise RuntimeError(f'skipped: {why}')
-                with VirtualHosts(streams, work / 'net') as hosts:
-                    run = run_scenario(scenario, work, streams, hosts=hosts, extra_args={'depth_images': 'true'})
-            else:
-                run = run_scenario(scenario, work, streams, extra_args={'depth_images': 'true'})
-            results[label] = rate_result(label, scenario, streams, run)
-        except Exception as err:
-            results[label] = RateResult(label, 0, error=_short_error(err))
-            log(traceback.format_exc())
-    return results
+    runs = {}
+    for repeat in range(repeats):
+        for label, streams, distributed in setups:
+            work = out_dir / 'runs' / ('table5_' + label.replace(', ', '_').replace(' ', '_') + f'_run{repeat + 1}')
+            log(f'Table 5: {label}, run {repeat + 1} of {repeats}')
+            try:
+                work.mkdir(parents=True, exist_ok=True)
+                probe, arrivals = latency_probe(work, streams)
+                if distributed:
+                    available, why = network_namespaces_available()
+                    if not available:
+                        raise RuntimeError(f'skipped: {why}')
+                    with VirtualHosts(streams, work / 'net') as hosts:
+                        run = run_scenario(scenario, work, streams, hosts=hosts, extra_args={'depth_images': 'true'},
+                                           probes=[probe])
+                else:
+                    run = run_scenario(scenario, work, streams, extra_args={'depth_images': 'true'}, probes=[probe])
+                result = rate_result(label, scenario, streams, run, arrivals)
+            except Exception as err:
+                result = RateResult(label, 0, error=_short_error(err))
+                log(traceback.format_exc())
+            runs.setdefault(label, []).append(result)
+    return {label: RateResult.combine(results) for label, results in runs.items()}
 
 
 def _short_error(err):
@@ -201,8 +251,8 @@ def _number(value, digits=1):
 
 
 def table2_markdown(results):
-    lines = ['| depth | mode | input | achieved fps | dropped | tracker fps | latency median / p95 (ms) | paper fps |',
-             '|---|---|---:|---:|---:|---:|---:|---:|']
+    lines = ['| depth | mode | input (all runs) | achieved fps (spread over runs) | dropped | tracker fps | '
+             'latency median / p95 (ms) | paper fps |', '|---|---|---:|---:|---:|---:|---:|---:|']
     for resolution in RESOLUTIONS:
         for mode in ('nodes', 'nodelets'):
             r = results.get((mode, resolution))
@@ -212,8 +262,9 @@ def table2_markdown(results):
             if r.error:
                 lines.append(f'| {resolution.upper()} | {mode} | {INPUT_RATE:.0f} Hz | failed: {r.error} | | | | {paper} |')
                 continue
-            lines.append(f'| {resolution.upper()} | {mode} | {r.input_frames} frames at {INPUT_RATE:.0f} Hz | '
-                         f'{r.fps(r.detector_frames):.1f} | {r.input_frames - r.detector_frames} | '
+            note = r.label[len(f'{mode} {resolution}'):]  # failed runs, if any
+            lines.append(f'| {resolution.upper()} | {mode}{note} | {r.input_frames} frames at {INPUT_RATE:.0f} Hz | '
+                         f'{r.fps_text()} | {r.input_frames - r.detector_frames} | '
                          f'{r.fps(r.tracker_frames):.1f} | {_number(r.latency(50), 0)} / {_number(r.latency(95), 0)} | '
                          f'{paper} |')
     return '\n'.join(lines)
@@ -229,20 +280,31 @@ def zero_copy_markdown(zero_copy):
     return '\n'.join(lines)
 
 
+GRAPH_TOPICS = ['/camera/depth_registered/image_raw', '/camera/rgb/image_color', '/camera/rgb/image_color/compressed',
+                '/camera/rgb/camera_info', '/camera/depth_registered/camera_info', '/camera/depth_registered/points',
+                '/camera/voxel_grid/output', '/detector/output', '/tracker/results', '/tracker/markers',
+                '/tracker/image', '/diagnostics', '/tf', '/tf_static']
+
+
 def _traffic_row_order(topic):
-    order = ['/camera/depth_registered/image_raw', '/camera/rgb/image_color', '/camera/rgb/image_color/compressed',
-             '/camera/rgb/camera_info', '/camera/depth_registered/camera_info', '/camera/depth_registered/points',
-             '/camera/voxel_grid/output', '/detector/output', '/tracker/results', '/tracker/markers',
-             '/tracker/image', '/diagnostics', '/tf', '/tf_static']
-    return (order.index(topic) if topic in order else len(order), topic)
+    return (GRAPH_TOPICS.index(topic) if topic in GRAPH_TOPICS else len(GRAPH_TOPICS), topic)
 
 
 def table1_markdown(traffic):
+    """One row per topic of the data flow; the ROS plumbing (dynamic_reconfigure, nodelet bonds,
+    rosout) summed in a last row."""
     measured = {r: t for r, t in traffic.items() if isinstance(t, dict)}
-    topics = sorted({topic for t in measured.values() for topic in t}, key=_traffic_row_order)
+    everything = {topic for t in measured.values() for topic in t}
+    topics = sorted(everything & set(GRAPH_TOPICS), key=_traffic_row_order)
+    plumbing = sorted(everything - set(GRAPH_TOPICS))
     header = '| topic | ' + ' | '.join(f'{r.upper()} MB/s' for r in RESOLUTIONS) + \
              ' | QVGA message | QVGA rate (Hz) | paper MB/s |'
     lines = [header, '|---|' + '---:|' * (len(RESOLUTIONS) + 3)]
+    if plumbing:
+        totals = [sum(t.bandwidth for topic, t in measured.get(r, {}).items() if topic in plumbing) / 1e6
+                  for r in RESOLUTIONS]
+        plumbing_row = (f'| other ({len(plumbing)} topics: parameter updates, nodelet bonds, rosout) | ' +
+                        ' | '.join(_number(v, 3) for v in totals) + ' | | | |')
     for topic in topics:
         cells = []
         for resolution in RESOLUTIONS:
@@ -255,6 +317,8 @@ def table1_markdown(traffic):
         if isinstance(paper, dict):
             paper = ' / '.join(str(paper[r]) for r in RESOLUTIONS)
         lines.append(f'| {topic} | ' + ' | '.join(cells) + f' | {size} | {rate} | {paper} |')
+    if plumbing:
+        lines.append(plumbing_row)
     for resolution, failure in traffic.items():
         if not isinstance(failure, dict):
             lines.append(f'| ({resolution} run failed: {failure}) |' + ' |' * (len(RESOLUTIONS) + 3))
@@ -262,16 +326,16 @@ def table1_markdown(traffic):
 
 
 def table5_markdown(results):
-    lines = ['| configuration | detector fps (all sensors) | per sensor | tracker fps | latency median (ms) | '
-             'paper detector / tracker fps |', '|---|---:|---|---:|---:|---:|']
+    lines = ['| configuration | detector fps, all sensors (spread over runs) | per sensor | tracker fps | '
+             'latency median / p95 (ms) | paper detector / tracker fps |', '|---|---:|---|---:|---:|---:|']
     for label, r in results.items():
         paper = '{} / {}'.format(*PAPER_TABLE5[label])
         if r.error:
             lines.append(f'| {label} | {r.error} | | | | {paper} |')
             continue
         per_sensor = ', '.join(f'{c} {r.fps(n):.1f}' for c, n in r.per_sensor.items())
-        lines.append(f'| {label} | {r.fps(r.detector_frames):.1f} | {per_sensor} | {r.fps(r.tracker_frames):.1f} | '
-                     f'{_number(r.latency(50), 0)} | {paper} |')
+        lines.append(f'| {r.label} | {r.fps_text()} | {per_sensor} | {r.fps(r.tracker_frames):.1f} | '
+                     f'{_number(r.latency(50), 0)} / {_number(r.latency(95), 0)} | {paper} |')
     return '\n'.join(lines)
 
 
@@ -306,7 +370,7 @@ def write_plots(out_dir, table2, traffic, table5):
         plt.close(fig)
     measured = {r: t for r, t in traffic.items() if isinstance(t, dict)}
     if measured:
-        topics = sorted({topic for t in measured.values() for topic in t}, key=_traffic_row_order)
+        topics = sorted({topic for t in measured.values() for topic in t} & set(GRAPH_TOPICS), key=_traffic_row_order)
         fig, axis = plt.subplots(figsize=(9, 0.35 * len(topics) + 1.5))
         y = np.arange(len(topics))
         for index, resolution in enumerate(RESOLUTIONS):
@@ -362,12 +426,15 @@ def main(argv=None):
     parser.add_argument('--out', type=Path, default=None, help='output folder (default: %(default)s)')
     parser.add_argument('--tables', default='2,1,5', help='which tables, comma separated (default 2,1,5)')
     parser.add_argument('--frames', type=int, default=90, help='frames per sensor played per run (default 90)')
+    parser.add_argument('--repeats', type=int, default=3, help='runs per configuration of Tables 2 and 5 (default 3)')
     args = parser.parse_args(argv)
     tables = {t.strip() for t in args.tables.split(',') if t.strip()}
     if not tables <= {'1', '2', '5'}:
         parser.error(f'--tables takes 1, 2 and 5, got {args.tables!r}')
     if args.frames < 10:
         parser.error('--frames must be at least 10')
+    if args.repeats < 1:
+        parser.error('--repeats must be at least 1')
     out_dir = args.out or default_out_dir()
     out_dir.mkdir(parents=True, exist_ok=True)
 
@@ -378,7 +445,7 @@ def main(argv=None):
     report = [f'# Architecture benchmark\n\nMachine: {machine_line()} (at the start).\n']
     table2, zero_copy, traffic, table5 = {}, {}, {}, {}
     if '2' in tables:
-        table2, zero_copy = measure_table2(out_dir, args.frames, log)
+        table2, zero_copy = measure_table2(out_dir, args.frames, args.repeats, log)
         report += ['## Table 2: detector rate, nodes vs nodelets (depth_image_proc + voxel filter + detector + '
                    'tracker, bag at 30 Hz)\n', table2_markdown(table2), '',
                    '### Zero copy inside the manager (message addresses logged on both sides of a hop)\n',
@@ -388,7 +455,7 @@ def main(argv=None):
         report += ['## Table 1: bandwidth of every topic (five people, 30 Hz; measured rate x mean size)\n',
                    table1_markdown(traffic), '']
     if '5' in tables:
-        table5 = measure_table5(out_dir, args.frames, log)
+        table5 = measure_table5(out_dir, args.frames, args.repeats, log)
         report += ['## Table 5: one stream vs three streams on one host vs three hosts (three_sensors)\n',
                    table5_markdown(table5), '']
     plots = write_plots(out_dir, table2, traffic, table5)

@@ -85,6 +85,8 @@ def run_scenario(scenario, work_dir, cameras, hosts=None, use_nodelets=True, rat
         ros.record('recorder', list(record_topics), output_bag)
         ros.wait_for_subscriptions(list(record_topics), timeout=30.0, watch=launches)
         running_probes = [ros.start(name, argv) for name, argv in probes]
+        if running_probes:
+            time.sleep(1.5)  # they register and subscribe (rospy) before the first frame
         player = ros.start_player(scenario.bag, rate=rate,
                                   topics=input_topics(cameras, depth_images) + list(extra_input_topics))
         worker = None

@@ -1,16 +1,14 @@
 """What a graph run produced, read from the bag its recorder wrote (rosbags, no ROS needed):
-detector frames per sensor, tracker frames, latency from the sensor stamp to the recorder, the
-/diagnostics levels per sensor over time, and CLEAR MOT against a scenario's ground truth.
+detector frames per sensor, tracker frames, the /diagnostics levels per sensor over time, and
+CLEAR MOT against a scenario's ground truth.
 
-Message times in such a bag are the ROS clock of the recorder: with a bag played with --clock (at
-1 kHz), the sim clock, which runs with the wall clock while the bag plays. Latencies are therefore
-only meaningful for frames stamped before the player stopped (the clock freezes then): callers
-pass `until_ns`, the last input stamp, and frames near it are left out.
+Message times in such a bag are the recorder's ROS clock, with a played bag the sim clock: good for
+ordering, not for latencies (the player stops advancing the clock while it publishes big messages);
+latency_probe measures those on the wall clock.
 """
 from collections import defaultdict
 from dataclasses import dataclass, field
 
-import numpy as np
 
 from ..harness import clear_mot, mot_files
 from ..harness.evaluate import make_typestore, open_bag, tracks_from_bag
@@ -32,10 +30,6 @@ class Arrival:
     size: int          # serialized bytes
     items: int         # detections or tracks in the message
 
-    @property
-    def latency(self):
-        return (self.received_ns - self.stamp_ns) * 1e-9
-
 
 @dataclass
 class DiagnosticSample:
@@ -55,11 +49,6 @@ class RecordedRun:
         if sensor_frame is not None:
             return len(self.detections.get(sensor_frame, []))
         return sum(len(v) for v in self.detections.values())
-
-    def latencies(self, arrivals, until_ns=None, margin=0.5):
-        """Latencies (s) of arrivals stamped at least `margin` s before until_ns."""
-        limit = None if until_ns is None else until_ns - int(margin * 1e9)
-        return np.array([a.latency for a in arrivals if limit is None or a.stamp_ns <= limit])
 
     def rate(self, arrivals):
         """Messages per second of ROS time between the first and the last arrival."""
