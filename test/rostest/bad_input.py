@@ -22,6 +22,8 @@ from rgbd_people_tracking.harness.renderer import ScenarioRenderer
 from rgbd_people_tracking.harness.scenario import load_scenario
 from rgbd_people_tracking.msg import Detection, DetectionArray, TrackArray
 
+from graph_ready import wait_for_graph
+
 PKG = 'rgbd_people_tracking'
 MANAGER = '/rgbd_people_tracking_manager'
 
@@ -50,7 +52,9 @@ class BadInput(unittest.TestCase):
         now = rospy.Time.now()
         identity = frame_messages.transform(now, 'odom', 'base_link', np.eye(4))
         self.static_tf.sendTransform([identity] + frame_messages.static_transforms(self.renderer.scene.sensors, now))
-        time.sleep(3.0)  # subscriptions connect
+        wait_for_graph(subscribed=['/camera/depth_registered/points', '/camera/voxel_grid/output',
+                                   '/camera/rgb/image_color', '/detector/output'])
+        time.sleep(1.0)
 
     def publish_frame(self, t, cloud=None, image=None):
         frame = self.renderer.render(t)

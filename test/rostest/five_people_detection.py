@@ -16,6 +16,8 @@ import rospy
 import rostest
 from rgbd_people_tracking.msg import DetectionArray
 
+from graph_ready import wait_for_graph
+
 PKG = 'rgbd_people_tracking'
 GROUND = '-0.0103586,0.997011,0.0765573,-1.26614'
 # Distances from the sensor of the five people PCL's reference run finds (shared/data/README.md).
@@ -43,7 +45,9 @@ class FivePeopleDetection(unittest.TestCase):
             bag = os.path.join(tmp, 'five_people.bag')
             subprocess.run(['rosrun', PKG, 'pcd_to_bag', self.pcd, bag, '--ground', GROUND,
                             '--frames', str(FRAMES), '--rate', '5'], check=True)
-            time.sleep(2.0)  # the graph subscribes
+            wait_for_graph(subscribed=['/camera/depth_registered/points', '/camera/voxel_grid/output',
+                                       '/camera/rgb/image_color'])
+            time.sleep(1.0)
             subprocess.run(['rosbag', 'play', '--clock', '--quiet', bag], check=True)
             deadline = time.time() + 10.0
             while len(self.arrays) < FRAMES and time.time() < deadline:

@@ -21,6 +21,8 @@ from rgbd_people_tracking.harness.evaluate import tracks_from_bag
 from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
 from rgbd_people_tracking.msg import DetectionArray, TrackArray
 
+from graph_ready import wait_for_graph
+
 PKG = 'rgbd_people_tracking'
 
 
@@ -42,7 +44,10 @@ class ScenarioTracking(unittest.TestCase):
             results_bag = os.path.join(tmp, 'results.bag')
             recorder = subprocess.Popen(['rosbag', 'record', '--quiet', '-O', results_bag, '/tracker/results',
                                          '__name:=results_recorder'])
-            time.sleep(3.0)  # recorder and graph subscribe
+            wait_for_graph(subscribed=['/camera/depth_registered/points', '/camera/voxel_grid/output',
+                                       '/detector/output', '/tracker/results'],
+                           published=['/tracker/results'])
+            time.sleep(1.0)
             subprocess.run(['rosbag', 'play', '--clock', '--quiet', str(self.scenario.bag)], check=True)
             time.sleep(2.0)  # the last frames leave the pipeline
             recorder.send_signal(signal.SIGINT)

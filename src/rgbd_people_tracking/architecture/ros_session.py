@@ -49,7 +49,8 @@ class RosSession:
 
     def env(self, host=None, extra=None):
         env = ros_environment(self.master_uri, self.address(host), self.work_dir / 'ros_home')
-        python_path = [str(_SOURCE_DIR)] + [p for p in env.get('PYTHONPATH', '').split(os.pathsep) if p]
+        # After the workspace's own entries: the devel space's package (with its generated .msg) must win.
+        python_path = [p for p in env.get('PYTHONPATH', '').split(os.pathsep) if p] + [str(_SOURCE_DIR)]
         env['PYTHONPATH'] = os.pathsep.join(dict.fromkeys(python_path))
         env.update(extra or {})
         return env

@@ -1,0 +1,23 @@
+"""Waiting, in a rostest node, until the graph under test is connected (processes start slowly on a
+loaded machine, and a bag played too early is simply lost)."""
+import time
+
+import rosgraph
+
+
+def wait_for_graph(subscribed=(), published=(), timeout=90.0, caller='/graph_ready'):
+    """Blocks until every topic in `subscribed` has a subscriber and every one in `published` a
+    publisher; raises AssertionError naming what is missing after `timeout` seconds."""
+    master = rosgraph.Master(caller)
+    deadline = time.time() + timeout
+    while True:
+        publishers, subscribers, _ = master.getSystemState()
+        have_pub = {topic for topic, nodes in publishers if nodes}
+        have_sub = {topic for topic, nodes in subscribers if nodes}
+        missing = [f'a subscriber on {t}' for t in subscribed if t not in have_sub] + \
+                  [f'a publisher on {t}' for t in published if t not in have_pub]
+        if not missing:
+            return
+        if time.time() > deadline:
+            raise AssertionError(f'the graph did not come up in {timeout:.0f} s: no {", no ".join(missing)}')
+        time.sleep(0.2)
