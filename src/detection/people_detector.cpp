@@ -247,7 +247,9 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   stage = Clock::now();
   // Portrait: turn the image so that the floor's up direction points to its top.
   ImageRotation rotation = ImageRotation::kNone;
-  if (params_.portrait) rotation = up.x() > 0.0f ? ImageRotation::kCounterClockwise90 : ImageRotation::kClockwise90;
+  // (Only when the floor's up direction really is sideways in the image: upright images need no turn.)
+  if (params_.portrait && std::abs(up.x()) > std::abs(up.y()))
+    rotation = up.x() > 0.0f ? ImageRotation::kCounterClockwise90 : ImageRotation::kClockwise90;
   std::vector<PersonDetection> detections;
   for (const PersonCluster& c : candidates)
   {

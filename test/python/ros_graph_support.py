@@ -9,9 +9,7 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-# three_sensors renders its portrait sensors' images upright (480x640, see harness/geometry.py);
-# the detector's `portrait` option rotates images delivered sideways, so these bags need it off.
-THREE_SENSORS_FRAMES = 90
+THREE_SENSORS_FRAMES = 90  # 3 s: enough for every track to be confirmed, short enough for a test
 CAMERAS = ['cam1', 'cam2', 'cam3']
 
 
@@ -28,6 +26,9 @@ def require_ros_graph():
         pytest.skip('librgbd_people_tracking_nodelets.so is in no CMAKE_PREFIX_PATH lib/: build the workspace')
 
 def three_sensors():
+    """The three_sensors scenario, shortened. Its portrait sensors' images are rendered upright
+    (480x640, harness/geometry.py) while the detector's `portrait` option rotates images delivered
+    sideways, so the graph runs with portrait:=false (the multi_sensor.launch default) on it."""
     from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
     return rendered_scenario('three_sensors', frames=THREE_SENSORS_FRAMES)
 

@@ -10,7 +10,6 @@ import pytest
 
 from ros_graph_support import CAMERAS, require_ros_graph, three_sensors
 
-from rgbd_people_tracking.architecture import master_client
 from rgbd_people_tracking.architecture.graph_runs import run_scenario
 from rgbd_people_tracking.architecture.recorded_output import evaluate_tracking
 from rgbd_people_tracking.architecture.virtual_hosts import HUB, VirtualHosts, network_namespaces_available

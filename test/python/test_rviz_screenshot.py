@@ -11,7 +11,7 @@ import pytest
 
 from ros_graph_support import REPO, artifacts_dir, require_ros_graph
 
-from rgbd_people_tracking.architecture.recorded_output import TRACKS_TOPIC, read_recorded_run
+from rgbd_people_tracking.architecture.recorded_output import TRACKS_TOPIC
 from rgbd_people_tracking.architecture.ros_session import RosSession
 from rgbd_people_tracking.architecture.screenshots import VirtualDisplay, colour_for_id, colour_pixels, read_rgb
 from rgbd_people_tracking.harness.evaluate import make_typestore, open_bag

@@ -124,7 +124,8 @@ def latency_probe(work, cameras):
 
 def rate_result(label, scenario, cameras, run, arrivals_file):
     inputs = frames_per_sensor(scenario, cameras)
-    result = RateResult(label, sum(inputs.values()), per_sensor=dict.fromkeys(cameras, 0), wall_seconds=run.wall_seconds)
+    result = RateResult(label, sum(inputs.values()), per_sensor=dict.fromkeys(cameras, 0),
+                        wall_seconds=run.wall_seconds)
     recorded = run.run
     result.detector_frames = recorded.detection_frames()
     result.tracker_frames = len(recorded.tracks)
@@ -260,7 +261,8 @@ def table2_markdown(results):
                 continue
             paper = PAPER_TABLE2[(mode, resolution)]
             if r.error:
-                lines.append(f'| {resolution.upper()} | {mode} | {INPUT_RATE:.0f} Hz | failed: {r.error} | | | | {paper} |')
+                lines.append(f'| {resolution.upper()} | {mode} | {INPUT_RATE:.0f} Hz | failed: {r.error} | | | | '
+                             f'{paper} |')
                 continue
             note = r.label[len(f'{mode} {resolution}'):]  # failed runs, if any
             lines.append(f'| {resolution.upper()} | {mode}{note} | {r.input_frames} frames at {INPUT_RATE:.0f} Hz | '
@@ -360,7 +362,8 @@ def write_plots(out_dir, table2, traffic, table5):
         rates.set_xticks(x, [r.upper() for r in RESOLUTIONS])
         rates.set_ylabel('detector frames per second')
         rates.set_title('Table 2 (black: paper)')
-        rates.legend(fontsize=8)
+        rates.set_ylim(0, 38)
+        rates.legend(fontsize=8, loc='upper center', ncol=3)
         latencies.set_xticks(x, [r.upper() for r in RESOLUTIONS])
         latencies.set_ylabel('median latency, sensor stamp to track (ms)')
         latencies.legend(fontsize=8)
