@@ -5,17 +5,20 @@ import time
 import rosgraph
 
 
-def wait_for_graph(subscribed=(), published=(), timeout=90.0, caller='/graph_ready'):
-    """Blocks until every topic in `subscribed` has a subscriber and every one in `published` a
-    publisher; raises AssertionError naming what is missing after `timeout` seconds."""
+def wait_for_graph(subscribed=(), published=(), subscribed_by=(), timeout=90.0, caller='/graph_ready'):
+    """Blocks until every topic in `subscribed` has a subscriber, every one in `published` a
+    publisher, and every (topic, node) in `subscribed_by` that node among its subscribers; raises
+    AssertionError naming what is missing after `timeout` seconds."""
     master = rosgraph.Master(caller)
     deadline = time.time() + timeout
     while True:
         publishers, subscribers, _ = master.getSystemState()
         have_pub = {topic for topic, nodes in publishers if nodes}
         have_sub = {topic for topic, nodes in subscribers if nodes}
+        sub_nodes = {topic: set(nodes) for topic, nodes in subscribers}
         missing = [f'a subscriber on {t}' for t in subscribed if t not in have_sub] + \
-                  [f'a publisher on {t}' for t in published if t not in have_pub]
+                  [f'a publisher on {t}' for t in published if t not in have_pub] + \
+                  [f'{n} subscribed to {t}' for t, n in subscribed_by if n not in sub_nodes.get(t, ())]
         if not missing:
             return
         if time.time() > deadline:

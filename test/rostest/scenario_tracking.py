@@ -46,12 +46,15 @@ class ScenarioTracking(unittest.TestCase):
                                          '__name:=results_recorder'])
             wait_for_graph(subscribed=['/camera/depth_registered/points', '/camera/voxel_grid/output',
                                        '/detector/output', '/tracker/results'],
-                           published=['/tracker/results'])
+                           published=['/tracker/results'], subscribed_by=[('/tracker/results', '/results_recorder')])
             time.sleep(1.0)
             subprocess.run(['rosbag', 'play', '--clock', '--quiet', str(self.scenario.bag)], check=True)
             time.sleep(2.0)  # the last frames leave the pipeline
             recorder.send_signal(signal.SIGINT)
             recorder.wait(timeout=30)
+            self.assertTrue(os.path.exists(results_bag),
+                            f'rosbag record wrote no {results_bag}: it received no /tracker/results '
+                            f'({len(self.tracks)} reached this test)')
             live = evaluate(self.scenario, tracks_from_bag(results_bag, self.scenario.frames).rows)
 
             offline_file = os.path.join(tmp, 'offline.tracks.txt')
