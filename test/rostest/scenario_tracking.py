@@ -7,7 +7,6 @@ Parameters: ~scenario (built-in name, default ci_short), ~min_mota (default 0.5)
 ~max_mota_gap (live vs offline, default 0.05).
 """
 import os
-import signal
 import subprocess
 import sys
 import tempfile
@@ -17,7 +16,7 @@ import unittest
 import rospy
 import rostest
 from rgbd_people_tracking.harness import clear_mot, mot_files
-from rgbd_people_tracking.harness.evaluate import tracks_from_bag
+from rgbd_people_tracking.harness.evaluate import tracks_from_messages
 from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
 from rgbd_people_tracking.msg import DetectionArray, TrackArray
 
@@ -41,21 +40,14 @@ class ScenarioTracking(unittest.TestCase):
 
     def test_live_run_tracks_like_offline_run(self):
         with tempfile.TemporaryDirectory() as tmp:
-            results_bag = os.path.join(tmp, 'results.bag')
-            recorder = subprocess.Popen(['rosbag', 'record', '--quiet', '-O', results_bag, '/tracker/results',
-                                         '__name:=results_recorder'])
             wait_for_graph(subscribed=['/camera/depth_registered/points', '/camera/voxel_grid/output',
-                                       '/detector/output', '/tracker/results'],
-                           published=['/tracker/results'], subscribed_by=[('/tracker/results', '/results_recorder')])
+                                       '/detector/output'],
+                           published=['/tracker/results'])
             time.sleep(1.0)
             subprocess.run(['rosbag', 'play', '--clock', '--quiet', str(self.scenario.bag)], check=True)
             time.sleep(2.0)  # the last frames leave the pipeline
-            recorder.send_signal(signal.SIGINT)
-            recorder.wait(timeout=30)
-            self.assertTrue(os.path.exists(results_bag),
-                            f'rosbag record wrote no {results_bag}: it received no /tracker/results '
-                            f'({len(self.tracks)} reached this test)')
-            live = evaluate(self.scenario, tracks_from_bag(results_bag, self.scenario.frames).rows)
+            live = evaluate(self.scenario, tracks_from_messages(
+                [(m.header.stamp.to_nsec(), m) for m in self.tracks], self.scenario.frames).rows)
 
             offline_file = os.path.join(tmp, 'offline.tracks.txt')
             subprocess.run(['rosrun', PKG, 'track_bag', str(self.scenario.bag), '--out', offline_file, '--quiet'],

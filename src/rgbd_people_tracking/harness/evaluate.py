@@ -163,11 +163,13 @@ class TracksFromBag:
                 f'{self.skipped_unknown_frame} not matching a frame; {self.replaced_duplicates} duplicates replaced')
 
 
-def tracks_from_bag(bag_path, frames, topic=DEFAULT_TRACKS_TOPIC, include_new=False,
-                    stamp_tolerance=DEFAULT_STAMP_TOLERANCE, msg_dir=None):
-    """Tracker output recorded in a bag as tracks-file rows.
+TRACK_STATE_NEW = 0  # rgbd_people_tracking/Track NEW
 
-    bag_path: a ROS 1 bag with rgbd_people_tracking/TrackArray messages on `topic`.
+
+def tracks_from_messages(stamped_arrays, frames, include_new=False, stamp_tolerance=DEFAULT_STAMP_TOLERANCE):
+    """Tracker output (TrackArray messages of any ROS client library) as tracks-file rows.
+
+    stamped_arrays: (header stamp in nanoseconds, TrackArray) pairs, in arrival order.
     frames: a NAME.frames.txt path, a list of mot_files.FrameStamp, or a FrameIndex.
     A track gives a row when it has a box (the person was seen in that frame) and, unless include_new,
     is confirmed (state VISIBLE or OCCLUDED). Its frame is the one whose sensor namespace owns the
@@ -175,10 +177,38 @@ def tracks_from_bag(bag_path, frames, topic=DEFAULT_TRACKS_TOPIC, include_new=Fa
     The row holds the box, the confidence (visibility column) and the floor position.
     """
     index = _frame_index(frames, stamp_tolerance)
-    store = make_typestore(msg_dir)
-    new_state = store.types['rgbd_people_tracking/msg/Track'].NEW
     rows_by_key = {}
     conversion = TracksFromBag(rows=[])
+    for stamp, message in stamped_arrays:
+        conversion.num_messages += 1
+        for track in message.tracks:
+            conversion.num_tracks += 1
+            if not track.has_box or track.box.width == 0 or track.box.height == 0:
+                conversion.skipped_without_box += 1
+                continue
+            if track.state == TRACK_STATE_NEW and not include_new:
+                conversion.skipped_new += 1
+                continue
+            namespace = namespace_of_sensor_frame(track.sensor_frame, index.namespaces)
+            frame = index.frame_of(namespace, stamp) if namespace is not None else None
+            if frame is None:
+                conversion.skipped_unknown_frame += 1
+                continue
+            key = (frame, int(track.id))
+            conversion.replaced_duplicates += int(key in rows_by_key)
+            rows_by_key[key] = mot_files.MotRow(
+                frame, int(track.id), float(track.box.x_offset), float(track.box.y_offset),
+                float(track.box.width), float(track.box.height), _shortest_float32(track.confidence),
+                float(track.position.x), float(track.position.y), float(track.position.z))
+    conversion.rows = [rows_by_key[key] for key in sorted(rows_by_key)]
+    return conversion
+
+
+def tracks_from_bag(bag_path, frames, topic=DEFAULT_TRACKS_TOPIC, include_new=False,
+                    stamp_tolerance=DEFAULT_STAMP_TOLERANCE, msg_dir=None):
+    """tracks_from_messages on the rgbd_people_tracking/TrackArray messages of `topic` in a ROS 1 bag."""
+    store = make_typestore(msg_dir)
+    assert store.types['rgbd_people_tracking/msg/Track'].NEW == TRACK_STATE_NEW
     with open_bag(bag_path) as reader:
         connections = [c for c in reader.connections if c.topic == topic]
         if not connections:
@@ -188,31 +218,10 @@ def tracks_from_bag(bag_path, frames, topic=DEFAULT_TRACKS_TOPIC, include_new=Fa
             if connection.msgtype != TRACK_ARRAY_TYPE:
                 raise ValueError(f'{bag_path}: topic {topic} holds {connection.msgtype}, not {TRACK_ARRAY_TYPE}')
             _check_definition(store, connection, bag_path)
-        for connection, _, raw in reader.messages(connections=connections):
-            message = store.deserialize_ros1(raw, connection.msgtype)
-            conversion.num_messages += 1
-            stamp = _stamp_ns(message.header.stamp)
-            for track in message.tracks:
-                conversion.num_tracks += 1
-                if not track.has_box or track.box.width == 0 or track.box.height == 0:
-                    conversion.skipped_without_box += 1
-                    continue
-                if track.state == new_state and not include_new:
-                    conversion.skipped_new += 1
-                    continue
-                namespace = namespace_of_sensor_frame(track.sensor_frame, index.namespaces)
-                frame = index.frame_of(namespace, stamp) if namespace is not None else None
-                if frame is None:
-                    conversion.skipped_unknown_frame += 1
-                    continue
-                key = (frame, int(track.id))
-                conversion.replaced_duplicates += int(key in rows_by_key)
-                rows_by_key[key] = mot_files.MotRow(
-                    frame, int(track.id), float(track.box.x_offset), float(track.box.y_offset),
-                    float(track.box.width), float(track.box.height), _shortest_float32(track.confidence),
-                    float(track.position.x), float(track.position.y), float(track.position.z))
-    conversion.rows = [rows_by_key[key] for key in sorted(rows_by_key)]
-    return conversion
+        messages = (store.deserialize_ros1(raw, connection.msgtype)
+                    for connection, _, raw in reader.messages(connections=connections))
+        return tracks_from_messages(((_stamp_ns(m.header.stamp), m) for m in messages), frames,
+                                    include_new=include_new, stamp_tolerance=stamp_tolerance)
 
 
 def convert_bag_to_tracks_file(bag_path, frames_path, tracks_path, **options):
