@@ -118,9 +118,8 @@ class Ellipsoid:
         return t, shade, tone
 
 
-class Capsule:
-    """All points within `radius` of the segment a-b."""
-    kind = 'capsule'
+class _AroundSegment:
+    """What a capsule and a cylinder share: a solid of `radius` around the segment a-b."""
 
     def __init__(self, a, b, radius, color):
         self.a = np.asarray(a, dtype=float)
@@ -129,8 +128,7 @@ class Capsule:
         self.color = color
 
     def transformed(self, rotation, translation):
-        return Capsule(rotation @ self.a + translation, rotation @ self.b + translation,
-                       self.radius, self.color)
+        return type(self)(rotation @ self.a + translation, rotation @ self.b + translation, self.radius, self.color)
 
     def lowest_z(self):
         return min(self.a[2], self.b[2]) - self.radius
@@ -141,6 +139,11 @@ class Capsule:
     def pixel_bounds(self, camera):
         spread = np.eye(3) * self.radius ** 2
         return union_bounds(_sphere_bounds(self.a, spread, camera), _sphere_bounds(self.b, spread, camera))
+
+
+class Capsule(_AroundSegment):
+    """All points within `radius` of the segment a-b."""
+    kind = 'capsule'
 
     def intersect(self, X, Y, R2, light):
         pa, radius = self.a, self.radius
@@ -174,29 +177,9 @@ class Capsule:
         return t, shade, None
 
 
-class Cylinder:
+class Cylinder(_AroundSegment):
     """A capped cylinder of `radius` around the segment a-b (flat ends)."""
     kind = 'cylinder'
-
-    def __init__(self, a, b, radius, color):
-        self.a = np.asarray(a, dtype=float)
-        self.b = np.asarray(b, dtype=float)
-        self.radius = float(radius)
-        self.color = color
-
-    def transformed(self, rotation, translation):
-        return Cylinder(rotation @ self.a + translation, rotation @ self.b + translation,
-                        self.radius, self.color)
-
-    def lowest_z(self):
-        return min(self.a[2], self.b[2]) - self.radius
-
-    def highest_z(self):
-        return max(self.a[2], self.b[2]) + self.radius
-
-    def pixel_bounds(self, camera):
-        spread = np.eye(3) * self.radius ** 2
-        return union_bounds(_sphere_bounds(self.a, spread, camera), _sphere_bounds(self.b, spread, camera))
 
     def intersect(self, X, Y, R2, light):
         pa, radius = self.a, self.radius
