@@ -25,3 +25,5 @@ svm_file: ""                 # a PCL-format linear SVM yaml instead of OpenCV's 
                              # (e.g. PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml, threshold -1.5)
 histogram_bins_per_channel: 4  # colour histogram sent to the tracker: 4^3 = 64 floats per person
 max_feet_height: 0.35        # fully_visible needs a point of the person this close to the floor (m)
+reject_floating: true        # drop clusters with no legs while the floor in front of them is in view
+                             # (nothing hides the legs: coats on a rack, not a person)

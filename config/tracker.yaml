@@ -19,7 +19,7 @@ min_distance_new_track: 0.2      # (live) m: no new track this close to an exist
 detections_to_confirm: 3
 new_track_timeout: 0.5
 occluded_after: 0.2
-delete_after: 2.0                # (live)
+delete_after: 4.0                # (live) a person hidden this long (behind a cabinet) keeps the id
 max_detection_delay: 0.5         # older frames than the newest minus this are dropped
 # Online AdaBoost appearance classifier per track
 adaboost_weak_classifiers: 50    # pool size per track

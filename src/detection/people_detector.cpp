@@ -23,6 +23,15 @@ double msSince(Clock::time_point start)
 }
 
 constexpr float kPi = 3.14159265358979f;
+// The floor strip checked in front of a legless cluster's foot point: along the line of sight,
+// from kStripNear to kStripFar closer to the sensor than the foot point (a person's own feet
+// reach about 0.15 m), kStripHalfWidth to each side; this many floor voxels seen there mean the
+// legs' place is in view.
+constexpr float kStripNear = 0.2f, kStripFar = 0.6f, kStripHalfWidth = 0.15f;
+constexpr int kSeenFloorPoints = 4;
+// Legs: points below kLegsTop over the floor spanning at least kMinLegsWidth across the view (one
+// leg is 0.12 m or more; a coat rack's pole 0.02 to 0.04 m as its voxels fall).
+constexpr float kLegsTop = 0.6f, kMinLegsWidth = 0.1f;
 constexpr float kMinSensorHeight = 0.05f;  // a "floor" through the sensor is no floor
 
 bool isBlack(const cv::Mat& bgr)
@@ -52,6 +61,36 @@ float angleDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
 std::string sizeText(int w, int h)
 {
   return std::to_string(w) + "x" + std::to_string(h);
+}
+
+// True when the cluster shows no legs (its points near the floor, if any, are narrower than a leg:
+// a pole) although the floor just in front of its foot point is in view: nothing hides where its
+// legs would be.
+bool floatsInView(const PersonCluster& cluster, const std::vector<FloorPoint>& points,
+                  const std::vector<Eigen::Vector2f>& floor)
+{
+  const float distance = cluster.floor_position.norm();  // the sensor stands at floor (0, 0)
+  if (!(distance > kStripFar)) return false;
+  const Eigen::Vector2f along = cluster.floor_position / distance;
+  const Eigen::Vector2f across(-along.y(), along.x());
+  float leg_min = std::numeric_limits<float>::max(), leg_max = std::numeric_limits<float>::lowest();
+  for (int i : cluster.indices)
+    if (points[i].height <= kLegsTop)
+    {
+      const float x = across.dot(points[i].floor);
+      leg_min = std::min(leg_min, x);
+      leg_max = std::max(leg_max, x);
+    }
+  if (leg_max - leg_min >= kMinLegsWidth) return false;
+  const float centre_across = across.dot(cluster.floor_position);
+  int seen = 0;
+  for (const Eigen::Vector2f& q : floor)
+  {
+    const float a = distance - along.dot(q);
+    if (a >= kStripNear && a <= kStripFar && std::fabs(across.dot(q) - centre_across) <= kStripHalfWidth)
+      ++seen;
+  }
+  return seen >= kSeenFloorPoints;
 }
 
 std::vector<float> colourHistogram(const Cloud& voxels, const std::vector<int>& voxel_of_point,
@@ -234,12 +273,24 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   sub.heads_minimum_distance = params_.heads_minimum_distance;
   sub.bin_size = params_.voxel_size;
   sub.min_points = params_.min_cluster_points;
+  std::vector<Eigen::Vector2f> floor_positions;
+  if (params_.reject_floating)
+  {
+    floor_positions.reserve(floor_points.size());
+    for (const Eigen::Vector3f& q : floor_points) floor_positions.push_back(frame.floorOf(q));
+  }
   std::vector<PersonCluster> candidates;
   for (PersonCluster& c : headBasedSubclustering(points, clusters, frame, sub))
   {
     const bool tall_enough = c.height > params_.min_height && c.height < params_.max_height;
     const bool wide_enough = c.width() >= params_.min_width && c.width() <= params_.max_width;
-    if (tall_enough && wide_enough) candidates.push_back(std::move(c));
+    if (!tall_enough || !wide_enough) continue;
+    if (params_.reject_floating && floatsInView(c, points, floor_positions))
+    {
+      ++r.floating;
+      continue;
+    }
+    candidates.push_back(std::move(c));
   }
   r.candidates = int(candidates.size());
   t.subclustering_ms = msSince(stage);

@@ -214,7 +214,9 @@ int main(int argc, char** argv)
       return p.confidence > params.confidence_threshold;
     });
     std::cout << accepted << (accepted == 1 ? " person" : " people") << " (" << report.candidates << " candidates from "
-              << report.clusters << " clusters)\n";
+              << report.clusters << " clusters";
+    if (report.floating > 0) std::cout << ", " << report.floating << " without legs in plain view dropped";
+    std::cout << ")\n";
     std::cout << "#   x       y       z      height  confidence  box x,y,w,h        visible\n";
     int shown = 0;
     for (const PersonDetection& p : people)

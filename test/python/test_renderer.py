@@ -158,10 +158,13 @@ def test_person_leaving_the_image_has_a_clipped_box_and_partial_visibility():
     assert render_clean(make_scenario([{'id': 1, 'path': [[3.0, 4.5]]}])).people == []
 
 
-def test_people_beyond_the_ground_truth_range_are_left_out():
+def test_people_beyond_the_ground_truth_range_are_dont_care():
     far = make_scenario([{'id': 1, 'path': [[12.5, 0.0]]}], gt_max_depth=9.0)
     frame = render_clean(far)
-    assert frame.people == [] and (frame.labels == 1).any()
+    (person,) = frame.people
+    assert (frame.labels == 1).any() and person.visibility == 0.0 and person.box[3] > 20
+    near = render_clean(make_scenario([{'id': 1, 'path': [[12.5, 0.0]]}], gt_max_depth=15.0))
+    assert near.people[0].visibility == pytest.approx(1.0)
 
 
 def test_walking_moves_the_legs_and_keeps_a_foot_on_the_floor():

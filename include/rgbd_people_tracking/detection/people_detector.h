@@ -41,6 +41,10 @@ struct PeopleDetectorParams
   std::string svm_file;              // PCL-format linear SVM yaml; empty: OpenCV's default people detector
   int histogram_bins_per_channel = 4;
   float max_feet_height = 0.35f;     // fully visible needs a cluster point this close to the floor (m)
+  // A cluster without legs (nothing in its lowest 0.6 m wider than a pole) is only a person when
+  // something hides its legs. When the floor just in front of its foot point is in plain view
+  // instead, nothing does: the cluster floats (coats on a rack, a lamp on a stand) and is dropped.
+  bool reject_floating = true;
   bool keep_rejected = false;        // also return candidates below the confidence threshold
 };
 
@@ -65,6 +69,7 @@ struct DetectionReport
   std::string reason;   // a sentence for the log; empty when status is kOk
   GroundPlane ground;   // the plane used (after the per-frame refit); feed it back to track the floor
   int input_points = 0, no_ground_points = 0, clusters = 0, candidates = 0;
+  int floating = 0;     // person-sized clusters dropped by reject_floating
 };
 
 class HogClassifier;

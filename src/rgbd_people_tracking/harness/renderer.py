@@ -14,7 +14,8 @@ the first). The returned Frame holds
     rgb            uint8 (H, W, 3) BGR, always VGA (640x480, or 480x640 for a portrait sensor)
     depth          float32 (h, w) metres at the depth resolution, NaN where the Kinect has no depth
     people         [PersonTruth(id, box, visibility, floor_point, height, velocity, depth)] for every
-                   person whose body projects into the image and is within gt_max_depth
+                   person whose body projects into the image (beyond gt_max_depth, the depth
+                   sensor's range, with visibility 0: the evaluator's "don't care")
     labels         int32 (H, W): what each RGB pixel shows (0 room, a person's id, 1000+k obstacle k)
     rgb_camera, depth_camera   CameraModel (intrinsics) of the two images
     t_odom_optical 4x4 pose of <sensor>_rgb_optical_frame in odom
@@ -285,7 +286,7 @@ class ScenarioRenderer:
         camera = grid.camera
         width, height = camera.width, camera.height
         centre = rotation_oc @ np.array([state.x, state.y, 1.0]) + translation_oc
-        if centre[2] <= 0.0 or centre[2] > self.scenario.gt_max_depth:
+        if centre[2] <= 0.0:
             return None
         finite = (max(bounds[0], -2.0 * width), min(bounds[1], 3.0 * width),
                   max(bounds[2], -2.0 * height), min(bounds[3], 3.0 * height))
@@ -299,6 +300,10 @@ class ScenarioRenderer:
         total = int(mask.sum())
         seen = buffers.labels[np.ix_(vs[inside_v], us[inside_u])] == person.id
         visibility = float(seen.sum()) / total if total else 0.0
+        if centre[2] > self.scenario.gt_max_depth:
+            # Out of the depth sensor's range: a detector may still see the front of such a person
+            # through the noise, which is neither a hit nor a false alarm.
+            visibility = 0.0
         left, right = max(bounds[0] + 0.5, 0.0), min(bounds[1] + 0.5, float(width))
         top, bottom = max(bounds[2] + 0.5, 0.0), min(bounds[3] + 0.5, float(height))
         top_z = max(p.highest_z() for p in primitives)

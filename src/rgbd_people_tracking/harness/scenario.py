@@ -10,7 +10,7 @@ colours as [r, g, b] 0..255 or a name from COLOR_NAMES, `carpet` being the room'
     rate: 30.0                 # Hz
     depth_resolution: vga      # vga | qvga | qqvga (RGB is always VGA)
     start_stamp: 1600000000.0  # ROS time of the first frame, seconds
-    gt_max_depth: 9.0          # people farther than this (optical z) are left out of the ground truth
+    gt_max_depth: 9.0          # people farther (optical z) get visibility 0 in the ground truth (don't care)
     room: {x: [-3, 20], y: [-4, 4], height: 3.0, carpet: [110, 100, 92], wall: [200, 196, 185]}
     robot:                     # either a fixed pose or a path walked like a person's
       pose: [0, 0, 0]          # x, y, yaw

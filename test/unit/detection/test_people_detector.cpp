@@ -93,6 +93,7 @@ TEST_F(FivePeople, DefaultThresholdSeparatesPeopleFromTheOtherCandidatesWithMarg
 {
   PeopleDetectorParams params;
   params.keep_rejected = true;
+  params.reject_floating = false;  // PCL has no such check
   const PeopleDetector detector(params);
   const auto candidates = detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
   ASSERT_EQ(candidates.size(), 7u);  // the reference run's 7 clusters
@@ -101,6 +102,15 @@ TEST_F(FivePeople, DefaultThresholdSeparatesPeopleFromTheOtherCandidatesWithMarg
   for (int i = 5; i < 7; ++i) EXPECT_LT(candidates[i].confidence, kDefaultOpenCvHogThreshold - 0.5f);
   for (std::size_t i = 1; i < candidates.size(); ++i)
     EXPECT_GE(candidates[i - 1].confidence, candidates[i].confidence);
+  // One of the two far clusters shows no legs with the floor in front of it in view: by default it
+  // is not even a candidate. The people all are.
+  params.reject_floating = true;
+  DetectionReport report;
+  const auto kept = PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround,
+                                                           VoxelFilterParams(), nullptr, &report);
+  ASSERT_EQ(kept.size(), 6u);
+  EXPECT_EQ(report.floating, 1);
+  for (int i = 0; i < 5; ++i) EXPECT_FLOAT_EQ(kept[i].confidence, candidates[i].confidence);
 }
 
 TEST_F(FivePeople, DetectionsCarryGeometryBoxAndColourHistogram)
@@ -246,9 +256,17 @@ struct RenderedPerson
   float x, z;           // floor position in the camera frame
   float height = 1.75f;
   float radius = 0.2f;  // body
+  float bottom = 0.0f;  // lowest point of the body over the floor: above 0, it has no legs
 };
 
-Cloud renderScene(const std::vector<RenderedPerson>& people, float camera_height = 1.3f)
+// A vertical panel facing the camera (a low wall, a box's front), standing on the floor.
+struct RenderedPanel
+{
+  float left, right, z, height;
+};
+
+Cloud renderScene(const std::vector<RenderedPerson>& people, float camera_height = 1.3f,
+                  const std::vector<RenderedPanel>& panels = {})
 {
   struct Cylinder
   {
@@ -267,7 +285,7 @@ Cloud renderScene(const std::vector<RenderedPerson>& people, float camera_height
   {
     const RenderedPerson& p = people[i];
     const std::uint8_t shade = std::uint8_t(40 + 60 * i);
-    cylinders.push_back({p.x, p.z, p.radius, 0.0f, p.height - 0.22f, shade, 30, 200});
+    cylinders.push_back({p.x, p.z, p.radius, p.bottom, p.height - 0.22f, shade, 30, 200});
     cylinders.push_back({p.x, p.z, head_radius, p.height - 0.3f, p.height - head_radius, 200, 30, shade});
     heads.push_back({Eigen::Vector3f(p.x, camera_height - (p.height - head_radius), p.z), head_radius});
   }
@@ -302,6 +320,18 @@ Cloud renderScene(const std::vector<RenderedPerson>& people, float camera_height
           r = c.r;
           g = c.g;
           b = c.b;
+        }
+      }
+      for (const RenderedPanel& panel : panels)
+      {
+        const float t = panel.z / d.z();
+        const float x = t * d.x(), height = camera_height - t * d.y();
+        if (t < best && x >= panel.left && x <= panel.right && height >= 0.0f && height <= panel.height)
+        {
+          best = t;
+          r = 150;
+          g = 120;
+          b = 90;
         }
       }
       for (const Sphere& s : heads)
@@ -395,6 +425,31 @@ TEST(RenderedScene, TooShortOrTooTallClustersAreNotPeople)
   const auto people = candidatesIn(cloud);
   ASSERT_EQ(people.size(), 1u);
   EXPECT_TRUE(hasCandidateNear(people, 0.0f, 3.0f, 0.15f));
+}
+
+TEST(RenderedScene, ClustersWithoutLegsInPlainViewAreNotPeople)
+{
+  // Coats on a rack: a person-sized shape from 0.7 m up, the floor in front of it in view.
+  RenderedPerson coats{0.0f, 4.0f, 1.8f};
+  coats.bottom = 0.7f;
+  DetectionReport report;
+  EXPECT_TRUE(candidatesIn(renderScene({coats}), &report).empty());
+  EXPECT_EQ(report.floating, 1);
+  // The same shape is kept when the check is off...
+  PeopleDetectorParams params;
+  params.keep_rejected = true;
+  params.reject_floating = false;
+  EXPECT_EQ(PeopleDetector(params)
+                .detectOrganized(renderScene({coats}), CameraIntrinsics(), kRenderedFloor, VoxelFilterParams())
+                .size(),
+            1u);
+  // ... and a person whose legs a low wall hides is a person: the wall hides the floor too.
+  const Cloud behind_wall = renderScene({{0.0f, 4.0f, 1.8f}}, 1.3f, {{-0.8f, 0.8f, 3.2f, 0.8f}});
+  const auto people = candidatesIn(behind_wall, &report);
+  ASSERT_EQ(people.size(), 1u);
+  EXPECT_EQ(report.floating, 0);
+  EXPECT_FALSE(people[0].fully_visible);
+  EXPECT_TRUE(hasCandidateNear(people, 0.0f, 4.0f, 0.15f));
 }
 
 // --- Bad input: no crash, no people, and a reason.
