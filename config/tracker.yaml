@@ -9,7 +9,7 @@ measurement_noise: 0.1           # m
 initial_velocity_sigma: 1.0      # m/s
 # Association: joint log-likelihood of motion, appearance and detector confidence
 gate_distance: 9.21              # (live) squared Mahalanobis gate (chi-square, 2 dof, 99 %)
-max_association_distance: 2.0    # (live) m: a track never takes a detection farther than this
+max_association_distance: 3.0    # (live) m: a track never takes a detection farther than this
 motion_weight: 1.0               # (live)
 appearance_weight: 1.0           # (live)
 detector_weight: 1.0             # (live)

@@ -5,10 +5,13 @@ pipeline (`track_bag`: the same detector and tracker code as the nodelets) and t
 evaluator, then prints markdown tables and writes them, with pictures, into
 $RGBD_PT_ARTIFACTS/bench/accuracy (default ./artifacts/bench/accuracy).
 
-    benchmark_accuracy [--scenarios simple complex obstacles three_sensors] [--frames N] [--no-ablation]
+    benchmark_accuracy [--scenarios simple complex obstacles three_sensors crossing side_by_side]
+                       [--frames N] [--no-ablation]
 
 Ablation (paper: "motion only, motion + detector confidence, all three terms"): the tracker's
-association weights are switched off through `track_bag --set tracker.KEY=VALUE`.
+association weights are switched off through `track_bag --set tracker.KEY=VALUE`. `crossing` and
+`side_by_side` are the cases built for it: two people hidden together behind a cabinet, who turn
+back or swap lanes there, so that motion alone predicts each one where the other comes out.
 """
 import argparse
 import os
@@ -35,7 +38,7 @@ def run_track_bag(bag, out, settings):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog='benchmark_accuracy', description=__doc__.split('\n')[0])
-    parser.add_argument('--scenarios', nargs='+', default=['simple', 'complex', 'obstacles', 'three_sensors'])
+    parser.add_argument('--scenarios', nargs='+', default=['simple', 'complex', 'obstacles', 'three_sensors', 'crossing', 'side_by_side'])
     parser.add_argument('--frames', type=int, help='only the first N frames of each scenario')
     parser.add_argument('--no-ablation', action='store_true')
     args = parser.parse_args(argv)

@@ -62,7 +62,8 @@ struct TrackerParams
   double initial_velocity_sigma = 1.0;      // m/s
   // Association
   double gate_distance = 9.21;              // squared Mahalanobis gate (chi-square 2 dof, 99 %)
-  double max_association_distance = 2.0;    // m: hard cap, so a long-predicted track cannot take a far detection
+  double max_association_distance = 3.0;    // m: hard cap, so a long-predicted track cannot take a far detection;
+                                            // a person hidden 2 s who turned back comes out 2 to 3 m from the prediction
   double motion_weight = 1.0;
   double appearance_weight = 1.0;
   double detector_weight = 1.0;
