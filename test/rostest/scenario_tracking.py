@@ -4,7 +4,10 @@ module + tracker) gives tracks on /tracker/results whose CLEAR MOT scores match 
 deterministic offline run (`track_bag`) on the same bag.
 
 Parameters: ~scenario (built-in name, default ci_short), ~min_mota (default 0.5),
-~max_mota_gap (live vs offline, default 0.05).
+~max_mota_gap (live vs offline, default 0.01: the issue's "within 1 point"), ~rate (of rosbag play,
+default 0.5: on sim time the result does not depend on it, and half speed leaves room for a CI
+machine busy with other work, where a dropped frame would cost ci_short's 150 people 2 points;
+at full speed on an idle machine the two runs agree exactly, see `make demo`).
 """
 import os
 import subprocess
@@ -44,7 +47,8 @@ class ScenarioTracking(unittest.TestCase):
                                        '/detector/output'],
                            published=['/tracker/results'])
             time.sleep(1.0)
-            subprocess.run(['rosbag', 'play', '--clock', '--quiet', str(self.scenario.bag)], check=True)
+            rate = str(rospy.get_param('~rate', 0.5))
+            subprocess.run(['rosbag', 'play', '--clock', '--quiet', '--rate', rate, str(self.scenario.bag)], check=True)
             time.sleep(2.0)  # the last frames leave the pipeline
             live = evaluate(self.scenario, tracks_from_messages(
                 [(m.header.stamp.to_nsec(), m) for m in self.tracks], self.scenario.frames).rows)
@@ -65,7 +69,7 @@ class ScenarioTracking(unittest.TestCase):
                   f'offline MOTA {offline.mota:.3f} MOTP {offline.motp:.3f} IDSW {offline.num_switches}')
         print(scores)
         self.assertGreaterEqual(offline.mota, rospy.get_param('~min_mota', 0.5), scores)
-        self.assertLessEqual(abs(live.mota - offline.mota), rospy.get_param('~max_mota_gap', 0.05),
+        self.assertLessEqual(abs(live.mota - offline.mota), rospy.get_param('~max_mota_gap', 0.01),
                              f'live MOTA {live.mota:.3f} vs offline {offline.mota:.3f}')
 
 
