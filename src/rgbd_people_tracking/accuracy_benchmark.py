@@ -27,6 +27,7 @@ ABLATIONS = {
     'motion + detector': ['tracker.appearance_weight=0'],
     'motion + detector + appearance': [],
 }
+ABLATION_CASES = ('crossing', 'side_by_side')  # built for it: pictures of who is where in each variant
 
 
 def run_track_bag(bag, out, settings):
@@ -43,7 +44,7 @@ def main(argv=None):
     parser.add_argument('--no-ablation', action='store_true')
     args = parser.parse_args(argv)
 
-    from .harness import clear_mot, evaluate, mot_files
+    from .harness import clear_mot, evaluate, mot_files, plots
     from .harness.scenario_cache import rendered_scenario
 
     out = Path(os.environ.get('RGBD_PT_ARTIFACTS', 'artifacts')) / 'bench' / 'accuracy'
@@ -55,17 +56,24 @@ def main(argv=None):
         ground_truth = mot_files.read_ground_truth(scenario.ground_truth)
         frames = [f.frame for f in mot_files.read_frames_file(scenario.frames)]
         variants = ABLATIONS if not args.no_ablation else {'motion + detector + appearance': []}
+        variant_tracks = {}
         for label, settings in variants.items():
             print(f'    tracking: {label}', file=sys.stderr, flush=True)
             tracks_path = out / f'{name}_{label.replace(" + ", "_").replace(" ", "_")}.tracks.txt'
             run_track_bag(scenario.bag, tracks_path, settings)
-            result = clear_mot.evaluate_sequence(ground_truth, mot_files.read_tracks(tracks_path), name=name,
-                                                 frames=frames)
+            variant_tracks[label] = mot_files.read_tracks(tracks_path)
+            result = clear_mot.evaluate_sequence(ground_truth, variant_tracks[label], name=name, frames=frames)
             ablation.setdefault(name, {})[label] = result
             if not settings:
                 results.append(result)
                 evaluate.main([str(scenario.ground_truth), str(tracks_path), '--name', name, '--frames',
                                str(scenario.frames), '--out', str(out / name)])
+        if name in ABLATION_CASES and not args.no_ablation:
+            picture = out / name / f'{name}_ablation.png'
+            plots.save_identity_timelines(picture, ground_truth, [
+                (label, variant_tracks[label], ablation[name][label]) for label in ('motion only', 'motion + detector + appearance')],
+                title=f'{name}: who is where, motion only vs all three terms')
+            print(f'    wrote {picture}', file=sys.stderr, flush=True)
 
     lines = ['## Table 3 / Table 6: CLEAR MOT of the full tracker (offline `track_bag`, deterministic)', '',
              evaluate.format_table(results), '',

@@ -1,4 +1,5 @@
-"""Pictures of an evaluation: top-view trajectories, per-frame errors, a contact sheet of frames.
+"""Pictures of an evaluation: top-view trajectories, per-frame errors, a contact sheet of frames,
+identity timelines of tracker variants.
 
 Figures are drawn with matplotlib's Agg canvas directly (no pyplot, so no global backend change and
 no display needed); the contact sheet is drawn with OpenCV. All outputs are PNG files.
@@ -72,6 +73,36 @@ def save_trajectories(path, ground_truth, tracks, result=None, title=''):
         axes.grid(True, linewidth=0.3)
     if title:
         figure.suptitle(f'{title}: top view')
+    figure.tight_layout()
+    _save(figure, path)
+
+
+def save_identity_timelines(path, ground_truth, variants, title=''):
+    """Who is where over time, one panel per tracker variant: the lateral position y of every track
+    against the frame (one colour per track id) over the ground truth (grey), an x where the
+    evaluator counted an ID switch. `variants`: [(label, tracks, result)]. Shows a swap of two
+    people as tracks changing lanes."""
+    figure = Figure(figsize=(6 * len(variants), 4.5))
+    gt_paths = _paths_by_id(ground_truth)
+    first = None
+    for k, (label, tracks, result) in enumerate(variants):
+        axes = figure.add_subplot(1, len(variants), k + 1, sharex=first, sharey=first)
+        first = first or axes
+        for frames, _, ys in gt_paths.values():
+            axes.plot(frames, ys, '-', color='0.85', linewidth=5)
+        for track_id, (frames, _, ys) in _paths_by_id(tracks).items():
+            axes.plot(frames, ys, '.', color=id_colour(track_id), markersize=3, label=f'track {track_id}')
+        position = {(r.frame, r.id): r.y for r in tracks}
+        switches = [m for m in result.matches if m.is_switch]
+        axes.plot([m.frame for m in switches], [position[(m.frame, m.track_id)] for m in switches], 'kx',
+                  markersize=10, markeredgewidth=2, label='ID switch')
+        axes.set_title(f'{label}: ID sw {result.num_switches}, MOTA {100 * result.mota:.1f} %')
+        axes.set_xlabel('frame')
+        axes.set_ylabel('y (m)')
+        axes.grid(True, linewidth=0.3)
+        axes.legend(fontsize=7, loc='best')
+    if title:
+        figure.suptitle(title)
     figure.tight_layout()
     _save(figure, path)
 
