@@ -274,3 +274,25 @@ def test_a_file_that_is_no_bag_is_an_error_naming_it(tmp_path, capsys):
     mot_files.write_frames_file(tmp_path / 'run.frames.txt', frame_stamps(10))
     code, _, err = run_main([gt_path, tmp_path / 'broken.bag'], capsys)
     assert code == 2 and f'{tmp_path / "broken.bag"}: not a readable ROS 1 bag' in err
+
+
+def test_identity_timelines_mark_the_switches_of_each_variant(tmp_path):
+    from rgbd_people_tracking.harness import clear_mot, plots
+    ground_truth, relabelled = scenario()
+    kept = [MotRow(r.frame, r.id, *r.box, 0.5, r.x, r.y, r.z) for r in ground_truth]
+    variants = [(label, tracks, clear_mot.evaluate_sequence(ground_truth, tracks))
+                for label, tracks in (('relabelled', relabelled), ('kept', kept))]
+    assert [result.num_switches for _, _, result in variants] == [1, 0]
+    path = tmp_path / 'timelines.png'
+    plots.save_identity_timelines(path, ground_truth, variants, title='two people')
+    image = cv2.imread(str(path))
+    assert image is not None and image.shape[1] >= 1000 and image.std() > 5
+    # The switch is a black cross: the same panel without the switch in the matches has fewer black pixels.
+    import dataclasses
+    label, tracks, result = variants[0]
+    unmarked = dataclasses.replace(result, matches=[dataclasses.replace(m, is_switch=False) for m in result.matches])
+    black = []
+    for name, shown in (('marked', result), ('unmarked', unmarked)):
+        plots.save_identity_timelines(tmp_path / f'{name}.png', ground_truth, [(label, tracks, shown)])
+        black.append(int((cv2.imread(str(tmp_path / f'{name}.png')).max(axis=2) < 40).sum()))
+    assert black[0] > black[1] + 20
