@@ -1,4 +1,5 @@
 """evaluate_tracks: the printed table, the pictures, metrics.json, and reading tracker bags."""
+import dataclasses
 import json
 import os
 import subprocess
@@ -8,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rgbd_people_tracking.harness import evaluate, mot_files
+from rgbd_people_tracking.harness import clear_mot, evaluate, mot_files, plots
 from rgbd_people_tracking.harness.mot_files import FrameStamp, MotRow
 
 pytest.importorskip('rosbags')
@@ -277,7 +278,6 @@ def test_a_file_that_is_no_bag_is_an_error_naming_it(tmp_path, capsys):
 
 
 def test_identity_timelines_mark_the_switches_of_each_variant(tmp_path):
-    from rgbd_people_tracking.harness import clear_mot, plots
     ground_truth, relabelled = scenario()
     kept = [MotRow(r.frame, r.id, *r.box, 0.5, r.x, r.y, r.z) for r in ground_truth]
     variants = [(label, tracks, clear_mot.evaluate_sequence(ground_truth, tracks))
@@ -288,7 +288,6 @@ def test_identity_timelines_mark_the_switches_of_each_variant(tmp_path):
     image = cv2.imread(str(path))
     assert image is not None and image.shape[1] >= 1000 and image.std() > 5
     # The switch is a black cross: the same panel without the switch in the matches has fewer black pixels.
-    import dataclasses
     label, tracks, result = variants[0]
     unmarked = dataclasses.replace(result, matches=[dataclasses.replace(m, is_switch=False) for m in result.matches])
     black = []
