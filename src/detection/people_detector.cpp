@@ -67,7 +67,7 @@ std::string sizeText(int w, int h)
 // a pole) although the floor just in front of its foot point is in view: nothing hides where its
 // legs would be.
 bool floatsInView(const PersonCluster& cluster, const std::vector<FloorPoint>& points,
-                  const std::vector<Eigen::Vector2f>& floor)
+                  const std::vector<Eigen::Vector3f>& floor_points, const GroundFrame& frame)
 {
   const float distance = cluster.floor_position.norm();  // the sensor stands at floor (0, 0)
   if (!(distance > kStripFar)) return false;
@@ -84,8 +84,9 @@ bool floatsInView(const PersonCluster& cluster, const std::vector<FloorPoint>& p
   if (leg_max - leg_min >= kMinLegsWidth) return false;
   const float centre_across = across.dot(cluster.floor_position);
   int seen = 0;
-  for (const Eigen::Vector2f& q : floor)
+  for (const Eigen::Vector3f& p : floor_points)
   {
+    const Eigen::Vector2f q = frame.floorOf(p);
     const float a = distance - along.dot(q);
     if (a >= kStripNear && a <= kStripFar && std::fabs(across.dot(q) - centre_across) <= kStripHalfWidth)
       ++seen;
@@ -273,19 +274,13 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   sub.heads_minimum_distance = params_.heads_minimum_distance;
   sub.bin_size = params_.voxel_size;
   sub.min_points = params_.min_cluster_points;
-  std::vector<Eigen::Vector2f> floor_positions;
-  if (params_.reject_floating)
-  {
-    floor_positions.reserve(floor_points.size());
-    for (const Eigen::Vector3f& q : floor_points) floor_positions.push_back(frame.floorOf(q));
-  }
   std::vector<PersonCluster> candidates;
   for (PersonCluster& c : headBasedSubclustering(points, clusters, frame, sub))
   {
     const bool tall_enough = c.height > params_.min_height && c.height < params_.max_height;
     const bool wide_enough = c.width() >= params_.min_width && c.width() <= params_.max_width;
     if (!tall_enough || !wide_enough) continue;
-    if (params_.reject_floating && floatsInView(c, points, floor_positions))
+    if (params_.reject_floating && floatsInView(c, points, floor_points, frame))
     {
       ++r.floating;
       continue;

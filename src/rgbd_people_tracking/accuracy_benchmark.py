@@ -39,7 +39,8 @@ def run_track_bag(bag, out, settings):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog='benchmark_accuracy', description=__doc__.split('\n')[0])
-    parser.add_argument('--scenarios', nargs='+', default=['simple', 'complex', 'obstacles', 'three_sensors', 'crossing', 'side_by_side'])
+    parser.add_argument('--scenarios', nargs='+',
+                        default=['simple', 'complex', 'obstacles', 'three_sensors', *ABLATION_CASES])
     parser.add_argument('--frames', type=int, help='only the first N frames of each scenario')
     parser.add_argument('--no-ablation', action='store_true')
     args = parser.parse_args(argv)
@@ -70,9 +71,10 @@ def main(argv=None):
                                str(scenario.frames), '--out', str(out / name)])
         if name in ABLATION_CASES and not args.no_ablation:
             picture = out / name / f'{name}_ablation.png'
-            plots.save_identity_timelines(picture, ground_truth, [
-                (label, variant_tracks[label], ablation[name][label]) for label in ('motion only', 'motion + detector + appearance')],
-                title=f'{name}: who is where, motion only vs all three terms')
+            shown = ('motion only', 'motion + detector + appearance')
+            plots.save_identity_timelines(picture, ground_truth,
+                                          [(label, variant_tracks[label], ablation[name][label]) for label in shown],
+                                          title=f'{name}: who is where, motion only vs all three terms')
             print(f'    wrote {picture}', file=sys.stderr, flush=True)
 
     lines = ['## Table 3 / Table 6: CLEAR MOT of the full tracker (offline `track_bag`, deterministic)', '',

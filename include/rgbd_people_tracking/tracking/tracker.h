@@ -73,7 +73,7 @@ struct TrackerParams
   int detections_to_confirm = 3;            // consistent detections before a track leaves New
   double new_track_timeout = 0.5;           // s: a New track unseen this long is dropped
   double occluded_after = 0.2;              // s unseen before a Visible track is called Occluded
-  double delete_after = 4.0;                // s unseen before a track is deleted (2.5 s behind a pillar happen)
+  double delete_after = 4.0;                // s unseen before a track is deleted (people stay 2.5 s behind a pillar)
   double max_detection_delay = 0.5;         // s: older detections (relative to the newest) are dropped
   // Input checks
   double duplicate_distance = 0.1;          // m: two detections of one frame closer than this are one person
