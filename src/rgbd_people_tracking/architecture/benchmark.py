@@ -348,6 +348,13 @@ def write_plots(out_dir, table2, traffic, table5):
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     written = []
+
+    def save(fig, name):
+        fig.tight_layout()
+        written.append(out_dir / name)
+        fig.savefig(written[-1], dpi=110)
+        plt.close(fig)
+
     if table2:
         fig, (rates, latencies) = plt.subplots(1, 2, figsize=(10, 4))
         x = np.arange(len(RESOLUTIONS))
@@ -367,10 +374,7 @@ def write_plots(out_dir, table2, traffic, table5):
         latencies.set_xticks(x, [r.upper() for r in RESOLUTIONS])
         latencies.set_ylabel('median latency, sensor stamp to track (ms)')
         latencies.legend(fontsize=8)
-        fig.tight_layout()
-        written.append(out_dir / 'table2_detector_rate.png')
-        fig.savefig(written[-1], dpi=110)
-        plt.close(fig)
+        save(fig, 'table2_detector_rate.png')
     measured = {r: t for r, t in traffic.items() if isinstance(t, dict)}
     if measured:
         topics = sorted({topic for t in measured.values() for topic in t} & set(GRAPH_TOPICS), key=_traffic_row_order)
@@ -387,10 +391,7 @@ def write_plots(out_dir, table2, traffic, table5):
         axis.invert_yaxis()
         axis.legend(fontsize=8)
         axis.set_title('Table 1: bandwidth per topic')
-        fig.tight_layout()
-        written.append(out_dir / 'table1_bandwidth.png')
-        fig.savefig(written[-1], dpi=110)
-        plt.close(fig)
+        save(fig, 'table1_bandwidth.png')
     usable = {k: v for k, v in table5.items() if not v.error}
     if usable:
         fig, axis = plt.subplots(figsize=(8, 4))
@@ -404,10 +405,7 @@ def write_plots(out_dir, table2, traffic, table5):
         axis.set_ylabel('frames per second')
         axis.set_title('Table 5: streams and hosts')
         axis.legend(fontsize=8)
-        fig.tight_layout()
-        written.append(out_dir / 'table5_streams.png')
-        fig.savefig(written[-1], dpi=110)
-        plt.close(fig)
+        save(fig, 'table5_streams.png')
     return written
 
 
