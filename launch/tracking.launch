@@ -22,6 +22,8 @@
   <arg name="follower" default="false"/>
   <arg name="target_id" default="-1"/>              <!-- follower: -1 = the nearest person in front -->
   <arg name="output" default="log"/>
+  <arg name="tracks_file" default=""/>              <!-- write /tracker/results here as NAME.tracks.txt ... -->
+  <arg name="frames_file" default="$(eval bag[:-4] + '.frames.txt' if bag.endswith('.bag') else '')"/>  <!-- ... framed by this -->
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <node if="$(eval bag != '')" pkg="rosbag" type="play" name="player" output="$(arg output)" required="true"
@@ -55,6 +57,12 @@
     <arg name="image_topic" value="/$(arg camera)/rgb/image_color"/>
     <arg name="output" value="$(arg output)"/>
   </include>
+
+  <node if="$(eval tracks_file != '')" pkg="rgbd_people_tracking" type="record_tracks" name="record_tracks"
+        output="$(arg output)">
+    <param name="tracks_file" value="$(arg tracks_file)"/>
+    <param name="frames_file" value="$(arg frames_file)"/>
+  </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find rgbd_people_tracking)/config/tracking.rviz"/>
 

@@ -10,6 +10,7 @@ machine busy with other work, where a dropped frame would cost ci_short's 150 pe
 at full speed on an idle machine the two runs agree exactly, see `make demo`).
 """
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -47,11 +48,23 @@ class ScenarioTracking(unittest.TestCase):
                                        '/detector/output'],
                            published=['/tracker/results'])
             time.sleep(1.0)
+            # The recorder node writes the live tracks file as a user would get it from tracking.launch.
+            recorded_file = os.path.join(tmp, 'live.tracks.txt')
+            recorder = subprocess.Popen(['rosrun', PKG, 'record_tracks', f'_frames_file:={self.scenario.frames}',
+                                         f'_tracks_file:={recorded_file}', '__name:=record_tracks_under_test'])
+            time.sleep(1.0)
             rate = str(rospy.get_param('~rate', 0.5))
             subprocess.run(['rosbag', 'play', '--clock', '--quiet', '--rate', rate, str(self.scenario.bag)], check=True)
             time.sleep(2.0)  # the last frames leave the pipeline
-            live = evaluate(self.scenario, tracks_from_messages(
-                [(m.header.stamp.to_nsec(), m) for m in self.tracks], self.scenario.frames).rows)
+            recorder.send_signal(signal.SIGINT)
+            self.assertEqual(recorder.wait(timeout=30), 0, 'record_tracks exit status')
+            received = tracks_from_messages([(m.header.stamp.to_nsec(), m) for m in self.tracks], self.scenario.frames)
+            expected_file = os.path.join(tmp, 'received.tracks.txt')
+            mot_files.write_mot_file(expected_file, received.rows)
+            self.assertGreater(len(received.rows), 0)
+            self.assertEqual(mot_files.read_tracks(recorded_file), mot_files.read_tracks(expected_file),
+                             'record_tracks wrote other rows than the tracker published')
+            live = evaluate(self.scenario, received.rows)
 
             offline_file = os.path.join(tmp, 'offline.tracks.txt')
             subprocess.run(['rosrun', PKG, 'track_bag', str(self.scenario.bag), '--out', offline_file, '--quiet'],
