@@ -35,8 +35,25 @@ namespace
 const char* kUsage =
     "usage: track_bag BAG --out NAME.tracks.txt [--config DIR] [--camera NS]... [--fixed-frame F]\n"
     "                 [--base-frame F] [--svm FILE] [--set STAGE.KEY=VALUE]... [--quiet]\n";
+const char* kHelp =
+    "\nRuns the people detector and tracker over a recorded bag, frame by frame, and writes the tracks\n"
+    "in the evaluator's format (frame,id,bb_left,bb_top,bb_width,bb_height,confidence,x,y,z).\n\n"
+    "  BAG                 a bag with <ns>/depth_registered/points, <ns>/rgb/image_color,\n"
+    "                      <ns>/rgb/camera_info (and /tf, /tf_static)\n"
+    "  --out FILE          where to write the tracks (written beside it, then renamed)\n"
+    "  --config DIR        voxel_filter.yaml, people_detector.yaml, tracker.yaml (default: the package's config/)\n"
+    "  --camera NS         only this sensor namespace (repeatable; default: every one in the bag)\n"
+    "  --fixed-frame F     frame of the detections and tracks (default odom)\n"
+    "  --base-frame F      frame whose z = 0 plane is the floor (default base_link)\n"
+    "  --svm FILE          PCL-format HOG SVM instead of OpenCV's default people detector\n"
+    "  --set STAGE.KEY=V   override one parameter of STAGE (voxel_filter, people_detector, tracker);\n"
+    "                      an unknown key or an invalid value is an error (exit 2)\n"
+    "  --quiet             no warnings or progress on stderr\n\n"
+    "Exit status: 0 done, 1 the bag or a file cannot be read or written, 2 bad command line.\n";
 
-// A yaml parameter file with command-line overrides applied on top.
+// A yaml parameter file with command-line overrides applied on top. It remembers which keys the
+// loaders asked for, so an override nobody reads (a typo) or one that is not a value of the asked
+// type is an error instead of a silent default.
 class OverriddenYamlSource : public ParamSource
 {
 public:
@@ -55,25 +72,48 @@ public:
   }
   std::string where() const override { return yaml_.where() + " with --set"; }
 
+  // The first problem with the overrides ("" when none): a key no loader read, or a value that is
+  // not of the key's type. `stage` names the file's stage in the message.
+  std::string overrideProblem(const std::string& stage) const
+  {
+    for (const auto& [key, value] : overrides_)
+    {
+      if (!queried_.count(key))
+      {
+        std::string known;
+        for (const std::string& k : queried_)
+          known += (known.empty() ? "" : ", ") + k;
+        return "--set " + stage + "." + key + ": no such parameter in " + stage + " (known: " + known + ")";
+      }
+      if (bad_.count(key))
+        return "--set " + stage + "." + key + "=" + value + ": not a valid value for " + key;
+    }
+    return "";
+  }
+
 private:
   template <typename T>
   bool get(const std::string& name, T& value) const
   {
+    queried_.insert(name);
     const auto it = overrides_.find(name);
     if (it == overrides_.end())
       return false;
     try
     {
       value = YAML::Load(it->second).as<T>();
+      bad_.erase(name);  // asked again as another type (an int read as a double) and valid
       return true;
     }
     catch (const YAML::Exception&)
     {
+      bad_.insert(name);
       return false;
     }
   }
   YamlParamSource yaml_;
   std::map<std::string, std::string> overrides_;
+  mutable std::set<std::string> queried_, bad_;
 };
 
 struct SensorFrame
@@ -136,7 +176,7 @@ int main(int argc, char** argv)
     }
     else if (arg == "-h" || arg == "--help")
     {
-      std::cout << kUsage;
+      std::cout << kUsage << kHelp;
       return 0;
     }
     else if (!arg.empty() && arg[0] == '-')
@@ -164,7 +204,20 @@ int main(int argc, char** argv)
   double predicted_box_timeout = 0.0;
   try
   {
-    auto complain = [](const std::string& m) { std::cerr << "track_bag: " << m << "\n"; };
+    // A value out of its range is replaced by the default with a complaint; for a value the user gave
+    // with --set that is an error (exit 2), not a run with other settings than asked for.
+    std::vector<std::string> complaints;
+    auto complain = [&complaints](const std::string& m) {
+      std::cerr << "track_bag: " << m << "\n";
+      complaints.push_back(m);
+    };
+    for (const auto& [stage, keys] : overrides)
+      if (stage != "voxel_filter" && stage != "people_detector" && stage != "tracker")
+      {
+        std::cerr << "track_bag: --set " << stage << "." << keys.begin()->first
+                  << ": no such stage (voxel_filter, people_detector or tracker)\n";
+        return 2;
+      }
     const OverriddenYamlSource voxel_source(config_dir + "/voxel_filter.yaml", overrides["voxel_filter"]);
     const OverriddenYamlSource detector_source(config_dir + "/people_detector.yaml", overrides["people_detector"]);
     const OverriddenYamlSource tracker_source(config_dir + "/tracker.yaml", overrides["tracker"]);
@@ -172,6 +225,22 @@ int main(int argc, char** argv)
     detector_params = loadPeopleDetectorParams(ParamReader(detector_source, complain));
     tracker_params = loadTrackerParams(ParamReader(tracker_source, complain));
     predicted_box_timeout = loadPredictedBoxTimeout(ParamReader(tracker_source, complain));
+    const std::pair<const char*, const OverriddenYamlSource*> stages[] = {
+        {"voxel_filter", &voxel_source}, {"people_detector", &detector_source}, {"tracker", &tracker_source}};
+    for (const auto& [stage, source] : stages)
+    {
+      std::string problem = source->overrideProblem(stage);
+      for (const auto& [key, value] : overrides[stage])
+        for (const std::string& complaint : complaints)
+          if (problem.empty() && (complaint.find("Parameter " + key + " (") != std::string::npos ||
+                                  complaint.find(": " + key + " ") != std::string::npos))
+            problem = "--set " + std::string(stage) + "." + key + "=" + value + " was refused (see above)";
+      if (!problem.empty())
+      {
+        std::cerr << "track_bag: " << problem << "\n";
+        return 2;
+      }
+    }
   }
   catch (const std::exception& e)
   {
