@@ -60,7 +60,8 @@ def _listen_while_playing(bag, timeout=60.0):
             raise RuntimeError('the tracking graph did not come up (see roslaunch.log)')
         time.sleep(0.2)
     time.sleep(1.0)
-    subprocess.run(['rosbag', 'play', '--clock', str(bag)], check=True)
+    print(f'  playing {os.path.basename(str(bag))} ...', flush=True)
+    subprocess.run(['rosbag', 'play', '--quiet', '--clock', str(bag)], check=True)  # no status line per message
     time.sleep(2.0)  # the last frames leave the pipeline
     rospy.signal_shutdown('demo done')
     return received

@@ -136,12 +136,20 @@ std::vector<int> parseList(const std::string& text)
   return values;
 }
 
-void usage()
-{
-  std::fprintf(stderr,
-               "usage: benchmark_tracker [--people 1,5,10,50] [--frames 900] [--appearance-weight W]\n"
-               "                         [--weak-classifiers N] [--selectors N]\n");
-}
+const char* kUsage =
+    "usage: benchmark_tracker [--people 1,5,10,50] [--frames 900] [--appearance-weight W]\n"
+    "                         [--weak-classifiers N] [--selectors N]\n";
+const char* kHelp =
+    "\nTimes the tracker's per-frame update (Tracker::processFrame + Tracker::tracks) on one core against\n"
+    "the number of people in view, on random walks seen by a simulated 30 Hz sensor, and prints a\n"
+    "markdown table of the median and 95th percentile (thread CPU time and wall-clock microseconds).\n\n"
+    "  --people LIST           comma-separated people counts, one table row each (default 1,5,10,50)\n"
+    "  --frames N              frames per row, 30 per second; the first second is not timed (default 900)\n"
+    "  --appearance-weight W   tracker appearance_weight; 0 switches the AdaBoost classifiers off (default 1)\n"
+    "  --weak-classifiers N    adaboost_weak_classifiers, the pool size per track (default 50)\n"
+    "  --selectors N           adaboost_selectors per track (default 10)\n";
+
+void usage() { std::fputs(kUsage, stderr); }
 }  // namespace
 
 int main(int argc, char** argv)
@@ -152,6 +160,11 @@ int main(int argc, char** argv)
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help")
+    {
+      std::printf("%s%s", kUsage, kHelp);
+      return 0;
+    }
     if (i + 1 >= argc)
     {
       usage();

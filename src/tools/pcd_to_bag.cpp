@@ -25,6 +25,16 @@ namespace
 const char* kUsage =
     "usage: pcd_to_bag CLOUD.pcd OUT.bag --ground a,b,c,d [--frames N] [--rate HZ] [--camera NS]\n"
     "                  [--fx F] [--fy F] [--cx C] [--cy C]\n";
+const char* kHelp =
+    "\nWrites one organized XYZRGB .pcd as a bag the live graph can play: the same frame N times, with\n"
+    "<ns>/depth_registered/points, <ns>/rgb/image_color, <ns>/rgb/camera_info, /tf (odom -> base_link)\n"
+    "and /tf_static (base_link -> the camera, placed over the floor the ground plane gives).\n\n"
+    "  --ground a,b,c,d   the floor a*x + b*y + c*z + d = 0 in the camera frame (required; for\n"
+    "                     five_people.pcd: -0.0103586,0.997011,0.0765573,-1.26614)\n"
+    "  --frames N         how many frames (default 30)\n"
+    "  --rate HZ          frames per second of the stamps (default 10)\n"
+    "  --camera NS        sensor namespace of the topics (default camera)\n"
+    "  --fx --fy --cx --cy  intrinsics of the RGB camera (default Kinect v1 VGA: 525, 525, 319.5, 239.5)\n";
 
 bool parseGround(const std::string& text, Eigen::Vector4f& c)
 {
@@ -117,7 +127,7 @@ int main(int argc, char** argv)
         cy = std::stod(value());
       else if (arg == "-h" || arg == "--help")
       {
-        std::cout << kUsage;
+        std::cout << kUsage << kHelp;
         return 0;
       }
       else if (!arg.empty() && arg[0] == '-')
