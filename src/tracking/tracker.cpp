@@ -43,6 +43,23 @@ std::string formatFixed(double value)
 }
 }  // namespace
 
+const char* trackerWarningName(TrackerWarning kind)
+{
+  switch (kind)
+  {
+    case TrackerWarning::InvalidFrame: return "invalid_frame";
+    case TrackerWarning::LateFrame: return "late_frame";
+    case TrackerWarning::FutureFrame: return "future_frame";
+    case TrackerWarning::StaleTimeline: return "stale_timeline";
+    case TrackerWarning::TimeJump: return "time_jump";
+    case TrackerWarning::Reset: return "reset";
+    case TrackerWarning::InvalidDetections: return "invalid_detections";
+    case TrackerWarning::TooManyDetections: return "too_many_detections";
+    case TrackerWarning::TooManyTracks: return "too_many_tracks";
+  }
+  return "unknown";
+}
+
 struct Tracker::Impl
 {
   struct Track
@@ -71,9 +88,24 @@ struct Tracker::Impl
     std::vector<float> features;
   };
 
+  // A frame off the timeline, held until its sensor confirms the jump or returns to the timeline.
+  struct HeldFrame
+  {
+    double stamp;
+    std::vector<TrackerDetection> detections;
+    TrackerWarning kind;  // LateFrame (behind) or FutureFrame (ahead), if it turns out an outlier
+    std::string offset;   // "1.000 s before this sensor's previous frame", for that warning
+  };
+  enum class Jump
+  {
+    None,
+    Back,
+    Ahead
+  };
+
   TrackerParams params;
-  std::function<void(const std::string&)> warn = [](const std::string& message) {
-    std::cerr << "[tracker] " << message << std::endl;
+  WarningHandler warn = [](TrackerWarning kind, const std::string& message) {
+    std::cerr << "[tracker] " << trackerWarningName(kind) << ": " << message << std::endl;
   };
   std::vector<Track> tracks;
   int next_id = 1;
@@ -84,6 +116,7 @@ struct Tracker::Impl
   // before it: their frames that still continue the old timeline are dropped until they jump back
   // too, so that several sensors of a looping bag cause one reset, not one each.
   std::map<std::string, double> stale_sensor_stamp;
+  std::map<std::string, std::vector<HeldFrame>> held_frames;  // per sensor, in arrival order
   HistogramFeatureBank feature_bank;  // built from the first histogram seen
   Statistics statistics;
 
@@ -96,6 +129,7 @@ struct Tracker::Impl
     newest_stamp = 0.0;
     sensor_last_stamp.clear();
     stale_sensor_stamp.clear();
+    held_frames.clear();
   }
 
   std::unique_ptr<OnlineAdaBoost> makeClassifier(int id) const
@@ -111,47 +145,141 @@ struct Tracker::Impl
     return track.filter.position() - lag * track.filter.velocity();
   }
 
-  bool timeOk(double stamp, const std::string& sensor_frame)
+  // After a reset: false (and a warning) for a frame of a sensor still on the old timeline.
+  bool leftOldTimeline(double stamp, const std::string& sensor_frame)
   {
     auto stale = stale_sensor_stamp.find(sensor_frame);
-    if (stale != stale_sensor_stamp.end())
-    {
-      if (stamp >= stale->second - params.max_detection_delay)
-      {
-        warn("dropping a frame of '" + sensor_frame + "' at " + formatFixed(stamp) +
-             " s: it continues the timeline from before the tracker was reset");
-        stale->second = std::max(stale->second, stamp);
-        ++statistics.frames_dropped;
-        return false;
-      }
-      stale_sensor_stamp.erase(stale);  // this sensor has jumped back as well
-    }
-    if (!has_time)
+    if (stale == stale_sensor_stamp.end())
       return true;
-    auto last = sensor_last_stamp.find(sensor_frame);
-    if (last != sensor_last_stamp.end() && stamp < last->second - params.max_detection_delay)
+    if (stamp >= stale->second - params.max_detection_delay)
     {
-      warn("time went backwards by " + formatFixed(last->second - stamp) + " s on sensor '" + sensor_frame +
-           "' (bag looping or clock reset): resetting the tracker (" + std::to_string(tracks.size()) +
-           " tracks dropped)");
+      warn(TrackerWarning::StaleTimeline, "dropping a frame of '" + sensor_frame + "' at " + formatFixed(stamp) +
+                                              " s: it continues the timeline from before the tracker was reset");
+      stale->second = std::max(stale->second, stamp);
+      ++statistics.frames_dropped;
+      return false;
+    }
+    stale_sensor_stamp.erase(stale);  // this sensor has jumped back as well
+    return true;
+  }
+
+  Jump jumpOf(double stamp, const std::string& sensor_frame) const
+  {
+    if (!has_time)
+      return Jump::None;
+    if (stamp > newest_stamp + params.max_time_jump)
+      return Jump::Ahead;
+    auto last = sensor_last_stamp.find(sensor_frame);
+    if (last != sensor_last_stamp.end() && stamp < last->second - params.max_time_jump)
+      return Jump::Back;
+    return Jump::None;
+  }
+
+  // Older than the newest frame by more than max_detection_delay: dropped with a warning.
+  bool late(double stamp, const std::string& sensor_frame)
+  {
+    if (!has_time || stamp >= newest_stamp - params.max_detection_delay)
+      return false;
+    warn(TrackerWarning::LateFrame, "dropping a frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: " +
+                                        formatFixed(newest_stamp - stamp) +
+                                        " s older than the newest frame (max_detection_delay " +
+                                        formatFixed(params.max_detection_delay) + " s)");
+    auto last = sensor_last_stamp.find(sensor_frame);
+    if (last == sensor_last_stamp.end())
+      sensor_last_stamp.emplace(sensor_frame, stamp);
+    else
+      last->second = std::max(last->second, stamp);
+    ++statistics.frames_dropped;
+    return true;
+  }
+
+  void dropOutlier(const HeldFrame& frame, const std::string& sensor_frame)
+  {
+    warn(frame.kind, "dropping a frame of '" + sensor_frame + "' at " + formatFixed(frame.stamp) + " s: " +
+                         frame.offset + " (max_time_jump " + formatFixed(params.max_time_jump) +
+                         " s), a single outlier stamp; " + std::to_string(params.time_jump_frames) +
+                         " consecutive frames on a new timeline would be followed");
+    ++statistics.frames_dropped;
+  }
+
+  // The sensor's next frame is on the timeline: its held frames were outliers, unless the timeline
+  // has come to them meanwhile (another sensor confirmed the same jump ahead).
+  std::vector<HeldFrame> settleHeldFrames(const std::string& sensor_frame)
+  {
+    std::vector<HeldFrame> usable;
+    auto held = held_frames.find(sensor_frame);
+    if (held == held_frames.end())
+      return usable;
+    for (HeldFrame& frame : held->second)
+    {
+      if (jumpOf(frame.stamp, sensor_frame) != Jump::None)
+        dropOutlier(frame, sensor_frame);
+      else if (!late(frame.stamp, sensor_frame))
+        usable.push_back(std::move(frame));
+    }
+    held_frames.erase(held);
+    return usable;
+  }
+
+  // Holds a frame off the timeline; returns the held frames once time_jump_frames consecutive ones
+  // continue each other (after resetting the tracker for a jump back), else nothing.
+  std::vector<HeldFrame> holdFrame(double stamp, const std::string& sensor_frame,
+                                   const std::vector<TrackerDetection>& detections, Jump jump)
+  {
+    std::vector<HeldFrame>& held = held_frames[sensor_frame];
+    const bool continues = !held.empty() && stamp >= held.back().stamp - params.max_detection_delay &&
+                           stamp <= held.back().stamp + params.max_time_jump;
+    if (!held.empty() && !continues)
+    {
+      for (const HeldFrame& frame : held)
+        dropOutlier(frame, sensor_frame);
+      held.clear();
+    }
+    const double last = jump == Jump::Back ? sensor_last_stamp.at(sensor_frame) : newest_stamp;
+    held.push_back({stamp, detections, jump == Jump::Back ? TrackerWarning::LateFrame : TrackerWarning::FutureFrame,
+                    jump == Jump::Back ? formatFixed(last - stamp) + " s before this sensor's previous frame"
+                                       : formatFixed(stamp - last) + " s after the newest frame"});
+    if (static_cast<int>(held.size()) < std::max(params.time_jump_frames, 1))
+      return {};
+    std::vector<HeldFrame> confirmed = std::move(held);
+    held_frames.erase(sensor_frame);
+    const std::string frames = std::to_string(confirmed.size()) + " consecutive frames";
+    if (jump == Jump::Back)
+    {
+      warn(TrackerWarning::Reset, "time went backwards by " + formatFixed(last - confirmed.front().stamp) +
+                                      " s on sensor '" + sensor_frame + "' (bag looping or clock reset; " + frames +
+                                      "): resetting the tracker (" + std::to_string(tracks.size()) +
+                                      " tracks dropped)");
       std::map<std::string, double> others = sensor_last_stamp;
       others.erase(sensor_frame);
       resetState();
       stale_sensor_stamp = std::move(others);
       ++statistics.resets;
-      return true;
     }
-    if (stamp < newest_stamp - params.max_detection_delay)
+    else
     {
-      warn("dropping a frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: " +
-           formatFixed(newest_stamp - stamp) + " s older than the newest frame (max_detection_delay " +
-           formatFixed(params.max_detection_delay) + " s)");
-      double& last_stamp = sensor_last_stamp[sensor_frame];
-      last_stamp = (last == sensor_last_stamp.end()) ? stamp : std::max(last_stamp, stamp);
-      ++statistics.frames_dropped;
-      return false;
+      warn(TrackerWarning::TimeJump, "time jumped ahead by " + formatFixed(confirmed.front().stamp - last) +
+                                         " s on sensor '" + sensor_frame + "' (" + frames +
+                                         "): following it; tracks unseen longer than delete_after are deleted");
+      ++statistics.time_jumps_ahead;
     }
-    return true;
+    return confirmed;
+  }
+
+  // Admits a frame on the timeline: returns the frames to process now, in order (held frames of
+  // its sensor that turned out good, then it), or none when it is dropped or held.
+  std::vector<HeldFrame> admitFrame(double stamp, const std::string& sensor_frame,
+                                    const std::vector<TrackerDetection>& detections)
+  {
+    if (!leftOldTimeline(stamp, sensor_frame))
+      return {};
+    const Jump jump = jumpOf(stamp, sensor_frame);
+    if (jump != Jump::None)
+      return holdFrame(stamp, sensor_frame, detections, jump);
+    std::vector<HeldFrame> admitted = settleHeldFrames(sensor_frame);
+    if (!late(stamp, sensor_frame))
+      admitted.push_back({stamp, detections, TrackerWarning::LateFrame, {}});
+    return admitted;
   }
 
   // Checks every detection; returns the usable ones and reports the rest in one warning.
@@ -218,6 +346,8 @@ struct Tracker::Impl
       }
     }
 
+    capDetections(valid, stamp, sensor_frame);
+
     // Duplicates: keep the more confident of two detections closer than duplicate_distance.
     std::vector<char> keep(valid.size(), 1);
     int duplicates = 0;
@@ -246,11 +376,75 @@ struct Tracker::Impl
     if (rejected + duplicates > 0)
     {
       statistics.detections_rejected += rejected + duplicates;
-      warn("frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: skipped " +
-           std::to_string(rejected + duplicates) + " of " + std::to_string(detections.size()) +
-           " detections (" + problems.str() + ")");
+      warn(TrackerWarning::InvalidDetections, "frame of '" + sensor_frame + "' at " + formatFixed(stamp) +
+                                                  " s: skipped " + std::to_string(rejected + duplicates) + " of " +
+                                                  std::to_string(detections.size()) + " detections (" +
+                                                  problems.str() + ")");
     }
     return valid;
+  }
+
+  // Over max_detections_per_frame: keeps for each track its nearest detection within
+  // max_association_distance, so that a flood cannot take the people being tracked away from their
+  // tracks, then the most confident ones (what the detector believes most); the order is kept.
+  void capDetections(std::vector<ValidDetection>& valid, double stamp, const std::string& sensor_frame)
+  {
+    const size_t cap = static_cast<size_t>(std::max(params.max_detections_per_frame, 0));
+    if (valid.size() <= cap)
+      return;
+    std::vector<char> keep(valid.size(), 0);
+    size_t kept = 0;
+    for (size_t t = 0; t < tracks.size() && kept < cap; ++t)
+    {
+      const Eigen::Vector2d position = positionAt(tracks[t], stamp);
+      double nearest_distance = params.max_association_distance;
+      size_t nearest = valid.size();
+      for (size_t j = 0; j < valid.size(); ++j)
+      {
+        const double distance = (valid[j].detection->position - position).norm();
+        if (!keep[j] && distance < nearest_distance)
+        {
+          nearest_distance = distance;
+          nearest = j;
+        }
+      }
+      if (nearest < valid.size())
+      {
+        keep[nearest] = 1;
+        ++kept;
+      }
+    }
+    std::vector<size_t> by_confidence;
+    for (size_t j = 0; j < valid.size(); ++j)
+      if (!keep[j])
+        by_confidence.push_back(j);
+    std::stable_sort(by_confidence.begin(), by_confidence.end(), [&](size_t a, size_t b) {
+      return valid[a].detection->confidence > valid[b].detection->confidence;
+    });
+    for (size_t k = 0; k < by_confidence.size() && kept < cap; ++k, ++kept)
+      keep[by_confidence[k]] = 1;
+    std::vector<ValidDetection> capped;
+    capped.reserve(cap);
+    for (size_t j = 0; j < valid.size(); ++j)
+      if (keep[j])
+        capped.push_back(std::move(valid[j]));
+    const size_t refused = valid.size() - capped.size();
+    statistics.detections_capped += static_cast<long>(refused);
+    warn(TrackerWarning::TooManyDetections,
+         "frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: " + std::to_string(valid.size()) +
+             " valid detections, more than max_detections_per_frame (" + std::to_string(cap) + "); refused " +
+             std::to_string(refused) + " (kept each track's nearest, then the most confident)");
+    valid.swap(capped);
+  }
+
+  void reportRefusedTracks(int refused, double stamp, const std::string& sensor_frame)
+  {
+    if (refused == 0)
+      return;
+    statistics.tracks_refused += refused;
+    warn(TrackerWarning::TooManyTracks, "frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: " +
+                                            std::to_string(refused) + " new track(s) not started, max_tracks (" +
+                                            std::to_string(params.max_tracks) + ") are alive");
   }
 
   // New -> deleted, Visible -> Occluded, -> deleted, as of `now`.
@@ -333,22 +527,29 @@ struct Tracker::Impl
   {
     if (!std::isfinite(stamp))
     {
-      warn("ignoring a frame of '" + sensor_frame + "' with a non-finite stamp");
+      warn(TrackerWarning::InvalidFrame, "ignoring a frame of '" + sensor_frame + "' with a non-finite stamp");
       return;
     }
     if (sensor_frame.empty())
     {
-      warn("ignoring a frame at " + formatFixed(stamp) + " s with no sensor frame");
+      warn(TrackerWarning::InvalidFrame, "ignoring a frame at " + formatFixed(stamp) + " s with no sensor frame");
       return;
     }
     if (!params.sensor_frames.empty() &&
         std::find(params.sensor_frames.begin(), params.sensor_frames.end(), sensor_frame) == params.sensor_frames.end())
     {
-      warn("ignoring a frame of unknown sensor '" + sensor_frame + "' (not in sensor_frames)");
+      warn(TrackerWarning::InvalidFrame,
+           "ignoring a frame of unknown sensor '" + sensor_frame + "' (not in sensor_frames)");
       return;
     }
-    if (!timeOk(stamp, sensor_frame))
-      return;
+    for (const HeldFrame& frame : admitFrame(stamp, sensor_frame, detections))
+      processAdmittedFrame(frame.stamp, sensor_frame, frame.detections);
+  }
+
+  // A frame on the timeline.
+  void processAdmittedFrame(double stamp, const std::string& sensor_frame,
+                            const std::vector<TrackerDetection>& detections)
+  {
     has_time = true;
     newest_stamp = std::max(newest_stamp, stamp);
     double& last_stamp = sensor_last_stamp.emplace(sensor_frame, stamp).first->second;
@@ -419,6 +620,7 @@ struct Tracker::Impl
     }
 
     // New tracks from confident, unassociated detections away from every track.
+    int tracks_refused = 0;
     for (int j = 0; j < cols; ++j)
     {
       if (track_of_detection[j] >= 0 || valid[j].detection->confidence < params.min_confidence_new_track)
@@ -429,9 +631,15 @@ struct Tracker::Impl
         near_track = near_track || (positionAt(t, stamp) - z).norm() < params.min_distance_new_track;
       if (near_track)
         continue;
+      if (static_cast<int>(tracks.size()) >= params.max_tracks)
+      {
+        ++tracks_refused;
+        continue;
+      }
       startTrack(valid[j], stamp, sensor_frame);
       learnAppearance(tracks.back(), j, valid);
     }
+    reportRefusedTracks(tracks_refused, stamp, sensor_frame);
   }
 
   TrackOutput output(const Track& t, double stamp) const
@@ -498,13 +706,23 @@ void Tracker::setParams(const TrackerParams& params)
 
 const TrackerParams& Tracker::params() const { return impl_->params; }
 
-void Tracker::setWarningHandler(std::function<void(const std::string&)> handler)
+void Tracker::setWarningHandler(WarningHandler handler)
 {
   if (handler)
     impl_->warn = std::move(handler);
   else
-    impl_->warn = [](const std::string&) {};
+    impl_->warn = [](TrackerWarning, const std::string&) {};
 }
+
+void Tracker::setWarningHandler(std::function<void(const std::string&)> handler)
+{
+  if (handler)
+    impl_->warn = [handler = std::move(handler)](TrackerWarning, const std::string& message) { handler(message); };
+  else
+    setWarningHandler(nullptr);
+}
+
+void Tracker::setWarningHandler(std::nullptr_t) { setWarningHandler(WarningHandler()); }
 
 void Tracker::processFrame(double stamp, const std::string& sensor_frame,
                            const std::vector<TrackerDetection>& detections)

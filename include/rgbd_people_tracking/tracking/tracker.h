@@ -34,17 +34,30 @@
 // was processed first) is used as a lagged measurement: the UKF predicts where the person was at
 // that stamp (motion model run backwards, plus the process noise over the lag) and corrects the
 // current state, so no filter ever runs backwards. Frames older than the newest stamp by more than
-// max_detection_delay are dropped with a warning. A sensor whose own stamps go back by more than
-// max_detection_delay (a bag looping, a clock reset) resets the tracker with a warning; the other
-// sensors' frames that still continue the old timeline are then dropped until their stamps jump
-// back too, so a looping multi-sensor bag causes one reset. Track ids keep increasing across
-// resets so that a consumer following an id never jumps to another person.
+// max_detection_delay are dropped with a warning.
+// A frame off the timeline - stamped more than max_time_jump after the newest frame, or more than
+// max_time_jump before its own sensor's previous frame - is held, not processed: one such stamp
+// (a frame 1 s late, a frame stamped days ahead) is an outlier, dropped with a warning when the
+// sensor's next frame is back on the timeline, so it neither resets the tracker nor moves the
+// newest stamp (which would make every later good frame look late). Only time_jump_frames
+// consecutive frames of one sensor that continue each other on the new timeline confirm the jump:
+// back (a bag looping, a clock reset) resets the tracker with a warning; ahead (a stalled pipeline,
+// a restarted driver) is followed, tracks unseen longer than delete_after being deleted as usual.
+// The held frames are then processed, so a confirmed jump loses no frame. After a reset the other
+// sensors' frames that still continue the old timeline are dropped until their stamps jump back
+// too, so a looping multi-sensor bag causes one reset. Track ids keep increasing across resets so
+// that a consumer following an id never jumps to another person.
+//
+// Caps: at most max_detections_per_frame detections of a frame are used (for each track its
+// nearest detection first, so that a flood cannot take people's identities away, then the most
+// confident), and no track is started while max_tracks are alive; both are reported.
 //
 // Bad input (non-finite or absurd values, histograms of the wrong size, duplicates closer than
 // duplicate_distance, frames without or with an unknown sensor frame) is skipped with one warning
 // per frame; the other detections and the tracks are unaffected.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -75,11 +88,21 @@ struct TrackerParams
   double occluded_after = 0.2;              // s unseen before a Visible track is called Occluded
   double delete_after = 4.0;                // s unseen before a track is deleted (people stay 2.5 s behind a pillar)
   double max_detection_delay = 0.5;         // s: older detections (relative to the newest) are dropped
+  // Time jumps (see above). Keep max_time_jump <= max_detection_delay: a frame ahead by less is
+  // followed, and would make the next frames of the other sensors later than max_detection_delay.
+  double max_time_jump = 0.5;               // s: a frame farther off the timeline is held as a possible outlier
+  int time_jump_frames = 3;                 // consecutive frames of one sensor on a new timeline that confirm a jump
   // Input checks
   double duplicate_distance = 0.1;          // m: two detections of one frame closer than this are one person
   double max_abs_coordinate = 1000.0;       // m: detections farther from the origin are absurd
   double max_person_height = 3.0;           // m: taller (or negative) heights are absurd
   std::vector<std::string> sensor_frames;   // accepted sensor frames; empty: any non-empty name
+  // Caps against floods (a broken or hostile publisher): cost grows with detections x tracks, and
+  // 500 detections a frame made 500 tracks and cut the output to 19 Hz. A camera sees only people
+  // not hidden behind others: its 58 degree view is 8 m wide at 8 m, 16 people shoulder to shoulder
+  // per row, so 50 leaves room for three loose rows; 100 tracks covers two such views.
+  int max_detections_per_frame = 50;        // more are refused (see "Caps" above)
+  int max_tracks = 100;                     // no new track while this many are alive
   // Appearance
   int adaboost_weak_classifiers = 50;       // pool size per track
   int adaboost_selectors = 10;              // weak classifiers in each track's strong classifier
@@ -87,6 +110,23 @@ struct TrackerParams
   int adaboost_max_negatives = 10;          // other detections of a frame a track learns from
   unsigned int random_seed = 1;             // features and pools are random but repeatable
 };
+
+// What a warning is about, so that a consumer can throttle each kind on its own (a reset must not
+// be hidden by a late frame logged just before it).
+enum class TrackerWarning
+{
+  InvalidFrame,        // non-finite stamp, no or an unknown sensor frame
+  LateFrame,           // older than max_detection_delay, or a single outlier stamp behind
+  FutureFrame,         // a single outlier stamp ahead of the timeline
+  StaleTimeline,       // after a reset, a frame still on the old timeline
+  TimeJump,            // a confirmed jump ahead, followed
+  Reset,               // a confirmed jump back: the tracker was reset
+  InvalidDetections,   // detections skipped (absurd values, duplicates, bad histograms)
+  TooManyDetections,   // more than max_detections_per_frame
+  TooManyTracks,       // tracks not started because max_tracks are alive
+};
+constexpr int kTrackerWarningKinds = static_cast<int>(TrackerWarning::TooManyTracks) + 1;
+const char* trackerWarningName(TrackerWarning kind);  // "late_frame", ...
 
 class Tracker
 {
@@ -97,13 +137,16 @@ public:
   void setParams(const TrackerParams& params);
   const TrackerParams& params() const;
 
-  // Warnings (dropped late detections, time going backwards, absurd values) go here, unthrottled;
-  // the ROS wrapper throttles them. By default they are printed on stderr; an empty handler
-  // silences them.
+  // Warnings (dropped late detections, time going backwards, absurd values) go here, unthrottled,
+  // with their kind; the ROS wrapper throttles each kind. By default they are printed on stderr;
+  // an empty handler (or nullptr) silences them. The second form drops the kind.
+  using WarningHandler = std::function<void(TrackerWarning kind, const std::string& message)>;
+  void setWarningHandler(WarningHandler handler);
   void setWarningHandler(std::function<void(const std::string&)> handler);
+  void setWarningHandler(std::nullptr_t);
 
   // One frame of one sensor (possibly no detections). Frames may arrive out of order across
-  // sensors; time going backwards by more than max_detection_delay resets the tracker.
+  // sensors; a frame off the timeline is held until confirmed or refused (see "Time" above).
   void processFrame(double stamp, const std::string& sensor_frame, const std::vector<TrackerDetection>& detections);
 
   // Current tracks, predicted to `stamp` (>= the last processed stamp), deleted ones excluded,
@@ -118,10 +161,13 @@ public:
   struct Statistics
   {
     long frames_processed = 0;
-    long frames_dropped = 0;        // older than max_detection_delay
-    long resets = 0;                // time went backwards
+    long frames_dropped = 0;        // older than max_detection_delay, outlier stamps, stale timeline
+    long resets = 0;                // time went backwards (confirmed)
+    long time_jumps_ahead = 0;      // confirmed jumps ahead, followed
     long detections_rejected = 0;   // invalid or duplicate
     long tracks_created = 0;
+    long detections_capped = 0;     // beyond max_detections_per_frame
+    long tracks_refused = 0;        // not started because of max_tracks
   };
   const Statistics& statistics() const;
 

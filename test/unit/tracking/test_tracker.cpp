@@ -176,16 +176,29 @@ TrackedRun runFrames(Tracker& tracker, const std::vector<Frame>& frames, const s
 struct WarningLog
 {
   std::vector<std::string> messages;
-  std::function<void(const std::string&)> handler()
+  std::vector<TrackerWarning> kinds;
+  Tracker::WarningHandler handler()
   {
-    return [this](const std::string& m) { messages.push_back(m); };
+    return [this](TrackerWarning kind, const std::string& m) {
+      kinds.push_back(kind);
+      messages.push_back(m);
+    };
   }
   int containing(const std::string& text) const
   {
     return static_cast<int>(std::count_if(messages.begin(), messages.end(),
                                           [&](const std::string& m) { return m.find(text) != std::string::npos; }));
   }
+  int count(TrackerWarning kind) const { return static_cast<int>(std::count(kinds.begin(), kinds.end(), kind)); }
 };
+
+std::set<int> trackIds(const std::vector<TrackOutput>& tracks)
+{
+  std::set<int> ids;
+  for (const TrackOutput& t : tracks)
+    ids.insert(t.id);
+  return ids;
+}
 
 const TrackOutput* findTrack(const std::vector<TrackOutput>& tracks, int id)
 {
@@ -471,6 +484,8 @@ TEST(Tracker, TimeGoingBackwardsResetsTheTracker)
     tracker.processFrame(frames[k].stamp, frames[k].sensor, frames[k].detections);
   EXPECT_EQ(warnings.containing("time went backwards"), 1);
   EXPECT_EQ(warnings.containing("resetting the tracker"), 1);
+  EXPECT_EQ(warnings.count(TrackerWarning::Reset), 1);
+  EXPECT_EQ(warnings.messages.size(), 1u);
   EXPECT_EQ(tracker.statistics().resets, 1);
   EXPECT_EQ(tracker.statistics().frames_dropped, 0);
   const std::vector<TrackOutput> tracks = tracker.tracks();
@@ -510,9 +525,10 @@ TEST(Tracker, TwoSensorsOfALoopingBagCauseOneReset)
   }
   EXPECT_EQ(tracker.statistics().resets, 1);
   EXPECT_EQ(warnings.containing("resetting the tracker"), 1);
-  // B's first-pass frames that arrived after A had looped (about 0.1 s of them) were dropped.
-  EXPECT_GE(tracker.statistics().frames_dropped, 2);
-  EXPECT_LE(tracker.statistics().frames_dropped, 4);
+  // B's first-pass frames that arrived after A's jump back was confirmed (0.1 s after A looped,
+  // less the time_jump_frames - 1 frames A took to confirm it: one or two frames) were dropped.
+  EXPECT_GE(tracker.statistics().frames_dropped, 1);
+  EXPECT_LE(tracker.statistics().frames_dropped, 3);
   EXPECT_EQ(warnings.containing("continues the timeline from before the tracker was reset"),
             tracker.statistics().frames_dropped);
   const std::vector<TrackOutput> tracks = tracker.tracks();
@@ -521,6 +537,118 @@ TEST(Tracker, TwoSensorsOfALoopingBagCauseOneReset)
   EXPECT_EQ(tracks[0].state, TrackState::Visible);
   EXPECT_LT((tracks[0].position - people[0].path(b.back().stamp)).norm(), 0.1);
   EXPECT_EQ(tracker.statistics().tracks_created, 2);
+}
+
+TEST(Tracker, OneLateAndOneFarFutureStampAreDroppedAndKeepTheIds)
+{
+  constexpr double kElevenDays = 11 * 86400.0;
+  const std::vector<SimPerson> people = {walker({-2.0, 0.0}, {1.0, 0.0}), walker({2.0, 1.0}, {-0.5, 0.2}, kGreen)};
+  const std::vector<Frame> frames = makeFrames(people, 4.0, 15);
+  // Each outlier is a copy of the frame before it with only the stamp wrong, as a driver with a bad
+  // clock would send it: alone (1 s late, then 11 days ahead), then both back to back.
+  auto outlier = [](Frame frame, double offset) {
+    frame.stamp += offset;
+    for (TrackerDetection& d : frame.detections)
+      d.stamp = frame.stamp;
+    return frame;
+  };
+  Tracker tracker;
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  std::set<int> ids_before;
+  for (size_t k = 0; k < frames.size(); ++k)
+  {
+    tracker.processFrame(frames[k].stamp, frames[k].sensor, frames[k].detections);
+    if (k == 45)
+      ids_before = trackIds(tracker.tracks());
+    std::vector<Frame> outliers;
+    if (k == 50)
+      outliers = {outlier(frames[k], -1.0)};
+    else if (k == 60)
+      outliers = {outlier(frames[k], kElevenDays)};
+    else if (k == 70)
+      outliers = {outlier(frames[k], -1.0), outlier(frames[k], kElevenDays)};
+    for (const Frame& bad : outliers)
+      tracker.processFrame(bad.stamp, bad.sensor, bad.detections);
+  }
+  ASSERT_EQ(ids_before.size(), 2u);
+  EXPECT_EQ(trackIds(tracker.tracks()), ids_before);
+  EXPECT_EQ(tracker.statistics().resets, 0);
+  EXPECT_EQ(tracker.statistics().tracks_created, 2);
+  EXPECT_EQ(tracker.statistics().frames_dropped, 4);
+  EXPECT_EQ(warnings.messages.size(), 4u);
+  EXPECT_EQ(warnings.count(TrackerWarning::LateFrame), 2);
+  EXPECT_EQ(warnings.count(TrackerWarning::FutureFrame), 2);
+  EXPECT_EQ(warnings.containing("a single outlier stamp"), 4);
+  // The future stamp did not become the newest: every good frame after it was used.
+  EXPECT_EQ(tracker.statistics().frames_processed, static_cast<long>(frames.size()));
+  for (const TrackOutput& t : tracker.tracks(frames.back().stamp))
+  {
+    EXPECT_EQ(t.state, TrackState::Visible);
+    EXPECT_LT(std::min((t.position - people[0].path(frames.back().stamp)).norm(),
+                       (t.position - people[1].path(frames.back().stamp)).norm()),
+              0.1);
+  }
+}
+
+TEST(Tracker, AStalledPipelineIsFollowedWithoutLosingFramesOrIds)
+{
+  // No frame for 1.5 s (the detector stalled), then the sensor goes on: a jump ahead, confirmed by
+  // the following frames, held meanwhile and then used; the person keeps the id.
+  const std::vector<SimPerson> people = {walker({-2.0, 0.0}, {1.0, 0.0})};
+  std::vector<Frame> frames = makeFrames(people, 4.0, 16);
+  frames.erase(frames.begin() + 30, frames.begin() + 75);
+  Tracker tracker;
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  const TrackedRun run = runFrames(tracker, frames, people);
+  EXPECT_EQ(run.totalSwitches(), 0);
+  EXPECT_EQ(tracker.statistics().tracks_created, 1);
+  EXPECT_EQ(tracker.statistics().frames_processed, static_cast<long>(frames.size()));
+  EXPECT_EQ(tracker.statistics().frames_dropped, 0);
+  EXPECT_EQ(tracker.statistics().resets, 0);
+  EXPECT_EQ(tracker.statistics().time_jumps_ahead, 1);
+  EXPECT_EQ(warnings.count(TrackerWarning::TimeJump), 1);
+  EXPECT_EQ(warnings.messages.size(), 1u);
+}
+
+TEST(Tracker, FiveHundredDetectionsAFrameAreCappedAndPeopleKeepTheirIds)
+{
+  // Two people tracked for a second, then a flood: 500 detections a frame, 498 of them clutter
+  // more confident than the people, anywhere but within 0.5 m of them.
+  const std::vector<SimPerson> people = {walker({-2.0, 0.0}, {1.0, 0.0}), walker({2.0, 1.0}, {-0.5, 0.2}, kGreen)};
+  std::vector<Frame> frames = makeFrames(people, 3.0, 17);
+  std::mt19937 random(18);
+  std::uniform_real_distribution<double> anywhere(-20.0, 20.0);
+  for (size_t k = 30; k < frames.size(); ++k)
+    while (frames[k].detections.size() < 500)
+    {
+      TrackerDetection clutter = frames[k].detections.front();
+      clutter.position = {anywhere(random), anywhere(random)};
+      clutter.confidence = 3.0;
+      clutter.color_histogram.clear();
+      if ((clutter.position - people[0].path(frames[k].stamp)).norm() > 0.5 &&
+          (clutter.position - people[1].path(frames[k].stamp)).norm() > 0.5)
+        frames[k].detections.push_back(clutter);
+    }
+  Tracker tracker;
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  const TrackerParams& params = tracker.params();
+  const TrackedRun run = runFrames(tracker, frames, people);
+  EXPECT_EQ(run.totalSwitches(), 0);
+  EXPECT_GE(run.trackedFraction(0), 0.99);
+  EXPECT_GE(run.trackedFraction(1), 0.99);
+  size_t most_tracks = 0;
+  for (const std::vector<TrackOutput>& tracks : run.outputs)
+    most_tracks = std::max(most_tracks, tracks.size());
+  EXPECT_EQ(most_tracks, static_cast<size_t>(params.max_tracks));
+  const long flooded = static_cast<long>(frames.size()) - 30;
+  EXPECT_EQ(tracker.statistics().detections_capped, flooded * (500 - params.max_detections_per_frame));
+  EXPECT_EQ(warnings.count(TrackerWarning::TooManyDetections), flooded);
+  EXPECT_GE(warnings.count(TrackerWarning::TooManyTracks), 1);
+  EXPECT_GT(tracker.statistics().tracks_refused, 0);
+  EXPECT_EQ(warnings.containing("more than max_detections_per_frame (50); refused 450"), flooded);
 }
 
 TEST(Tracker, BadInputIsSkippedWithAWarningAndTracksAreUnaffected)
