@@ -21,6 +21,8 @@ new_track_timeout: 0.5
 occluded_after: 0.2
 delete_after: 4.0                # (live) a person hidden this long (behind a cabinet) keeps the id
 max_detection_delay: 0.5         # older frames than the newest minus this are dropped
+max_time_jump: 0.5               # s: a frame this far ahead of the newest (or behind its sensor's last) is a possible outlier
+time_jump_frames: 3              # consecutive frames of a sensor on a new timeline before it is followed (back: reset)
 # Online AdaBoost appearance classifier per track
 adaboost_weak_classifiers: 50    # pool size per track
 adaboost_selectors: 10           # weak classifiers in each track's strong classifier
@@ -31,5 +33,7 @@ random_seed: 1                   # features and pools are random but repeatable
 duplicate_distance: 0.1          # m: two detections of one frame closer than this are one person
 max_abs_coordinate: 1000.0       # m
 max_person_height: 3.0           # m
+max_detections_per_frame: 50     # more are refused: each track's nearest kept, then the most confident
+max_tracks: 100                  # no new track while this many are alive
 sensor_timeout: 1.0                # wall-clock s without detections before /diagnostics calls a sensor stale
 predicted_box_timeout: 0.6       # s: a confirmed track unseen this long still gets a (thin) box where it is predicted

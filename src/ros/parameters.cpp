@@ -81,6 +81,10 @@ TrackerParams loadTrackerParams(const ParamReader& params)
   p.occluded_after = params.getDouble("occluded_after", p.occluded_after, 0.0, 600);
   p.delete_after = params.getDouble("delete_after", p.delete_after, 0.01, 3600);
   p.max_detection_delay = params.getDouble("max_detection_delay", p.max_detection_delay, 0.0, 60);
+  p.max_time_jump = params.getDouble("max_time_jump", p.max_time_jump, 0.01, 3600);
+  p.time_jump_frames = params.getInt("time_jump_frames", p.time_jump_frames, 1, 100);
+  p.max_detections_per_frame = params.getInt("max_detections_per_frame", p.max_detections_per_frame, 1, 10000);
+  p.max_tracks = params.getInt("max_tracks", p.max_tracks, 1, 10000);
   p.adaboost_weak_classifiers = params.getInt("adaboost_weak_classifiers", p.adaboost_weak_classifiers, 1, 10000);
   p.adaboost_selectors = params.getInt("adaboost_selectors", p.adaboost_selectors, 1, 1000);
   p.adaboost_feature_bank_size = params.getInt("adaboost_feature_bank_size", p.adaboost_feature_bank_size, 1, 100000);

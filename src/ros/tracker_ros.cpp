@@ -13,7 +13,34 @@ namespace rgbd_people_tracking
 namespace
 {
 constexpr size_t kImageCacheSize = 10;
+constexpr double kWarningPeriod = 5.0;  // s between two warnings of one kind (resets: every one)
+
+// The core's warnings, throttled per kind (and per tracker, being a member of its handler), so that
+// one kind cannot hide another; the number of suppressed ones is told with the next.
+Tracker::WarningHandler throttledWarnings()
+{
+  struct Throttle
+  {
+    ros::WallTime last;
+    int suppressed = 0;
+  };
+  return [throttles = std::vector<Throttle>(kTrackerWarningKinds)](TrackerWarning kind,
+                                                                   const std::string& warning) mutable {
+    Throttle& throttle = throttles[static_cast<size_t>(kind)];
+    const ros::WallTime now = ros::WallTime::now();
+    if (kind != TrackerWarning::Reset && !throttle.last.isZero() && (now - throttle.last).toSec() < kWarningPeriod)
+    {
+      ++throttle.suppressed;
+      return;
+    }
+    const std::string suppressed =
+        throttle.suppressed ? " [" + std::to_string(throttle.suppressed) + " more since the last]" : "";
+    ROS_WARN("tracker (%s): %s%s", trackerWarningName(kind), warning.c_str(), suppressed.c_str());
+    throttle.last = now;
+    throttle.suppressed = 0;
+  };
 }
+}  // namespace
 
 TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_), tracker_(loadTrackerParams(ParamReader(private_nh)))
@@ -25,7 +52,7 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   sensor_timeout_ = params.getDouble("sensor_timeout", sensor_timeout_, 0.05, 3600.0);
   predicted_box_timeout_ = loadPredictedBoxTimeout(params);
 
-  tracker_.setWarningHandler([](const std::string& warning) { ROS_WARN_THROTTLE(5.0, "tracker: %s", warning.c_str()); });
+  tracker_.setWarningHandler(throttledWarnings());
 
   reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<TrackerConfig>>(reconfigure_mutex_, private_nh_);
   const TrackerParams& p = tracker_.params();
