@@ -167,9 +167,14 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     sensor.last_arrival = ros::WallTime::now();
     ++sensor.frames;
     const long resets_before = tracker_.statistics().resets;
+    const long processed_before = tracker_.statistics().frames_processed;
     tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections));
     if (tracker_.statistics().resets != resets_before)
       trails_.clear();  // the core reset itself (time went backwards); the trails follow
+    // A frame dropped or held for its stamp gets no output: results stamped 1 s back or days ahead
+    // would look like a clock jump to consumers (the follower stops on one).
+    if (tracker_.statistics().frames_processed == processed_before)
+      return;
     *results = tracksAfterFrame(tracker_.tracks(), *detections, have_transform ? &sensor_from_fixed : nullptr,
                                 predicted_box_timeout_);
     trails_.update(*results);

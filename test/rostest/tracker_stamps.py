@@ -2,7 +2,7 @@
 """rostest: three people walk in front of one sensor (DetectionArrays straight to the tracker
 nodelet, stamped with the wall clock); one frame stamped 1 s late and one stamped 11 days ahead
 come in between. Neither may reset the tracker: the ids on /tracker/results stay the same, no new
-track starts, and /rosout names each outlier once. A clock that really jumps back (twice, the
+track starts, no result is stamped with an outlier's stamp, and /rosout names each outlier once. A clock that really jumps back (twice, the
 second right after another warning) resets the tracker each time, and each reset is logged.
 """
 import math
@@ -71,6 +71,7 @@ class TrackerStamps(unittest.TestCase):
         self.assertEqual(self.confirmed_ids(self.results[-3:]), ids_before)
         outliers_at = len(self.results)
 
+        outlier_stamps = {self.last_stamp - rospy.Duration(1.0), self.last_stamp + ELEVEN_DAYS}
         self.publisher.publish(self.frame(self.last_stamp - rospy.Duration(1.0)))
         time.sleep(1.0 / RATE)
         self.publisher.publish(self.frame(self.last_stamp + ELEVEN_DAYS))
@@ -81,6 +82,8 @@ class TrackerStamps(unittest.TestCase):
         self.assertTrue(rosnode.rosnode_ping(MANAGER, max_count=1), 'the manager died')
         after = self.results[outliers_at:]
         self.assertGreater(len(after), 10, 'too few /tracker/results after the outliers')
+        # No output for the outliers: results stamped 1 s back or days ahead look like clock jumps.
+        self.assertEqual([r.header.stamp for r in after if r.header.stamp in outlier_stamps], [])
         ids_after = {t.id for r in after for t in r.tracks}
         self.assertEqual(ids_after, ids_before, 'the ids changed after the outlier stamps')
         self.assertEqual({t.id for t in after[-1].tracks if t.state == t.VISIBLE}, ids_before)
