@@ -1,6 +1,7 @@
 #include "rgbd_people_tracking/ros/tracker_ros.h"
 
 #include <cmath>
+#include <limits>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -168,7 +169,9 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     ++sensor.frames;
     const long resets_before = tracker_.statistics().resets;
     const long processed_before = tracker_.statistics().frames_processed;
-    tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections));
+    const ros::Time now = ros::Time::now();  // zero while a simulated clock has not started
+    tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections),
+                          now.isZero() ? std::numeric_limits<double>::quiet_NaN() : now.toSec());
     if (tracker_.statistics().resets != resets_before)
       trails_.clear();  // the core reset itself (time went backwards); the trails follow
     // A frame dropped or held for its stamp gets no output: results stamped 1 s back or days ahead

@@ -117,6 +117,8 @@ struct Tracker::Impl
   // too, so that several sensors of a looping bag cause one reset, not one each.
   std::map<std::string, double> stale_sensor_stamp;
   std::map<std::string, std::vector<HeldFrame>> held_frames;  // per sensor, in arrival order
+  double receive_time = std::numeric_limits<double>::quiet_NaN();  // of the frame being admitted
+  std::map<std::string, double> sensor_clock_offset;  // confirmed jumps ahead of the receiving clock
   HistogramFeatureBank feature_bank;  // built from the first histogram seen
   Statistics statistics;
 
@@ -130,6 +132,7 @@ struct Tracker::Impl
     sensor_last_stamp.clear();
     stale_sensor_stamp.clear();
     held_frames.clear();
+    sensor_clock_offset.clear();
   }
 
   std::unique_ptr<OnlineAdaBoost> makeClassifier(int id) const
@@ -163,11 +166,18 @@ struct Tracker::Impl
     return true;
   }
 
+  // How far ahead of the receiving clock a sensor's stamps were confirmed to run (a skewed clock).
+  double clockOffset(const std::string& sensor_frame) const
+  {
+    auto offset = sensor_clock_offset.find(sensor_frame);
+    return offset == sensor_clock_offset.end() ? 0.0 : offset->second;
+  }
+
+  // Ahead of the receiving clock (a slow or paused stream is not), or of the newest frame offline.
   Jump jumpOf(double stamp, const std::string& sensor_frame) const
   {
-    if (!has_time)
-      return Jump::None;
-    if (stamp > newest_stamp + params.max_time_jump)
+    if (std::isfinite(receive_time) ? stamp > receive_time + clockOffset(sensor_frame) + params.max_time_jump
+                                    : has_time && stamp > newest_stamp + params.max_time_jump)
       return Jump::Ahead;
     auto last = sensor_last_stamp.find(sensor_frame);
     if (last != sensor_last_stamp.end() && stamp < last->second - params.max_time_jump)
@@ -235,10 +245,15 @@ struct Tracker::Impl
         dropOutlier(frame, sensor_frame);
       held.clear();
     }
-    const double last = jump == Jump::Back ? sensor_last_stamp.at(sensor_frame) : newest_stamp;
+    const bool clock = std::isfinite(receive_time);
+    const double last = jump == Jump::Back ? sensor_last_stamp.at(sensor_frame)
+                        : clock            ? receive_time + clockOffset(sensor_frame)
+                                           : newest_stamp;
     held.push_back({stamp, detections, jump == Jump::Back ? TrackerWarning::LateFrame : TrackerWarning::FutureFrame,
                     jump == Jump::Back ? formatFixed(last - stamp) + " s before this sensor's previous frame"
-                                       : formatFixed(stamp - last) + " s after the newest frame"});
+                                       : formatFixed(stamp - last) +
+                                             (clock ? " s ahead of the clock it was received by"
+                                                    : " s after the newest frame")});
     if (static_cast<int>(held.size()) < std::max(params.time_jump_frames, 1))
       return {};
     std::vector<HeldFrame> confirmed = std::move(held);
@@ -258,9 +273,14 @@ struct Tracker::Impl
     }
     else
     {
-      warn(TrackerWarning::TimeJump, "time jumped ahead by " + formatFixed(confirmed.front().stamp - last) +
-                                         " s on sensor '" + sensor_frame + "' (" + frames +
-                                         "): following it; tracks unseen longer than delete_after are deleted");
+      // The clock is the confirming (last) frame's receive time; offline, the newest before the first.
+      const double ahead = (clock ? confirmed.back().stamp : confirmed.front().stamp) - last;
+      warn(TrackerWarning::TimeJump, "the stamps of sensor '" + sensor_frame + "' jumped " + formatFixed(ahead) +
+                                         (clock ? " s ahead of the clock they are received by (" : " s ahead (") +
+                                         frames + "): following them; tracks unseen longer than delete_after are "
+                                         "deleted");
+      if (clock)
+        sensor_clock_offset[sensor_frame] = ahead + clockOffset(sensor_frame);
       ++statistics.time_jumps_ahead;
     }
     return confirmed;
@@ -523,8 +543,10 @@ struct Tracker::Impl
     ++statistics.tracks_created;
   }
 
-  void processFrame(double stamp, const std::string& sensor_frame, const std::vector<TrackerDetection>& detections)
+  void processFrame(double stamp, const std::string& sensor_frame, const std::vector<TrackerDetection>& detections,
+                    double frame_receive_time)
   {
+    receive_time = frame_receive_time;
     if (!std::isfinite(stamp))
     {
       warn(TrackerWarning::InvalidFrame, "ignoring a frame of '" + sensor_frame + "' with a non-finite stamp");
@@ -725,9 +747,9 @@ void Tracker::setWarningHandler(std::function<void(const std::string&)> handler)
 void Tracker::setWarningHandler(std::nullptr_t) { setWarningHandler(WarningHandler()); }
 
 void Tracker::processFrame(double stamp, const std::string& sensor_frame,
-                           const std::vector<TrackerDetection>& detections)
+                           const std::vector<TrackerDetection>& detections, double receive_time)
 {
-  impl_->processFrame(stamp, sensor_frame, detections);
+  impl_->processFrame(stamp, sensor_frame, detections, receive_time);
 }
 
 std::vector<TrackOutput> Tracker::tracks(double stamp) const { return impl_->outputs(stamp); }

@@ -6,6 +6,7 @@ track starts, no result is stamped with an outlier's stamp, and /rosout names ea
 second right after another warning) resets the tracker each time, and each reset is logged.
 """
 import math
+import re
 import sys
 import time
 import unittest
@@ -92,7 +93,8 @@ class TrackerStamps(unittest.TestCase):
         self.assertEqual(len(late), 1, f'the 1 s late frame: {late}')
         self.assertEqual(len(future), 1, f'the frame 11 days ahead: {future}')
         self.assertIn(': 1.000 s before', late[0])
-        self.assertIn(': 950400.000 s after', future[0])  # 11 days, from the newest frame
+        ahead = float(re.search(r'([0-9.]+) s ahead of the clock', future[0]).group(1))
+        self.assertAlmostEqual(ahead, 11 * 86400, delta=2.0, msg=future[0])
         self.assertEqual(self.logged('resetting the tracker'), [])
 
     def test_two_clock_jumps_back_reset_twice_and_both_are_logged(self):

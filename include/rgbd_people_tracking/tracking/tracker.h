@@ -35,8 +35,9 @@
 // that stamp (motion model run backwards, plus the process noise over the lag) and corrects the
 // current state, so no filter ever runs backwards. Frames older than the newest stamp by more than
 // max_detection_delay are dropped with a warning.
-// A frame off the timeline - stamped more than max_time_jump after the newest frame, or more than
-// max_time_jump before its own sensor's previous frame - is held, not processed: one such stamp
+// A frame off the timeline - stamped more than max_time_jump ahead of the clock it was received by
+// (without a receive time, offline: of the newest frame), or more than max_time_jump before its own
+// sensor's previous frame - is held, not processed: one such stamp
 // (a frame 1 s late, a frame stamped days ahead) is an outlier, dropped with a warning when the
 // sensor's next frame is back on the timeline, so it neither resets the tracker nor moves the
 // newest stamp (which would make every later good frame look late). Only time_jump_frames
@@ -59,6 +60,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -90,6 +92,7 @@ struct TrackerParams
   double max_detection_delay = 0.5;         // s: older detections (relative to the newest) are dropped
   // Time jumps (see above). Keep max_time_jump <= max_detection_delay: a frame ahead by less is
   // followed, and would make the next frames of the other sensors later than max_detection_delay.
+  // Offline (no receive time), a stream slower than 1 / max_time_jump Hz needs a larger one.
   double max_time_jump = 0.5;               // s: a frame farther off the timeline is held as a possible outlier
   int time_jump_frames = 3;                 // consecutive frames of one sensor on a new timeline that confirm a jump
   // Input checks
@@ -147,7 +150,9 @@ public:
 
   // One frame of one sensor (possibly no detections). Frames may arrive out of order across
   // sensors; a frame off the timeline is held until confirmed or refused (see "Time" above).
-  void processFrame(double stamp, const std::string& sensor_frame, const std::vector<TrackerDetection>& detections);
+  // receive_time: when it arrived, on the stamps' clock (ROS time); NaN when unknown (offline).
+  void processFrame(double stamp, const std::string& sensor_frame, const std::vector<TrackerDetection>& detections,
+                    double receive_time = std::numeric_limits<double>::quiet_NaN());
 
   // Current tracks, predicted to `stamp` (>= the last processed stamp), deleted ones excluded,
   // sorted by id. State and times are evaluated at `stamp`.

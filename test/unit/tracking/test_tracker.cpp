@@ -612,6 +612,53 @@ TEST(Tracker, AStalledPipelineIsFollowedWithoutLosingFramesOrIds)
   EXPECT_EQ(warnings.messages.size(), 1u);
 }
 
+TEST(Tracker, WithAReceiveClockASlowStreamIsUsedAndAFutureStampDropped)
+{
+  // A detector managing 1.5 Hz: every frame is 0.67 s after the previous (more than max_time_jump)
+  // but on time by the clock it is received by (50 ms later), so none is held. One frame stamped
+  // 11 days ahead is dropped; the person keeps the id.
+  const std::vector<SimPerson> people = {walker({-2.0, 0.0}, {0.5, 0.0})};
+  TrackerParams params;
+  params.new_track_timeout = 2.0;
+  Tracker tracker(params);
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  const std::vector<Frame> frames = makeFrames(people, 8.0, 19, 0.03, "cam", 0.0, 1.5);
+  for (size_t k = 0; k < frames.size(); ++k)
+  {
+    tracker.processFrame(frames[k].stamp, frames[k].sensor, frames[k].detections, frames[k].stamp + 0.05);
+    if (k == 6)
+      tracker.processFrame(frames[k].stamp + 11 * 86400.0, frames[k].sensor, {}, frames[k].stamp + 0.1);
+  }
+  EXPECT_EQ(tracker.statistics().frames_processed, static_cast<long>(frames.size()));
+  EXPECT_EQ(tracker.statistics().frames_dropped, 1);
+  EXPECT_EQ(tracker.statistics().tracks_created, 1);
+  EXPECT_EQ(tracker.statistics().resets, 0);
+  ASSERT_EQ(warnings.messages.size(), 1u);
+  EXPECT_EQ(warnings.count(TrackerWarning::FutureFrame), 1);
+  EXPECT_EQ(warnings.containing("950399.900 s ahead of the clock it was received by"), 1) << warnings.messages[0];
+}
+
+TEST(Tracker, ASensorClockAheadOfTheReceiverIsFollowedAfterOneWarning)
+{
+  // The sensor's computer runs 2 s ahead: confirmed once, then its frames are used as they come.
+  const std::vector<SimPerson> people = {walker({-2.0, 0.0}, {1.0, 0.0})};
+  const std::vector<Frame> frames = makeFrames(people, 3.0, 20);
+  Tracker tracker;
+  WarningLog warnings;
+  tracker.setWarningHandler(warnings.handler());
+  for (const Frame& f : frames)
+    tracker.processFrame(f.stamp, f.sensor, f.detections, f.stamp - 2.0);
+  EXPECT_EQ(tracker.statistics().frames_processed, static_cast<long>(frames.size()));
+  EXPECT_EQ(tracker.statistics().frames_dropped, 0);
+  EXPECT_EQ(tracker.statistics().time_jumps_ahead, 1);
+  ASSERT_EQ(warnings.messages.size(), 1u);
+  EXPECT_EQ(warnings.count(TrackerWarning::TimeJump), 1);
+  EXPECT_EQ(warnings.containing("2.000 s ahead of the clock they are received by"), 1) << warnings.messages[0];
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  EXPECT_EQ(tracker.tracks()[0].state, TrackState::Visible);
+}
+
 TEST(Tracker, FiveHundredDetectionsAFrameAreCappedAndPeopleKeepTheirIds)
 {
   // Two people tracked for a second, then a flood: 500 detections a frame, 498 of them clutter
