@@ -21,7 +21,7 @@ new_track_timeout: 0.5
 occluded_after: 0.2
 delete_after: 4.0                # (live) a person hidden this long (behind a cabinet) keeps the id
 max_detection_delay: 0.5         # older frames than the newest minus this are dropped
-max_time_jump: 0.5               # s: a frame this far ahead of the newest (or behind its sensor's last) is a possible outlier
+max_time_jump: 0.5               # s: a frame stamped this far ahead of the clock (or behind its sensor's last) may be an outlier
 time_jump_frames: 3              # consecutive frames of a sensor on a new timeline before it is followed (back: reset)
 # Online AdaBoost appearance classifier per track
 adaboost_weak_classifiers: 50    # pool size per track

@@ -36,18 +36,18 @@
 // current state, so no filter ever runs backwards. Frames older than the newest stamp by more than
 // max_detection_delay are dropped with a warning.
 // A frame off the timeline - stamped more than max_time_jump ahead of the clock it was received by
-// (without a receive time, offline: of the newest frame), or more than max_time_jump before its own
-// sensor's previous frame - is held, not processed: one such stamp
-// (a frame 1 s late, a frame stamped days ahead) is an outlier, dropped with a warning when the
-// sensor's next frame is back on the timeline, so it neither resets the tracker nor moves the
-// newest stamp (which would make every later good frame look late). Only time_jump_frames
-// consecutive frames of one sensor that continue each other on the new timeline confirm the jump:
-// back (a bag looping, a clock reset) resets the tracker with a warning; ahead (a stalled pipeline,
-// a restarted driver) is followed, tracks unseen longer than delete_after being deleted as usual.
-// The held frames are then processed, so a confirmed jump loses no frame. After a reset the other
-// sensors' frames that still continue the old timeline are dropped until their stamps jump back
-// too, so a looping multi-sensor bag causes one reset. Track ids keep increasing across resets so
-// that a consumer following an id never jumps to another person.
+// (offline, without a receive time: ahead of the newest frame), or more than max_time_jump before
+// its own sensor's previous frame - is held, not processed. One such stamp (a frame 1 s late, a
+// frame stamped days ahead) is an outlier: it is dropped with a warning when the sensor's next
+// frame is back on the timeline, so it neither resets the tracker nor moves the newest stamp
+// (which would make every later good frame look late). Only time_jump_frames consecutive frames
+// of one sensor that continue each other on the new timeline confirm a jump: back (a bag looping,
+// a clock reset) resets the tracker with a warning; ahead (a sensor clock running ahead of the
+// receiver's, or offline a gap in the stream) is followed with a warning, the sensor's offset to
+// the clock being kept. The held frames are then processed, so a confirmed jump loses no frame.
+// After a reset the other sensors' frames that still continue the old timeline are dropped until
+// their stamps jump back too, so a looping multi-sensor bag causes one reset. Track ids keep
+// increasing across resets so that a consumer following an id never jumps to another person.
 //
 // Caps: at most max_detections_per_frame detections of a frame are used (for each track its
 // nearest detection first, so that a flood cannot take people's identities away, then the most
