@@ -1,6 +1,7 @@
 #include "rgbd_people_tracking/ros/tracker_ros.h"
 
 #include <cmath>
+#include <limits>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -13,7 +14,34 @@ namespace rgbd_people_tracking
 namespace
 {
 constexpr size_t kImageCacheSize = 10;
+constexpr double kWarningPeriod = 5.0;  // s between two warnings of one kind (resets: every one)
+
+// The core's warnings, throttled per kind (and per tracker, being a member of its handler), so that
+// one kind cannot hide another; the number of suppressed ones is told with the next.
+Tracker::WarningHandler throttledWarnings()
+{
+  struct Throttle
+  {
+    ros::WallTime last;
+    int suppressed = 0;
+  };
+  return [throttles = std::vector<Throttle>(kTrackerWarningKinds)](TrackerWarning kind,
+                                                                   const std::string& warning) mutable {
+    Throttle& throttle = throttles[static_cast<size_t>(kind)];
+    const ros::WallTime now = ros::WallTime::now();
+    if (kind != TrackerWarning::Reset && !throttle.last.isZero() && (now - throttle.last).toSec() < kWarningPeriod)
+    {
+      ++throttle.suppressed;
+      return;
+    }
+    const std::string suppressed =
+        throttle.suppressed ? " [" + std::to_string(throttle.suppressed) + " more since the last]" : "";
+    ROS_WARN("tracker (%s): %s%s", trackerWarningName(kind), warning.c_str(), suppressed.c_str());
+    throttle.last = now;
+    throttle.suppressed = 0;
+  };
 }
+}  // namespace
 
 TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_), tracker_(loadTrackerParams(ParamReader(private_nh)))
@@ -25,7 +53,7 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   sensor_timeout_ = params.getDouble("sensor_timeout", sensor_timeout_, 0.05, 3600.0);
   predicted_box_timeout_ = loadPredictedBoxTimeout(params);
 
-  tracker_.setWarningHandler([](const std::string& warning) { ROS_WARN_THROTTLE(5.0, "tracker: %s", warning.c_str()); });
+  tracker_.setWarningHandler(throttledWarnings());
 
   reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<TrackerConfig>>(reconfigure_mutex_, private_nh_);
   const TrackerParams& p = tracker_.params();
@@ -140,9 +168,16 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     sensor.last_arrival = ros::WallTime::now();
     ++sensor.frames;
     const long resets_before = tracker_.statistics().resets;
-    tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections));
+    const long processed_before = tracker_.statistics().frames_processed;
+    const ros::Time now = ros::Time::now();  // zero while a simulated clock has not started
+    tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections),
+                          now.isZero() ? std::numeric_limits<double>::quiet_NaN() : now.toSec());
     if (tracker_.statistics().resets != resets_before)
       trails_.clear();  // the core reset itself (time went backwards); the trails follow
+    // A frame dropped or held for its stamp gets no output: results stamped 1 s back or days ahead
+    // would look like a clock jump to consumers (the follower stops on one).
+    if (tracker_.statistics().frames_processed == processed_before)
+      return;
     *results = tracksAfterFrame(tracker_.tracks(), *detections, have_transform ? &sensor_from_fixed : nullptr,
                                 predicted_box_timeout_);
     trails_.update(*results);
