@@ -44,3 +44,23 @@ class Pose2D:
         """A point given in this pose's frame expressed in the fixed frame."""
         c, s = math.cos(self.yaw), math.sin(self.yaw)
         return self.x + c * lx - s * ly, self.y + s * lx + c * ly
+
+
+MAX_ABS_ROBOT_POSITION = 1.0e5  # m: a robot pose farther from the fixed frame's origin is corrupt
+
+
+def pose_from_transform(tx, ty, qx, qy, qz, qw):
+    """(Pose2D, None) from a transform's translation and rotation, or (None, problem) when a number
+    is not finite, the translation is absurd or the quaternion is not a rotation."""
+    values = {"translation.x": tx, "translation.y": ty, "rotation.x": qx, "rotation.y": qy,
+              "rotation.z": qz, "rotation.w": qw}
+    for name, value in values.items():
+        if not math.isfinite(value):
+            return None, f"{name} is not finite ({value})"
+    for name in ("translation.x", "translation.y"):
+        if abs(values[name]) > MAX_ABS_ROBOT_POSITION:
+            return None, f"{name} = {values[name]:g} is absurd (more than {MAX_ABS_ROBOT_POSITION:g} m)"
+    norm = math.hypot(qx, qy, qz, qw)  # no overflow for huge components
+    if not 0.5 < norm < 2.0:
+        return None, f"the rotation quaternion has norm {norm:g}, not 1"
+    return Pose2D(tx, ty, yaw_from_quaternion(qx / norm, qy / norm, qz / norm, qw / norm)), None

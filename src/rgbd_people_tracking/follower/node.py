@@ -20,7 +20,7 @@ import tf2_ros
 from geometry_msgs.msg import PointStamped, Twist
 from std_msgs.msg import Int32, String
 
-from .geometry import Pose2D, yaw_from_quaternion
+from .geometry import pose_from_transform
 from .params import FollowerParams
 from .person_follower import PersonFollower
 from .tracks import people_from_track_array
@@ -92,8 +92,14 @@ class FollowerNode:
                               self.params.base_frame, error)
             return None, None
         t, q = transform.transform.translation, transform.transform.rotation
+        pose, problem = pose_from_transform(t.x, t.y, q.x, q.y, q.z, q.w)
+        if problem:
+            if self._throttle("bad tf"):
+                rospy.logwarn("%s: ignoring the transform %s -> %s: %s", rospy.get_name(), frame,
+                              self.params.base_frame, problem)
+            return None, None
         stamp = transform.header.stamp
-        return Pose2D(t.x, t.y, yaw_from_quaternion(q.x, q.y, q.z, q.w)), (None if stamp.is_zero() else stamp.to_sec())
+        return pose, (None if stamp.is_zero() else stamp.to_sec())
 
     def control_step(self):
         now = rospy.Time.now()
