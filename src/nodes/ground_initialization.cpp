@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 #include <pcl_conversions/pcl_conversions.h>
 #include <pcl_ros/point_cloud.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
@@ -26,8 +27,10 @@
 #include "rgbd_people_tracking/detection/ground_plane_estimator.h"
 #include "rgbd_people_tracking/detection/people_detector.h"
 #include "rgbd_people_tracking/ros/cloud_types.h"
+#include "rgbd_people_tracking/ros/input_guard.h"
 #include "rgbd_people_tracking/ros/message_conversions.h"
 #include "rgbd_people_tracking/ros/param_reader.h"
+#include "rgbd_people_tracking/ros/parameters.h"
 
 using namespace rgbd_people_tracking;
 
@@ -35,18 +38,34 @@ namespace
 {
 RosCloudConstPtr waitForCloud(ros::NodeHandle& nh)
 {
+  // Read as a sensor_msgs/PointCloud2 and checked before the conversion reads its buffer.
+  InputGuard guard(ros::this_node::getName(), loadMaxCloudPoints(ParamReader(ros::NodeHandle("~"))));
+  ros::CallbackQueue queue;
+  ros::NodeHandle wait_nh(nh);
+  wait_nh.setCallbackQueue(&queue);
   RosCloudConstPtr cloud;
+  const std::string topic = nh.resolveName("depth_registered/points");
+  const boost::function<void(const ros::MessageEvent<const sensor_msgs::PointCloud2>&)> receive =
+      [&](const ros::MessageEvent<const sensor_msgs::PointCloud2>& event) {
+        if (cloud || !guard.accept(*event.getConstMessage(), topic, event.getPublisherName()))
+          return;
+        RosCloudPtr converted(new Cloud);
+        pcl::fromROSMsg(*event.getConstMessage(), *converted);
+        if (converted->isOrganized() && !converted->empty())
+          cloud = converted;
+        else
+          ROS_WARN("ground_initialization: the cloud on %s from %s is empty or not organized; waiting for another",
+                   topic.c_str(), event.getPublisherName().c_str());
+      };
+  const ros::Subscriber subscriber = wait_nh.subscribe<sensor_msgs::PointCloud2>(topic, 1, receive);
+  ros::WallTime waiting_since = ros::WallTime::now();
   while (ros::ok() && !cloud)
   {
-    cloud = ros::topic::waitForMessage<Cloud>("depth_registered/points", nh, ros::Duration(5.0));
-    if (!cloud)
-      ROS_WARN("ground_initialization: waiting for an organized cloud on %s",
-               nh.resolveName("depth_registered/points").c_str());
-    else if (!cloud->isOrganized() || cloud->empty())
+    queue.callAvailable(ros::WallDuration(0.1));
+    if (!cloud && (ros::WallTime::now() - waiting_since).toSec() > 5.0)
     {
-      ROS_WARN("ground_initialization: the cloud on %s is empty or not organized; waiting for another",
-               nh.resolveName("depth_registered/points").c_str());
-      cloud.reset();
+      ROS_WARN("ground_initialization: waiting for an organized cloud on %s", topic.c_str());
+      waiting_since = ros::WallTime::now();
     }
   }
   return cloud;

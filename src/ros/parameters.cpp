@@ -1,6 +1,9 @@
 #include "rgbd_people_tracking/ros/parameters.h"
 
+#include <limits>
 #include <sstream>
+
+#include "rgbd_people_tracking/detection/input_validation.h"
 
 namespace rgbd_people_tracking
 {
@@ -99,5 +102,28 @@ TrackerParams loadTrackerParams(const ParamReader& params)
 double loadPredictedBoxTimeout(const ParamReader& params)
 {
   return params.getDouble("predicted_box_timeout", 0.6, 0.0, 3600.0);
+}
+
+uint64_t loadMaxCloudPoints(const ParamReader& params)
+{
+  return static_cast<uint64_t>(
+      params.getInt("max_points", static_cast<int>(kDefaultMaxCloudPoints), 1, std::numeric_limits<int>::max()));
+}
+
+GroundGuardParams loadGroundGuardParams(const ParamReader& params)
+{
+  GroundGuardParams p;
+  const std::vector<double> range = params.getDoubleList("sensor_height_range", 2);
+  if (range.size() == 2 && range[0] >= 0.0 && range[1] > range[0])
+  {
+    p.min_sensor_height = static_cast<float>(range[0]);
+    p.max_sensor_height = static_cast<float>(range[1]);
+  }
+  else if (!range.empty())
+    params.complain("people_detector: sensor_height_range must be [min, max] with 0 <= min < max; using [0.2, 3.0]");
+  p.max_tf_angle_deg = params.getDouble("ground_tf_max_angle_deg", p.max_tf_angle_deg, 0.0, 90.0);
+  p.max_tf_height_difference =
+      params.getDouble("ground_tf_max_height_difference", p.max_tf_height_difference, 0.0, 10.0);
+  return p;
 }
 }  // namespace rgbd_people_tracking

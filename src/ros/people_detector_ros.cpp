@@ -30,6 +30,8 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
     ground_source_ = "topic";
   }
   max_image_delay_ = params.getDouble("max_image_delay", 0.02, 0.0, 1.0);
+  ground_guard_ = loadGroundGuardParams(params);
+  input_guard_ = std::make_shared<InputGuard>(private_nh_.getNamespace(), loadMaxCloudPoints(params));
 
   params_ = loadPeopleDetectorParams(params);
   const PeopleDetectorParams& p = params_;
@@ -50,10 +52,10 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
     const std::vector<double> c = params.getDoubleList("ground_plane", 4);
     GroundPlane plane(Eigen::Vector4f(c.size() == 4 ? c[0] : 0, c.size() == 4 ? c[1] : 0, c.size() == 4 ? c[2] : 0,
                                       c.size() == 4 ? c[3] : 0));
-    if (plane.valid())
-      ground_ = plane;
-    else
+    if (c.size() != 4)
       ROS_ERROR("people_detector: ground_source is 'parameter' but ~ground_plane [a, b, c, d] is missing or invalid");
+    else if (acceptGround(plane, "", private_nh_.resolveName("ground_plane"), "the parameter server"))
+      ground_ = plane;
   }
 
   reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<PeopleDetectorConfig>>(reconfigure_mutex_, private_nh_);
@@ -70,19 +72,22 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
                                                boost::placeholders::_2));
 
   detections_pub_ = nh_.advertise<DetectionArray>("/detector/output", 5);
+  input_guard_->publishDiagnostics(nh_);
   image_sub_ = nh_.subscribe("rgb/image_color", 5, &PeopleDetectorRos::imageCallback, this);
   info_sub_ = nh_.subscribe("rgb/camera_info", 1, &PeopleDetectorRos::cameraInfoCallback, this);
   if (ground_source_ == "topic")
     ground_sub_ = nh_.subscribe("ground_initialization/output", 1, &PeopleDetectorRos::groundCallback, this);
 
-  cloud_sub_.subscribe(nh_, "voxel_grid/output", 2);
-  tf_filter_ = std::make_unique<tf2_ros::MessageFilter<Cloud>>(cloud_sub_, tf_buffer_, fixed_frame_, 5, nh_);
+  tf_filter_ = std::make_unique<tf2_ros::MessageFilter<Cloud>>(tf_buffer_, fixed_frame_, 5, nh_);
   tf_filter_->registerCallback(boost::bind(&PeopleDetectorRos::cloudCallback, this, boost::placeholders::_1));
   tf_filter_->registerFailureCallback([this](const RosCloudConstPtr& cloud, tf2_ros::filter_failure_reasons::FilterFailureReason) {
     ROS_WARN_THROTTLE(5.0, "people_detector: no transform from '%s' to the fixed frame '%s' at the cloud's stamp "
                            "%.3f; dropping the cloud", cloud->header.frame_id.c_str(), fixed_frame_.c_str(),
                       pcl_conversions::fromPCL(cloud->header.stamp).toSec());
   });
+  cloud_sub_ = subscribeCheckedCloud(
+      nh_, "voxel_grid/output", 2, [this](const ros::MessageEvent<const Cloud>& event) { tf_filter_->add(event); },
+      input_guard_);
 }
 
 void PeopleDetectorRos::reconfigure(PeopleDetectorConfig& config, uint32_t)
@@ -107,8 +112,11 @@ void PeopleDetectorRos::reconfigure(PeopleDetectorConfig& config, uint32_t)
     detector_->setParams(params_);
 }
 
-void PeopleDetectorRos::imageCallback(const sensor_msgs::ImageConstPtr& image)
+void PeopleDetectorRos::imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event)
 {
+  const sensor_msgs::ImageConstPtr& image = event.getConstMessage();
+  if (!input_guard_->accept(*image, image_sub_.getTopic(), event.getPublisherName()))
+    return;
   RosCloudConstPtr pending;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -125,20 +133,45 @@ void PeopleDetectorRos::imageCallback(const sensor_msgs::ImageConstPtr& image)
   }
 }
 
-void PeopleDetectorRos::cameraInfoCallback(const sensor_msgs::CameraInfoConstPtr& info)
+void PeopleDetectorRos::cameraInfoCallback(const ros::MessageEvent<const sensor_msgs::CameraInfo>& event)
 {
+  if (!input_guard_->accept(*event.getConstMessage(), info_sub_.getTopic(), event.getPublisherName()))
+    return;
   std::lock_guard<std::mutex> lock(mutex_);
-  camera_info_ = info;
+  camera_info_ = event.getConstMessage();
 }
 
-void PeopleDetectorRos::groundCallback(const rgbd_people_tracking::GroundPlaneStampedConstPtr& plane)
+bool PeopleDetectorRos::acceptGround(const GroundPlane& plane, const std::string& plane_frame, const std::string& input,
+                                     const std::string& sender)
 {
-  const GroundPlane g = groundPlaneFromMsg(*plane);
-  if (!g.valid())
+  InputCheck problem = checkGroundPlane(plane.coefficients, ground_guard_.min_sensor_height,
+                                        ground_guard_.max_sensor_height);
+  if (!problem && ground_source_ != "tf" && !plane_frame.empty() &&
+      tf_buffer_.canTransform(plane_frame, base_frame_, ros::Time(0)))
   {
-    ROS_ERROR("people_detector: ignoring an invalid ground plane on %s", ground_sub_.getTopic().c_str());
-    return;
+    const GroundPlane tf_floor = groundPlaneFromTransform(
+        tf2::transformToEigen(tf_buffer_.lookupTransform(plane_frame, base_frame_, ros::Time(0))));
+    problem = checkGroundPlaneAgainst(plane, tf_floor, ground_guard_.max_tf_angle_deg,
+                                      ground_guard_.max_tf_height_difference);
   }
+  if (!problem)
+    return true;
+  bool have_previous;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    have_previous = ground_source_ == "tf" ? bool(last_good_tf_ground_) : bool(ground_);
+  }
+  problem->detail += have_previous ? "; keeping the last good plane" : "; no good plane yet, so no detection";
+  input_guard_->refuse(input, sender, *problem);
+  return false;
+}
+
+void PeopleDetectorRos::groundCallback(const ros::MessageEvent<const rgbd_people_tracking::GroundPlaneStamped>& event)
+{
+  const rgbd_people_tracking::GroundPlaneStampedConstPtr& plane = event.getConstMessage();
+  const GroundPlane g = groundPlaneFromMsg(*plane);
+  if (!acceptGround(g, plane->header.frame_id, ground_sub_.getTopic(), event.getPublisherName()))
+    return;
   std::lock_guard<std::mutex> lock(mutex_);
   ground_ = g;
   ground_frame_ = plane->header.frame_id;
@@ -154,7 +187,12 @@ std::optional<GroundPlane> PeopleDetectorRos::currentGround(const std::string& s
     {
       const Eigen::Isometry3d sensor_from_base =
           tf2::transformToEigen(tf_buffer_.lookupTransform(sensor_frame, base_frame_, stamp));
-      return groundPlaneFromTransform(sensor_from_base);
+      const GroundPlane plane = groundPlaneFromTransform(sensor_from_base);
+      const bool good = acceptGround(plane, sensor_frame, "tf " + base_frame_ + " -> " + sensor_frame, "tf");
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (good)
+        last_good_tf_ground_ = plane;
+      return last_good_tf_ground_;
     }
     catch (const tf2::TransformException& e)
     {

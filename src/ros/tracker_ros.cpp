@@ -16,7 +16,11 @@ constexpr size_t kImageCacheSize = 10;
 }
 
 TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
-  : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_), tracker_(loadTrackerParams(ParamReader(private_nh)))
+  : nh_(nh)
+  , private_nh_(private_nh)
+  , tf_listener_(tf_buffer_)
+  , input_guard_(private_nh.getNamespace(), loadMaxCloudPoints(ParamReader(private_nh)))
+  , tracker_(loadTrackerParams(ParamReader(private_nh)))
 {
   const ParamReader params(private_nh_);
   fixed_frame_ = params.getString("fixed_frame", "odom");
@@ -82,6 +86,7 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
     s.values.push_back(rate);
     array.status.push_back(s);
   }
+  array.status.push_back(input_guard_.diagnostics());
   if (!array.status.empty())
     diagnostics_pub_.publish(array);
 }
@@ -101,10 +106,12 @@ void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
   tracker_.setParams(p);
 }
 
-void TrackerRos::imageCallback(const sensor_msgs::ImageConstPtr& image)
+void TrackerRos::imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event)
 {
+  if (!input_guard_.accept(*event.getConstMessage(), image_sub_.getTopic(), event.getPublisherName()))
+    return;
   std::lock_guard<std::mutex> lock(mutex_);
-  recent_images_.push_back(image);
+  recent_images_.push_back(event.getConstMessage());
   while (recent_images_.size() > kImageCacheSize)
     recent_images_.pop_front();
 }

@@ -22,6 +22,8 @@ VoxelFilterRos::VoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh) :
   reconfigure_server_->setCallback(boost::bind(&VoxelFilterRos::reconfigure, this, boost::placeholders::_1,
                                                boost::placeholders::_2));
 
+  input_guard_ = std::make_shared<InputGuard>(private_nh_.getNamespace(), loadMaxCloudPoints(ParamReader(private_nh_)));
+  input_guard_->publishDiagnostics(nh_);
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);  // the missing-field case is reported above
   output_pub_ = private_nh_.advertise<Cloud>("output", 1);
   cloud_sub_ = private_nh_.subscribe("input", 1, &VoxelFilterRos::cloudCallback, this);
@@ -43,23 +45,16 @@ void VoxelFilterRos::reconfigure(VoxelFilterConfig& config, uint32_t)
   filter_.setParams(p);
 }
 
-void VoxelFilterRos::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& message)
+void VoxelFilterRos::cloudCallback(const ros::MessageEvent<const sensor_msgs::PointCloud2>& event)
 {
-  // The input arrives serialized (driver, bag, depth_image_proc), so checking its fields before
+  // The input arrives serialized (driver, bag, depth_image_proc), so checking its layout before
   // the conversion costs nothing; the output goes on as a shared pointer.
-  bool has_xyz[3] = { false, false, false }, has_rgb = false;
-  for (const sensor_msgs::PointField& f : message->fields)
-  {
-    for (int i = 0; i < 3; ++i)
-      has_xyz[i] = has_xyz[i] || f.name == std::string(1, char('x' + i));
-    has_rgb = has_rgb || f.name == "rgb" || f.name == "rgba";
-  }
-  if (!has_xyz[0] || !has_xyz[1] || !has_xyz[2])
-  {
-    ROS_ERROR_THROTTLE(5.0, "voxel_filter: the cloud on %s has no x, y, z fields; ignoring it",
-                       cloud_sub_.getTopic().c_str());
+  const sensor_msgs::PointCloud2ConstPtr& message = event.getConstMessage();
+  if (!input_guard_->accept(*message, cloud_sub_.getTopic(), event.getPublisherName()))
     return;
-  }
+  bool has_rgb = false;
+  for (const sensor_msgs::PointField& f : message->fields)
+    has_rgb = has_rgb || f.name == "rgb" || f.name == "rgba";
   if (!has_rgb)
     ROS_WARN_THROTTLE(30.0, "voxel_filter: the cloud on %s has no rgb field; the voxels are black (the detector "
                             "takes colours from the RGB image)", cloud_sub_.getTopic().c_str());

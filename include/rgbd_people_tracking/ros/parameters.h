@@ -14,4 +14,16 @@ PeopleDetectorParams loadPeopleDetectorParams(const ParamReader& params);
 TrackerParams loadTrackerParams(const ParamReader& params);
 // How long (s) an unseen confirmed track keeps a predicted box in the published tracks.
 double loadPredictedBoxTimeout(const ParamReader& params);
+
+// `max_points`: larger clouds (and images) are refused by the input checks (input_validation.h).
+uint64_t loadMaxCloudPoints(const ParamReader& params);
+
+// Which ground planes (from the topic, tf or the parameter) the detector accepts.
+struct GroundGuardParams
+{
+  float min_sensor_height = 0.2f, max_sensor_height = 3.0f;  // `sensor_height_range` [min, max] (m)
+  float max_tf_angle_deg = 20.0f;                            // `ground_tf_max_angle_deg`
+  float max_tf_height_difference = 0.5f;                     // `ground_tf_max_height_difference` (m)
+};
+GroundGuardParams loadGroundGuardParams(const ParamReader& params);
 }  // namespace rgbd_people_tracking

@@ -6,7 +6,6 @@
 #include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <memory>
-#include <message_filters/subscriber.h>
 #include <mutex>
 #include <optional>
 #include <ros/ros.h>
@@ -20,6 +19,8 @@
 #include "rgbd_people_tracking/PeopleDetectorConfig.h"
 #include "rgbd_people_tracking/detection/people_detector.h"
 #include "rgbd_people_tracking/ros/cloud_types.h"
+#include "rgbd_people_tracking/ros/input_guard.h"
+#include "rgbd_people_tracking/ros/parameters.h"
 
 namespace rgbd_people_tracking
 {
@@ -32,9 +33,13 @@ public:
 
 private:
   void cloudCallback(const RosCloudConstPtr& cloud);
-  void imageCallback(const sensor_msgs::ImageConstPtr& image);
-  void cameraInfoCallback(const sensor_msgs::CameraInfoConstPtr& info);
-  void groundCallback(const rgbd_people_tracking::GroundPlaneStampedConstPtr& plane);
+  void imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event);
+  void cameraInfoCallback(const ros::MessageEvent<const sensor_msgs::CameraInfo>& event);
+  void groundCallback(const ros::MessageEvent<const rgbd_people_tracking::GroundPlaneStamped>& event);
+  // The ground guard: a plane is refused (naming `input` and `sender`) when it puts the sensor
+  // outside sensor_height_range or disagrees with the base frame's floor in tf (when tf has it).
+  bool acceptGround(const GroundPlane& plane, const std::string& plane_frame, const std::string& input,
+                    const std::string& sender);
   void reconfigure(PeopleDetectorConfig& config, uint32_t level);
   // Runs the detector when the cloud's image is there; false when it is not (yet).
   bool tryProcess(const RosCloudConstPtr& cloud);
@@ -48,9 +53,10 @@ private:
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  message_filters::Subscriber<Cloud> cloud_sub_;
+  std::shared_ptr<InputGuard> input_guard_;  // checks every incoming message; /diagnostics
+  GroundGuardParams ground_guard_;
   std::unique_ptr<tf2_ros::MessageFilter<Cloud>> tf_filter_;
-  ros::Subscriber image_sub_, info_sub_, ground_sub_;
+  ros::Subscriber cloud_sub_, image_sub_, info_sub_, ground_sub_;
   ros::Publisher detections_pub_;
   boost::recursive_mutex reconfigure_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PeopleDetectorConfig>> reconfigure_server_;
@@ -61,6 +67,7 @@ private:
   std::deque<sensor_msgs::ImageConstPtr> recent_images_;
   sensor_msgs::CameraInfoConstPtr camera_info_;
   std::optional<GroundPlane> ground_;
+  std::optional<GroundPlane> last_good_tf_ground_;  // ground_source tf: kept when tf gives an absurd floor
   std::string ground_frame_;
   RosCloudConstPtr pending_cloud_;  // waiting for its image
 };

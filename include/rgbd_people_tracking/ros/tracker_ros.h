@@ -15,6 +15,7 @@
 
 #include "rgbd_people_tracking/DetectionArray.h"
 #include "rgbd_people_tracking/TrackerConfig.h"
+#include "rgbd_people_tracking/ros/input_guard.h"
 #include "rgbd_people_tracking/ros/track_visualization.h"
 #include "rgbd_people_tracking/tracking/tracker.h"
 
@@ -27,7 +28,7 @@ public:
 
 private:
   void detectionsCallback(const DetectionArray::ConstPtr& detections);
-  void imageCallback(const sensor_msgs::ImageConstPtr& image);
+  void imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event);
   void reconfigure(TrackerConfig& config, uint32_t level);
   void publishImage(const TrackArray& tracks, const DetectionArray& detections);
   // /diagnostics: one status per sensor seen, stale when it stops sending detections.
@@ -40,6 +41,7 @@ private:
   ros::Subscriber detections_sub_, image_sub_;
   ros::Publisher results_pub_, markers_pub_, image_pub_, diagnostics_pub_;
   ros::WallTimer diagnostics_timer_;
+  InputGuard input_guard_;  // checks the images; its refusal counts join the diagnostics
   double predicted_box_timeout_ = 0.0;
   double sensor_timeout_ = 1.0;  // wall-clock s without detections before a sensor is reported stale
   boost::recursive_mutex reconfigure_mutex_;

@@ -12,6 +12,7 @@
 #include "rgbd_people_tracking/VoxelFilterConfig.h"
 #include "rgbd_people_tracking/detection/voxel_filter.h"
 #include "rgbd_people_tracking/ros/cloud_types.h"
+#include "rgbd_people_tracking/ros/input_guard.h"
 
 namespace rgbd_people_tracking
 {
@@ -23,12 +24,13 @@ public:
   VoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh);
 
 private:
-  void cloudCallback(const sensor_msgs::PointCloud2ConstPtr& message);
+  void cloudCallback(const ros::MessageEvent<const sensor_msgs::PointCloud2>& event);
   void reconfigure(VoxelFilterConfig& config, uint32_t level);
 
   ros::NodeHandle nh_, private_nh_;
   ros::Subscriber cloud_sub_;
   ros::Publisher output_pub_;
+  std::shared_ptr<InputGuard> input_guard_;
   std::mutex mutex_;
   VoxelFilter filter_;
   boost::recursive_mutex reconfigure_mutex_;

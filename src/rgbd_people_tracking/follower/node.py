@@ -12,6 +12,7 @@ Publishes (every control step, at ~rate)
   ~target_position  geometry_msgs/PointStamped  the target in ~base_frame, while there is one
 Parameters: see config/follower.yaml (all private, read once at start-up).
 """
+import re
 import threading
 import time
 
@@ -69,7 +70,8 @@ class FollowerNode:
         receive_time = rospy.get_time()
         people, problems = people_from_track_array(message)
         for problem in problems:
-            if self._throttle("bad track"):
+            # One throttle per kind of problem (the text without its numbers), so a second kind is not hidden.
+            if self._throttle("bad track " + re.sub(r"[-+.\d]+", "#", problem)):
                 rospy.logwarn("%s: %s (track ignored)", rospy.get_name(), problem)
         with self._lock:
             ignored = self._follower.on_tracks(message.header.stamp.to_sec(), receive_time,

@@ -1,0 +1,67 @@
+// ROS side of the input checks (detection/input_validation.h): layouts from the messages, one
+// InputGuard per stage instance that logs each refused message (throttled per input and kind,
+// naming the topic, the sender and the problem) and publishes the refusal counts on /diagnostics,
+// and a pcl::PointCloud subscription that checks the messages it has to deserialize.
+#pragma once
+
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <functional>
+#include <memory>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <string>
+
+#include "rgbd_people_tracking/detection/input_validation.h"
+#include "rgbd_people_tracking/ros/cloud_types.h"
+
+namespace rgbd_people_tracking
+{
+CloudLayout cloudLayoutFromMsg(const sensor_msgs::PointCloud2& cloud);
+ImageLayout imageLayoutFromMsg(const sensor_msgs::Image& image);
+CameraInfoLayout cameraInfoLayoutFromMsg(const sensor_msgs::CameraInfo& info);
+
+// The sender's node name from a connection header ("unknown sender" when there is none).
+std::string senderOf(const ros::M_string& connection_header);
+
+class InputGuard
+{
+public:
+  // `stage` names this instance in messages and diagnostics (the nodelet's private namespace).
+  explicit InputGuard(std::string stage, uint64_t max_points = kDefaultMaxCloudPoints);
+
+  uint64_t maxPoints() const { return max_points_; }
+
+  // Checks, and refuses (logs and counts) when the check fails; true when the message is good.
+  bool accept(const sensor_msgs::PointCloud2& cloud, const std::string& topic, const std::string& sender);
+  bool accept(const sensor_msgs::Image& image, const std::string& topic, const std::string& sender);
+  bool accept(const sensor_msgs::CameraInfo& info, const std::string& topic, const std::string& sender);
+
+  void refuse(const std::string& topic, const std::string& sender, const InputProblem& problem);
+
+  // One status: OK when nothing was refused since the previous call, else WARN; refusals per input.
+  diagnostic_msgs::DiagnosticStatus diagnostics();
+
+  // Publishes diagnostics() on /diagnostics once a second (stages without diagnostics of their own).
+  void publishDiagnostics(ros::NodeHandle nh);
+
+private:
+  bool acceptUnless(const InputCheck& problem, const std::string& topic, const std::string& sender);
+
+  std::string stage_;
+  uint64_t max_points_;
+  RefusalLog log_;
+  long total_at_last_status_ = 0;
+  ros::Publisher diagnostics_pub_;
+  ros::WallTimer diagnostics_timer_;
+};
+
+// Subscribes `topic` as pcl::PointCloud: messages from a nodelet in the same manager arrive as the
+// publisher's shared pointer (no serialization, nothing to check), serialized ones are read as a
+// sensor_msgs/PointCloud2, checked by `guard` and only then converted (pcl_ros's own deserializer
+// reads them unchecked).
+ros::Subscriber subscribeCheckedCloud(ros::NodeHandle& nh, const std::string& topic, uint32_t queue_size,
+                                      const std::function<void(const ros::MessageEvent<const Cloud>&)>& callback,
+                                      const std::shared_ptr<InputGuard>& guard);
+}  // namespace rgbd_people_tracking

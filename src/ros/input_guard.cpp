@@ -1,0 +1,179 @@
+#include "rgbd_people_tracking/ros/input_guard.h"
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <pcl_conversions/pcl_conversions.h>
+#include <ros/subscription_callback_helper.h>
+#include <sensor_msgs/image_encodings.h>
+
+namespace rgbd_people_tracking
+{
+CloudLayout cloudLayoutFromMsg(const sensor_msgs::PointCloud2& cloud)
+{
+  CloudLayout layout;
+  layout.width = cloud.width;
+  layout.height = cloud.height;
+  layout.point_step = cloud.point_step;
+  layout.row_step = cloud.row_step;
+  layout.is_bigendian = cloud.is_bigendian;
+  layout.data_size = cloud.data.size();
+  for (const sensor_msgs::PointField& f : cloud.fields)
+    layout.fields.push_back(CloudFieldLayout{ f.name, f.offset, f.datatype, f.count });
+  return layout;
+}
+
+ImageLayout imageLayoutFromMsg(const sensor_msgs::Image& image)
+{
+  ImageLayout layout;
+  layout.width = image.width;
+  layout.height = image.height;
+  layout.step = image.step;
+  layout.encoding = image.encoding;
+  layout.data_size = image.data.size();
+  try
+  {
+    namespace enc = sensor_msgs::image_encodings;
+    const int channels = enc::numChannels(image.encoding), bits = enc::bitDepth(image.encoding);
+    if (channels > 0 && channels <= 512 && bits > 0 && bits % 8 == 0)
+      layout.bytes_per_pixel = static_cast<uint32_t>(channels * bits / 8);
+  }
+  catch (const std::runtime_error&)
+  {
+    layout.bytes_per_pixel = 0;  // unknown encoding
+  }
+  return layout;
+}
+
+CameraInfoLayout cameraInfoLayoutFromMsg(const sensor_msgs::CameraInfo& info)
+{
+  CameraInfoLayout layout;
+  layout.width = info.width;
+  layout.height = info.height;
+  std::copy(info.K.begin(), info.K.end(), layout.K.begin());
+  return layout;
+}
+
+std::string senderOf(const ros::M_string& connection_header)
+{
+  const auto caller = connection_header.find("callerid");
+  return caller == connection_header.end() || caller->second.empty() ? "unknown sender" : caller->second;
+}
+
+InputGuard::InputGuard(std::string stage, uint64_t max_points) : stage_(std::move(stage)), max_points_(max_points) {}
+
+bool InputGuard::accept(const sensor_msgs::PointCloud2& cloud, const std::string& topic, const std::string& sender)
+{
+  return acceptUnless(checkCloudLayout(cloudLayoutFromMsg(cloud), max_points_), topic, sender);
+}
+
+bool InputGuard::accept(const sensor_msgs::Image& image, const std::string& topic, const std::string& sender)
+{
+  return acceptUnless(checkImageLayout(imageLayoutFromMsg(image), max_points_), topic, sender);
+}
+
+bool InputGuard::accept(const sensor_msgs::CameraInfo& info, const std::string& topic, const std::string& sender)
+{
+  return acceptUnless(checkCameraInfo(cameraInfoLayoutFromMsg(info), max_points_), topic, sender);
+}
+
+bool InputGuard::acceptUnless(const InputCheck& problem, const std::string& topic, const std::string& sender)
+{
+  if (problem)
+    refuse(topic, sender, *problem);
+  return !problem;
+}
+
+void InputGuard::refuse(const std::string& topic, const std::string& sender, const InputProblem& problem)
+{
+  long suppressed = 0;
+  if (!log_.refuse(topic, problem.kind, ros::WallTime::now().toSec(), &suppressed))
+    return;
+  const std::string more = suppressed > 0 ? " (" + std::to_string(suppressed) + " more since the last report)" : "";
+  ROS_ERROR("%s: refused a message on %s from %s [%s]: %s%s", stage_.c_str(), topic.c_str(), sender.c_str(),
+            problem.kind.c_str(), problem.detail.c_str(), more.c_str());
+}
+
+diagnostic_msgs::DiagnosticStatus InputGuard::diagnostics()
+{
+  diagnostic_msgs::DiagnosticStatus status;
+  status.name = "rgbd_people_tracking: input of " + stage_;
+  status.hardware_id = stage_;
+  const long total = log_.total(), recent = total - total_at_last_status_;
+  total_at_last_status_ = total;
+  status.level = recent > 0 ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
+  status.message = recent > 0 ? std::to_string(recent) + " malformed messages refused since the last report"
+                              : "no malformed message since the last report";
+  for (const auto& [input, count] : log_.refusalsByInput())
+  {
+    diagnostic_msgs::KeyValue value;
+    value.key = "refused on " + input;
+    value.value = std::to_string(count);
+    status.values.push_back(value);
+  }
+  return status;
+}
+
+void InputGuard::publishDiagnostics(ros::NodeHandle nh)
+{
+  diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    diagnostic_msgs::DiagnosticArray array;
+    array.header.stamp = ros::Time::now();
+    array.status.push_back(diagnostics());
+    diagnostics_pub_.publish(array);
+  });
+}
+
+namespace
+{
+using CloudEvent = ros::MessageEvent<const Cloud>;
+
+// Called only for serialized messages: roscpp hands a same-process publisher's shared pointer of
+// the same type (pcl::PointCloud<PointXYZRGB>) to the callback without deserializing it.
+class CheckedCloudHelper : public ros::SubscriptionCallbackHelperT<const CloudEvent&>
+{
+public:
+  CheckedCloudHelper(const Callback& callback, std::shared_ptr<InputGuard> guard, std::string topic)
+    : ros::SubscriptionCallbackHelperT<const CloudEvent&>(callback), guard_(std::move(guard)), topic_(std::move(topic))
+  {
+  }
+
+  ros::VoidConstPtr deserialize(const ros::SubscriptionCallbackHelperDeserializeParams& params) override
+  {
+    const std::string sender = params.connection_header ? senderOf(*params.connection_header) : "unknown sender";
+    sensor_msgs::PointCloud2 message;
+    try
+    {
+      ros::serialization::IStream stream(params.buffer, params.length);
+      ros::serialization::deserialize(stream, message);
+    }
+    catch (const std::exception& e)
+    {
+      guard_->refuse(topic_, sender, InputProblem{ "cloud truncated message", e.what() });
+      return ros::VoidConstPtr();
+    }
+    if (!guard_->accept(message, topic_, sender))
+      return ros::VoidConstPtr();  // roscpp drops a message whose deserialization gives nothing
+    boost::shared_ptr<Cloud> cloud(new Cloud);
+    pcl::fromROSMsg(message, *cloud);
+    return cloud;
+  }
+
+private:
+  std::shared_ptr<InputGuard> guard_;
+  std::string topic_;
+};
+}  // namespace
+
+ros::Subscriber subscribeCheckedCloud(ros::NodeHandle& nh, const std::string& topic, uint32_t queue_size,
+                                      const std::function<void(const CloudEvent&)>& callback,
+                                      const std::shared_ptr<InputGuard>& guard)
+{
+  ros::SubscribeOptions options;
+  options.topic = nh.resolveName(topic);
+  options.queue_size = queue_size;
+  options.md5sum = ros::message_traits::md5sum<Cloud>();
+  options.datatype = ros::message_traits::datatype<Cloud>();
+  options.helper = boost::make_shared<CheckedCloudHelper>(callback, guard, options.topic);
+  return nh.subscribe(options);
+}
+}  // namespace rgbd_people_tracking
