@@ -7,7 +7,8 @@ ground_source: topic         # topic: ground_initialization/output; tf: floor of
 sensor_height_range: [0.2, 3.0]  # m: a ground plane putting the sensor outside this is refused
 ground_tf_max_angle_deg: 20.0    # ... and one this far from base_frame's floor in tf (when tf has it)
 ground_tf_max_height_difference: 0.5  # m
-max_points: 1400000          # larger voxel clouds, images and camera_info sizes are refused
+max_points: 1400000          # larger voxel clouds are refused
+max_image_pixels: 10000000   # larger images and camera_info sizes are refused
 max_image_delay: 0.02        # s: how far the RGB image's stamp may be from the cloud's
 voxel_size: 0.06             # of the incoming voxel cloud (m)
 ground_threshold: 0.12       # points within this of the floor are removed (m): two voxels, as PCL

@@ -58,7 +58,10 @@ std::string senderOf(const ros::M_string& connection_header)
   return caller == connection_header.end() || caller->second.empty() ? "unknown sender" : caller->second;
 }
 
-InputGuard::InputGuard(std::string stage, uint64_t max_points) : stage_(std::move(stage)), max_points_(max_points) {}
+InputGuard::InputGuard(std::string stage, uint64_t max_points, uint64_t max_image_pixels)
+  : stage_(std::move(stage)), max_points_(max_points), max_image_pixels_(max_image_pixels)
+{
+}
 
 bool InputGuard::accept(const sensor_msgs::PointCloud2& cloud, const std::string& topic, const std::string& sender)
 {
@@ -67,12 +70,12 @@ bool InputGuard::accept(const sensor_msgs::PointCloud2& cloud, const std::string
 
 bool InputGuard::accept(const sensor_msgs::Image& image, const std::string& topic, const std::string& sender)
 {
-  return acceptUnless(checkImageLayout(imageLayoutFromMsg(image), max_points_), topic, sender);
+  return acceptUnless(checkImageLayout(imageLayoutFromMsg(image), max_image_pixels_), topic, sender);
 }
 
 bool InputGuard::accept(const sensor_msgs::CameraInfo& info, const std::string& topic, const std::string& sender)
 {
-  return acceptUnless(checkCameraInfo(cameraInfoLayoutFromMsg(info), max_points_), topic, sender);
+  return acceptUnless(checkCameraInfo(cameraInfoLayoutFromMsg(info), max_image_pixels_), topic, sender);
 }
 
 bool InputGuard::acceptUnless(const InputCheck& problem, const std::string& topic, const std::string& sender)

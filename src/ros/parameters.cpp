@@ -110,6 +110,12 @@ uint64_t loadMaxCloudPoints(const ParamReader& params)
       params.getInt("max_points", static_cast<int>(kDefaultMaxCloudPoints), 1, std::numeric_limits<int>::max()));
 }
 
+uint64_t loadMaxImagePixels(const ParamReader& params)
+{
+  return static_cast<uint64_t>(params.getInt("max_image_pixels", static_cast<int>(kDefaultMaxImagePixels), 1,
+                                             std::numeric_limits<int>::max()));
+}
+
 GroundGuardParams loadGroundGuardParams(const ParamReader& params)
 {
   GroundGuardParams p;

@@ -31,7 +31,8 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
   }
   max_image_delay_ = params.getDouble("max_image_delay", 0.02, 0.0, 1.0);
   ground_guard_ = loadGroundGuardParams(params);
-  input_guard_ = std::make_shared<InputGuard>(private_nh_.getNamespace(), loadMaxCloudPoints(params));
+  input_guard_ = std::make_shared<InputGuard>(private_nh_.getNamespace(), loadMaxCloudPoints(params),
+                                              loadMaxImagePixels(params));
 
   params_ = loadPeopleDetectorParams(params);
   const PeopleDetectorParams& p = params_;
@@ -149,10 +150,17 @@ bool PeopleDetectorRos::acceptGround(const GroundPlane& plane, const std::string
   if (!problem && ground_source_ != "tf" && !plane_frame.empty() &&
       tf_buffer_.canTransform(plane_frame, base_frame_, ros::Time(0)))
   {
-    const GroundPlane tf_floor = groundPlaneFromTransform(
-        tf2::transformToEigen(tf_buffer_.lookupTransform(plane_frame, base_frame_, ros::Time(0))));
-    problem = checkGroundPlaneAgainst(plane, tf_floor, ground_guard_.max_tf_angle_deg,
-                                      ground_guard_.max_tf_height_difference);
+    try
+    {
+      const GroundPlane tf_floor = groundPlaneFromTransform(
+          tf2::transformToEigen(tf_buffer_.lookupTransform(plane_frame, base_frame_, ros::Time(0))));
+      problem = checkGroundPlaneAgainst(plane, tf_floor, ground_guard_.max_tf_angle_deg,
+                                        ground_guard_.max_tf_height_difference);
+    }
+    catch (const tf2::TransformException&)
+    {
+      // tf lost the base frame since canTransform: nothing to compare with
+    }
   }
   if (!problem)
     return true;

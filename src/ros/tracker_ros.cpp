@@ -19,7 +19,7 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   : nh_(nh)
   , private_nh_(private_nh)
   , tf_listener_(tf_buffer_)
-  , input_guard_(private_nh.getNamespace(), loadMaxCloudPoints(ParamReader(private_nh)))
+  , input_guard_(private_nh.getNamespace(), kDefaultMaxCloudPoints, loadMaxImagePixels(ParamReader(private_nh)))
   , tracker_(loadTrackerParams(ParamReader(private_nh)))
 {
   const ParamReader params(private_nh_);

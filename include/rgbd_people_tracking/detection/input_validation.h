@@ -60,6 +60,8 @@ struct CloudLayout
 
 // Slightly above 1280x1024 (the largest Kinect-class depth image).
 constexpr uint64_t kDefaultMaxCloudPoints = 1400000;
+// Above 4K (3840x2160): RGB cameras beside the depth sensor often have more pixels than it.
+constexpr uint64_t kDefaultMaxImagePixels = 10000000;
 
 bool hostIsBigEndian();
 

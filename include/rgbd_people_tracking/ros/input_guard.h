@@ -29,7 +29,10 @@ class InputGuard
 {
 public:
   // `stage` names this instance in messages and diagnostics (the nodelet's private namespace).
-  explicit InputGuard(std::string stage, uint64_t max_points = kDefaultMaxCloudPoints);
+  // Clouds of more than `max_points` points, images and camera_info of more than `max_image_pixels`
+  // pixels are refused.
+  explicit InputGuard(std::string stage, uint64_t max_points = kDefaultMaxCloudPoints,
+                      uint64_t max_image_pixels = kDefaultMaxImagePixels);
 
   uint64_t maxPoints() const { return max_points_; }
 
@@ -50,7 +53,7 @@ private:
   bool acceptUnless(const InputCheck& problem, const std::string& topic, const std::string& sender);
 
   std::string stage_;
-  uint64_t max_points_;
+  uint64_t max_points_, max_image_pixels_;
   RefusalLog log_;
   long total_at_last_status_ = 0;
   ros::Publisher diagnostics_pub_;

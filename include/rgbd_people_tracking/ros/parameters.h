@@ -15,8 +15,10 @@ TrackerParams loadTrackerParams(const ParamReader& params);
 // How long (s) an unseen confirmed track keeps a predicted box in the published tracks.
 double loadPredictedBoxTimeout(const ParamReader& params);
 
-// `max_points`: larger clouds (and images) are refused by the input checks (input_validation.h).
+// `max_points` / `max_image_pixels`: larger clouds / images and camera_info are refused by the input
+// checks (input_validation.h).
 uint64_t loadMaxCloudPoints(const ParamReader& params);
+uint64_t loadMaxImagePixels(const ParamReader& params);
 
 // Which ground planes (from the topic, tf or the parameter) the detector accepts.
 struct GroundGuardParams

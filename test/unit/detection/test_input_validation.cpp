@@ -155,56 +155,58 @@ TEST(CheckCloudLayout, RefusesTheOtherByteOrder)
 
 TEST(CheckImageLayout, AcceptsDriverImagesAndRefusesEachMalformation)
 {
-  EXPECT_EQ(kindOf(checkImageLayout(vgaImage(), kDefaultMaxCloudPoints)), "accepted");
+  EXPECT_EQ(kindOf(checkImageLayout(vgaImage(), kDefaultMaxImagePixels)), "accepted");
+  const ImageLayout full_hd{ 1920, 1080, 1920 * 3, "rgb8", 3, 1920 * 1080 * 3 };
+  EXPECT_EQ(kindOf(checkImageLayout(full_hd, kDefaultMaxImagePixels)), "accepted");
   ImageLayout unknown = vgaImage();
   unknown.encoding = "yuv9000";
   unknown.bytes_per_pixel = 0;
-  EXPECT_EQ(kindOf(checkImageLayout(unknown, kDefaultMaxCloudPoints)), "image encoding");
+  EXPECT_EQ(kindOf(checkImageLayout(unknown, kDefaultMaxImagePixels)), "image encoding");
   ImageLayout empty = vgaImage();
   empty.width = 0;
-  EXPECT_EQ(kindOf(checkImageLayout(empty, kDefaultMaxCloudPoints)), "image empty");
+  EXPECT_EQ(kindOf(checkImageLayout(empty, kDefaultMaxImagePixels)), "image empty");
   ImageLayout short_data = vgaImage();
   short_data.data_size = 100;
-  EXPECT_EQ(kindOf(checkImageLayout(short_data, kDefaultMaxCloudPoints)), "image data size");
+  EXPECT_EQ(kindOf(checkImageLayout(short_data, kDefaultMaxImagePixels)), "image data size");
   ImageLayout narrow_step = vgaImage();
   narrow_step.step = 640;  // a mono8 step for a bgr8 image
   narrow_step.data_size = 640 * 480;
-  EXPECT_EQ(kindOf(checkImageLayout(narrow_step, kDefaultMaxCloudPoints)), "image step too small");
+  EXPECT_EQ(kindOf(checkImageLayout(narrow_step, kDefaultMaxImagePixels)), "image step too small");
   ImageLayout overflow = vgaImage();  // step * height and width * height overflow 32 bits
   overflow.width = 1u << 31;
   overflow.height = 1u << 31;
   overflow.step = 0;
   overflow.data_size = 0;
-  EXPECT_EQ(kindOf(checkImageLayout(overflow, kDefaultMaxCloudPoints)), "image too large");
+  EXPECT_EQ(kindOf(checkImageLayout(overflow, kDefaultMaxImagePixels)), "image too large");
 }
 
 TEST(CheckCameraInfo, AcceptsACalibrationAndRefusesAbsurdOnes)
 {
-  EXPECT_EQ(kindOf(checkCameraInfo(vgaInfo(), kDefaultMaxCloudPoints)), "accepted");
+  EXPECT_EQ(kindOf(checkCameraInfo(vgaInfo(), kDefaultMaxImagePixels)), "accepted");
   CameraInfoLayout zero_f = vgaInfo();
   zero_f.K[0] = 0;
-  EXPECT_EQ(kindOf(checkCameraInfo(zero_f, kDefaultMaxCloudPoints)), "camera_info focal length");
+  EXPECT_EQ(kindOf(checkCameraInfo(zero_f, kDefaultMaxImagePixels)), "camera_info focal length");
   CameraInfoLayout negative_f = vgaInfo();
   negative_f.K[4] = -525;
-  EXPECT_EQ(kindOf(checkCameraInfo(negative_f, kDefaultMaxCloudPoints)), "camera_info focal length");
+  EXPECT_EQ(kindOf(checkCameraInfo(negative_f, kDefaultMaxImagePixels)), "camera_info focal length");
   CameraInfoLayout nan_k = vgaInfo();
   nan_k.K[2] = std::nan("");
-  EXPECT_EQ(kindOf(checkCameraInfo(nan_k, kDefaultMaxCloudPoints)), "camera_info K");
+  EXPECT_EQ(kindOf(checkCameraInfo(nan_k, kDefaultMaxImagePixels)), "camera_info K");
   CameraInfoLayout inf_f = vgaInfo();
   inf_f.K[0] = INFINITY;
-  EXPECT_EQ(kindOf(checkCameraInfo(inf_f, kDefaultMaxCloudPoints)), "camera_info K");
+  EXPECT_EQ(kindOf(checkCameraInfo(inf_f, kDefaultMaxImagePixels)), "camera_info K");
   CameraInfoLayout not_projective = vgaInfo();
   not_projective.K[8] = 0;
-  EXPECT_EQ(kindOf(checkCameraInfo(not_projective, kDefaultMaxCloudPoints)), "camera_info K");
+  EXPECT_EQ(kindOf(checkCameraInfo(not_projective, kDefaultMaxImagePixels)), "camera_info K");
   CameraInfoLayout off_image = vgaInfo();
   off_image.K[2] = 5000;
-  EXPECT_EQ(kindOf(checkCameraInfo(off_image, kDefaultMaxCloudPoints)), "camera_info principal point");
+  EXPECT_EQ(kindOf(checkCameraInfo(off_image, kDefaultMaxImagePixels)), "camera_info principal point");
   CameraInfoLayout no_size = vgaInfo();
   no_size.width = 0;
-  EXPECT_EQ(kindOf(checkCameraInfo(no_size, kDefaultMaxCloudPoints)), "camera_info size");
+  EXPECT_EQ(kindOf(checkCameraInfo(no_size, kDefaultMaxImagePixels)), "camera_info size");
   CameraInfoLayout huge = vgaInfo();
   huge.width = huge.height = 100000;
-  EXPECT_EQ(kindOf(checkCameraInfo(huge, kDefaultMaxCloudPoints)), "camera_info size");
+  EXPECT_EQ(kindOf(checkCameraInfo(huge, kDefaultMaxImagePixels)), "camera_info size");
 }
 
 TEST(CheckGroundPlane, AcceptsAFloorBelowTheSensorAndRefusesTheRest)
