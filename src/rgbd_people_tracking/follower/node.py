@@ -12,6 +12,7 @@ Publishes (every control step, at ~rate)
   ~target_position  geometry_msgs/PointStamped  the target in ~base_frame, while there is one
 Parameters: see config/follower.yaml (all private, read once at start-up).
 """
+import re
 import threading
 import time
 
@@ -20,7 +21,7 @@ import tf2_ros
 from geometry_msgs.msg import PointStamped, Twist
 from std_msgs.msg import Int32, String
 
-from .geometry import Pose2D, yaw_from_quaternion
+from .geometry import pose_from_transform
 from .params import FollowerParams
 from .person_follower import PersonFollower
 from .tracks import people_from_track_array
@@ -69,7 +70,8 @@ class FollowerNode:
         receive_time = rospy.get_time()
         people, problems = people_from_track_array(message)
         for problem in problems:
-            if self._throttle("bad track"):
+            # One throttle per kind of problem (the text without its numbers), so a second kind is not hidden.
+            if self._throttle("bad track " + re.sub(r"[-+.\d]+", "#", problem)):
                 rospy.logwarn("%s: %s (track ignored)", rospy.get_name(), problem)
         with self._lock:
             ignored = self._follower.on_tracks(message.header.stamp.to_sec(), receive_time,
@@ -92,8 +94,14 @@ class FollowerNode:
                               self.params.base_frame, error)
             return None, None
         t, q = transform.transform.translation, transform.transform.rotation
+        pose, problem = pose_from_transform(t.x, t.y, q.x, q.y, q.z, q.w)
+        if problem:
+            if self._throttle("bad tf"):
+                rospy.logwarn("%s: ignoring the transform %s -> %s: %s", rospy.get_name(), frame,
+                              self.params.base_frame, problem)
+            return None, None
         stamp = transform.header.stamp
-        return Pose2D(t.x, t.y, yaw_from_quaternion(q.x, q.y, q.z, q.w)), (None if stamp.is_zero() else stamp.to_sec())
+        return pose, (None if stamp.is_zero() else stamp.to_sec())
 
     def control_step(self):
         now = rospy.Time.now()
