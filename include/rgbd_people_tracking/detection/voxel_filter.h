@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "rgbd_people_tracking/detection/types.h"
@@ -47,7 +48,23 @@ public:
   // when the cloud is not organized.
   void filter(const Cloud& input, Cloud& output, cv::Mat* bgr) const;
 
+  // The same voxels straight from a registered depth image, in one pass over its pixels, without
+  // the XYZRGB cloud: `depth` is CV_16UC1 (millimetres, 0 = no depth) or CV_32FC1 (metres,
+  // NaN/inf = no depth), in the RGB camera's frame with `intrinsics` (its size is the depth
+  // image's); `bgr` is the RGB image (CV_8UC3) giving each pixel's colour: the same size, or k
+  // times it (pixel (u, v) takes the colour at (k u, k v)), or empty (black voxels). The pixel's point is the float depth_image_proc's point_cloud_xyzrgb computes,
+  // so this gives the cells and centroids filter() gives on that cloud. The output has an empty
+  // header. Throws std::invalid_argument with depthImageProblem()'s sentence on bad input.
+  void filterDepthImage(const cv::Mat& depth, const CameraIntrinsics& intrinsics, const cv::Mat& bgr,
+                        Cloud& output) const;
+
 private:
+  // The one pass over the points of both inputs: row_at(v) gives row v's reader (z, x, y and
+  // addColour of pixel u).
+  template <class RowAt>
+  void accumulate(std::size_t rows, std::size_t width, bool organized, RowAt&& row_at) const;
+  void writeVoxels(Cloud& output) const;  // the accumulated sums as centroids and mean colours
+
   VoxelFilterParams params_;
   // Scratch space reused between calls (the hash table, the sums), so a frame costs no allocation.
   mutable std::vector<std::uint64_t> slot_keys_;
@@ -55,5 +72,14 @@ private:
   mutable std::vector<detail::VoxelSum> sums_;
   mutable std::vector<std::uint64_t> above_key_;
   mutable std::vector<std::int32_t> above_voxel_;
+  mutable std::vector<unsigned char> black_row_;  // colours of a depth image without RGB
 };
+
+// Why filterDepthImage cannot read these images (empty, wrong type, sizes that disagree,
+// intrinsics that are not finite and positive), or an empty string when it can.
+std::string depthImageProblem(const cv::Mat& depth, const CameraIntrinsics& intrinsics, const cv::Mat& bgr);
+
+// The registered depth image of an organized cloud (each pixel's z): CV_32FC1 in metres (NaN
+// without depth) or CV_16UC1 rounded to millimetres (0 without depth, at most 65.535 m).
+cv::Mat depthImageFromOrganizedCloud(const Cloud& organized, int type);
 }  // namespace rgbd_people_tracking
