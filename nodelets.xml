@@ -3,6 +3,10 @@
          type="rgbd_people_tracking::VoxelFilterNodelet" base_class_type="nodelet::Nodelet">
     <description>Voxel grid with a depth range; exploits organized clouds.</description>
   </class>
+  <class name="rgbd_people_tracking/depth_image_voxel_filter"
+         type="rgbd_people_tracking::DepthImageVoxelFilterNodelet" base_class_type="nodelet::Nodelet">
+    <description>The same voxels straight from a registered depth image, its camera_info and the RGB image.</description>
+  </class>
   <class name="rgbd_people_tracking/people_detector"
          type="rgbd_people_tracking::PeopleDetectorNodelet" base_class_type="nodelet::Nodelet">
     <description>Ground removal, clustering, head-based sub-clustering and HOG validation.</description>

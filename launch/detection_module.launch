@@ -16,7 +16,10 @@
   <arg name="portrait" default="false"/>                <!-- sensor mounted vertically -->
   <arg name="svm_file" default=""/>                     <!-- PCL-format SVM instead of OpenCV's -->
   <arg name="confidence_threshold" default=""/>         <!-- "" keeps config/people_detector.yaml's -->
-  <arg name="depth_images" default="false"/>            <!-- build the cloud from depth + RGB images -->
+  <!-- depth_images: the sensor's registered depth image (+ camera_info, RGB image) instead of its
+       cloud; the voxels come straight from the images (rgbd_people_tracking/depth_image_voxel_filter),
+       or, with voxel_filter:=pcl/VoxelGrid, from depth_image_proc's cloud -->
+  <arg name="depth_images" default="false"/>
   <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>  <!-- or pcl/VoxelGrid -->
   <arg name="respawn" default="false"/>
   <arg name="respawn_delay" default="0"/>               <!-- s before a crashed stage is restarted -->
@@ -24,9 +27,11 @@
 
   <arg name="nodelet_mode" value="$(eval ('load ' if use_nodelets else 'standalone '))"/>
   <arg name="nodelet_manager" value="$(eval ('/' + manager) if use_nodelets else '')"/>
+  <arg name="voxel_plugin" value="$(eval 'rgbd_people_tracking/depth_image_voxel_filter' if depth_images and voxel_filter == 'rgbd_people_tracking/voxel_filter' else voxel_filter)"/>
 
   <group ns="$(arg camera)">
-    <!-- depth_image_proc: organized XYZRGB cloud from the registered depth image and the RGB image -->
+    <!-- depth_image_proc: organized XYZRGB cloud from the registered depth image and the RGB image,
+         for pcl/VoxelGrid and ground_initialization; lazy, so idle when nothing reads the cloud -->
     <node if="$(arg depth_images)" pkg="nodelet" type="nodelet" name="points_xyzrgb" output="$(arg output)"
           args="$(arg nodelet_mode) depth_image_proc/point_cloud_xyzrgb $(arg nodelet_manager)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
       <remap from="rgb/image_rect_color" to="rgb/image_color"/>
@@ -44,7 +49,7 @@
     </node>
 
     <node pkg="nodelet" type="nodelet" name="voxel_grid" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
-          args="$(arg nodelet_mode) $(arg voxel_filter) $(arg nodelet_manager)">
+          args="$(arg nodelet_mode) $(arg voxel_plugin) $(arg nodelet_manager)">
       <rosparam file="$(find rgbd_people_tracking)/config/voxel_filter.yaml" command="load"/>
       <!-- pcl/VoxelGrid's own names for the same settings -->
       <param name="leaf_size" value="0.06"/>

@@ -16,7 +16,7 @@
   <arg name="portrait" default="false"/>
   <arg name="svm_file" default=""/>
   <arg name="confidence_threshold" default=""/>
-  <arg name="depth_images" default="false"/>
+  <arg name="depth_images" default="false"/>        <!-- true: voxels from depth_registered/image_raw + camera_info + rgb/image_color -->
   <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>
   <arg name="rviz" default="false"/>
   <arg name="follower" default="false"/>

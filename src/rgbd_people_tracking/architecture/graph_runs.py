@@ -19,7 +19,7 @@ RECORDED_TOPICS = (TRACKS_TOPIC, DETECTIONS_TOPIC, DIAGNOSTICS_TOPIC)
 
 
 def input_topics(cameras, depth_images=False):
-    """What the bag must play for these sensors: clouds, or depth images for depth_image_proc."""
+    """What the bag must play for these sensors: clouds, or registered depth images."""
     topics = ['/tf', '/tf_static']
     for camera in cameras:
         topics += [f'/{camera}/rgb/image_color', f'/{camera}/rgb/camera_info']
@@ -32,10 +32,9 @@ def subscribed_when_ready(cameras, tracker=True, depth_images=False):
     """Topics that have subscribers once every module of the graph is loaded."""
     topics = [DETECTIONS_TOPIC] if tracker else []
     for camera in cameras:
-        topics += [f'/{camera}/voxel_grid/output', f'/{camera}/rgb/image_color', f'/{camera}/rgb/camera_info',
-                   f'/{camera}/depth_registered/points']
-        if depth_images:
-            topics.append(f'/{camera}/depth_registered/image_raw')
+        topics += [f'/{camera}/voxel_grid/output', f'/{camera}/rgb/image_color', f'/{camera}/rgb/camera_info']
+        # depth images go straight to voxels (depth_image_voxel_filter): nothing reads a cloud
+        topics.append(f'/{camera}/depth_registered/image_raw' if depth_images else f'/{camera}/depth_registered/points')
     return topics
 
 
