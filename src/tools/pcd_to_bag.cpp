@@ -3,13 +3,14 @@
 // floor given by the ground plane, so `tracking.launch bag:=...` runs on a single captured frame.
 //
 //   pcd_to_bag CLOUD.pcd OUT.bag --ground a,b,c,d [--frames N] [--rate HZ] [--camera NS]
-//              [--fx F --fy F --cx C --cy C]
+//              [--fx F --fy F --cx C --cy C] [--depth-images [--depth-encoding 16UC1|32FC1]]
 #include <cv_bridge/cv_bridge.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/image_encodings.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
@@ -24,7 +25,7 @@ namespace
 {
 const char* kUsage =
     "usage: pcd_to_bag CLOUD.pcd OUT.bag --ground a,b,c,d [--frames N] [--rate HZ] [--camera NS]\n"
-    "                  [--fx F] [--fy F] [--cx C] [--cy C]\n";
+    "                  [--fx F] [--fy F] [--cx C] [--cy C] [--depth-images [--depth-encoding 16UC1|32FC1]]\n";
 const char* kHelp =
     "\nWrites one organized XYZRGB .pcd as a bag the live graph can play: the same frame N times, with\n"
     "<ns>/depth_registered/points, <ns>/rgb/image_color, <ns>/rgb/camera_info, /tf (odom -> base_link)\n"
@@ -34,7 +35,10 @@ const char* kHelp =
     "  --frames N         how many frames (default 30)\n"
     "  --rate HZ          frames per second of the stamps (default 10)\n"
     "  --camera NS        sensor namespace of the topics (default camera)\n"
-    "  --fx --fy --cx --cy  intrinsics of the RGB camera (default Kinect v1 VGA: 525, 525, 319.5, 239.5)\n";
+    "  --fx --fy --cx --cy  intrinsics of the RGB camera (default Kinect v1 VGA: 525, 525, 319.5, 239.5)\n"
+    "  --depth-images     write the registered depth image (each pixel's z) as <ns>/depth_registered/image_raw\n"
+    "                     and <ns>/depth_registered/camera_info instead of the cloud (depth_images:=true)\n"
+    "  --depth-encoding E 16UC1 (millimetres, as Kinect drivers publish; the default) or 32FC1 (metres)\n";
 
 bool parseGround(const std::string& text, Eigen::Vector4f& c)
 {
@@ -88,6 +92,8 @@ int main(int argc, char** argv)
   Eigen::Vector4f ground_coefficients;
   bool have_ground = false;
   int frames = 30;
+  bool depth_images = false;
+  std::string depth_encoding = sensor_msgs::image_encodings::TYPE_16UC1;
   double rate = 10.0, fx = 525.0, fy = 525.0, cx = 319.5, cy = 239.5;
   for (int i = 1; i < argc; ++i)
   {
@@ -125,6 +131,18 @@ int main(int argc, char** argv)
         cx = std::stod(value());
       else if (arg == "--cy")
         cy = std::stod(value());
+      else if (arg == "--depth-images")
+        depth_images = true;
+      else if (arg == "--depth-encoding")
+      {
+        depth_encoding = value();
+        if (depth_encoding != sensor_msgs::image_encodings::TYPE_16UC1 &&
+            depth_encoding != sensor_msgs::image_encodings::TYPE_32FC1)
+        {
+          std::cerr << "pcd_to_bag: --depth-encoding is 16UC1 or 32FC1; got '" << depth_encoding << "'\n";
+          return 2;
+        }
+      }
       else if (arg == "-h" || arg == "--help")
       {
         std::cout << kUsage << kHelp;
@@ -173,6 +191,10 @@ int main(int argc, char** argv)
   pcl::toROSMsg(cloud, points);
   points.header.frame_id = optical;
   const cv::Mat bgr = imageFromOrganizedCloud(cloud);
+  const cv::Mat depth =
+      depth_images ? depthImageFromOrganizedCloud(
+                         cloud, depth_encoding == sensor_msgs::image_encodings::TYPE_32FC1 ? CV_32FC1 : CV_16UC1)
+                   : cv::Mat();
   sensor_msgs::CameraInfo info;
   info.header.frame_id = optical;
   info.width = cloud.width;
@@ -214,9 +236,19 @@ int main(int argc, char** argv)
     bag.write("/" + camera + "/rgb/camera_info", stamp, info);
     cv_bridge::CvImage image(info.header, sensor_msgs::image_encodings::BGR8, bgr);
     bag.write("/" + camera + "/rgb/image_color", stamp, image.toImageMsg());
-    points.header.stamp = stamp;
-    points.header.seq = k + 1;
-    bag.write("/" + camera + "/depth_registered/points", stamp, points);
+    if (depth_images)
+    {
+      // Registered: the depth image is in the RGB camera's frame, with its camera_info.
+      bag.write("/" + camera + "/depth_registered/camera_info", stamp, info);
+      cv_bridge::CvImage depth_image(info.header, depth_encoding, depth);
+      bag.write("/" + camera + "/depth_registered/image_raw", stamp, depth_image.toImageMsg());
+    }
+    else
+    {
+      points.header.stamp = stamp;
+      points.header.seq = k + 1;
+      bag.write("/" + camera + "/depth_registered/points", stamp, points);
+    }
   }
   bag.close();
   std::cout << "pcd_to_bag: " << frames << " frames of " << pcd_path << " at " << rate << " Hz in " << bag_path

@@ -2,7 +2,9 @@
 """rostest: the real Kinect frame five_people.pcd, made into a bag and played with `rosbag play`
 through the running graph, must come out of /detector/output as five people in the fixed frame.
 
-Skips, naming the file, when ../shared/data/five_people.pcd is absent.
+With ~depth_images true the bag carries the registered depth image and its camera_info instead
+of the cloud (pcd_to_bag --depth-images), and nothing may read a cloud: the voxels come from the
+images. Skips, naming the file, when ../shared/data/five_people.pcd is absent.
 """
 import math
 import os
@@ -12,6 +14,7 @@ import tempfile
 import time
 import unittest
 
+import rosgraph
 import rospy
 import rostest
 from rgbd_people_tracking.msg import DetectionArray
@@ -37,6 +40,7 @@ class FivePeopleDetection(unittest.TestCase):
         self.pcd = shared_data('five_people.pcd')
         if not os.path.exists(self.pcd):
             self.skipTest(f'needs {os.path.normpath(self.pcd)}')
+        self.depth_images = rospy.get_param('~depth_images', False)
         self.arrays = []
         rospy.Subscriber('/detector/output', DetectionArray, self.arrays.append, queue_size=100)
 
@@ -44,9 +48,15 @@ class FivePeopleDetection(unittest.TestCase):
         with tempfile.TemporaryDirectory() as tmp:
             bag = os.path.join(tmp, 'five_people.bag')
             subprocess.run(['rosrun', PKG, 'pcd_to_bag', self.pcd, bag, '--ground', GROUND,
-                            '--frames', str(FRAMES), '--rate', '5'], check=True)
-            wait_for_graph(subscribed=['/camera/depth_registered/points', '/camera/voxel_grid/output',
-                                       '/camera/rgb/image_color'])
+                            '--frames', str(FRAMES), '--rate', '5'] +
+                           (['--depth-images'] if self.depth_images else []), check=True)
+            inputs = (['/camera/depth_registered/image_raw', '/camera/depth_registered/camera_info']
+                      if self.depth_images else ['/camera/depth_registered/points'])
+            wait_for_graph(subscribed=inputs + ['/camera/voxel_grid/output', '/camera/rgb/image_color'])
+            if self.depth_images:
+                _, subscribers, _ = rosgraph.Master('/five_people_detection_test').getSystemState()
+                readers = [nodes for topic, nodes in subscribers if topic == '/camera/depth_registered/points']
+                self.assertFalse(readers and readers[0], f'the depth-image graph reads a cloud: {readers}')
             time.sleep(1.0)
             subprocess.run(['rosbag', 'play', '--clock', '--quiet', bag], check=True)
             deadline = time.time() + 10.0
