@@ -33,7 +33,9 @@ const char* const kUsage =
     "  Times our people detector per stage and PCL 1.13's GroundBasedPeopleDetectionApp on the\n"
     "  same frames (the cloud at VGA, and subsampled by 2 and 4 for QVGA and QQVGA), with the\n"
     "  same parameters: voxel 0.06 m, depth 0.5-9 m, height 1.3-2.3 m, width 0.1-8 m, PCL's SVM,\n"
-    "  confidence > -1.5; single-threaded. Prints markdown tables (medians, milliseconds).\n"
+    "  confidence > -1.5; single-threaded. Prints markdown tables (medians, milliseconds). On the VGA\n"
+    "  frame also the detection path from images: the voxels straight from the frame's registered\n"
+    "  depth image (16UC1 mm) and RGB image, without the XYZRGB cloud, in the same interleaved runs.\n"
     "  --pcd     organized XYZRGB cloud (default: $RGBD_PT_SHARED_DATA/five_people.pcd,\n"
     "            else ../shared/data/five_people.pcd)\n"
     "  --svm     PCL-format SVM (default: trainedLinearSVMForPeopleDetectionWithHOG.yaml beside the cloud)\n"
@@ -292,6 +294,27 @@ int main(int argc, char** argv)
     StageTimes svm_times, opencv_times;
     std::vector<double> pcl_times, pcl_cpu;
     std::vector<PersonDetection> svm_people, opencv_people;
+    // The detection path from images, on the VGA frame: what a driver publishes (the registered
+    // depth image in mm and the RGB image) straight to voxels, then detect().
+    const bool image_path = &f == &frames.front();
+    const cv::Mat depth = image_path ? depthImageFromOrganizedCloud(*f.cloud, CV_16UC1) : cv::Mat();
+    const cv::Mat bgr = image_path ? imageFromOrganizedCloud(*f.cloud) : cv::Mat();
+    VoxelFilter image_voxel_filter(voxel_params);
+    Cloud image_voxels;
+    StageTimes svm_image_times, opencv_image_times;
+    std::vector<PersonDetection> svm_image_people, opencv_image_people;
+    auto detectFromImages = [&](const PeopleDetector& detector, StageTimes& times, bool timed) {
+      const double cpu_start = threadCpuMs();
+      const Clock::time_point start = Clock::now();
+      image_voxel_filter.filterDepthImage(depth, f.intrinsics, bgr, image_voxels);
+      const double voxel_ms = msSince(start);
+      DetectionTimings t;  // detect() fills the other stages
+      std::vector<PersonDetection> people = detector.detect(image_voxels, bgr, f.intrinsics, ground, &t);
+      t.voxel_ms = voxel_ms;
+      t.total_ms = msSince(start);
+      if (timed) times.add(t, threadCpuMs() - cpu_start);
+      return people;
+    };
     std::vector<Eigen::Vector3f> pcl_people;
     // Interleaved, so that load from other processes falls on all three alike.
     for (int run = 0; run < repeat + 3; ++run)
@@ -303,6 +326,11 @@ int main(int argc, char** argv)
       cpu_start = threadCpuMs();
       opencv_people = opencv_detector.detectOrganized(*f.cloud, f.intrinsics, ground, voxel_params, &t);
       if (run >= 3) opencv_times.add(t, threadCpuMs() - cpu_start);
+      if (image_path)
+      {
+        svm_image_people = detectFromImages(svm_detector, svm_image_times, run >= 3);
+        opencv_image_people = detectFromImages(opencv_detector, opencv_image_times, run >= 3);
+      }
 
       Eigen::VectorXf pcl_ground = ground.coefficients;  // the app refits it in place every frame
       app.setGround(pcl_ground);
@@ -335,6 +363,13 @@ int main(int argc, char** argv)
     };
     row("PCL SVM, > " + fixed(svm_params.confidence_threshold, 1), svm_times, svm_people);
     row("OpenCV HOG, > " + fixed(opencv_params.confidence_threshold, 1), opencv_times, opencv_people);
+    if (image_path)
+    {
+      row("PCL SVM, > " + fixed(svm_params.confidence_threshold, 1) + ", from depth image", svm_image_times,
+          svm_image_people);
+      row("OpenCV HOG, > " + fixed(opencv_params.confidence_threshold, 1) + ", from depth image", opencv_image_times,
+          opencv_image_people);
+    }
 
     // The voxel filter alone against pcl::VoxelGrid (as pcl_ros's VoxelGrid nodelet runs it).
     VoxelRow v;
@@ -345,10 +380,19 @@ int main(int argc, char** argv)
     grid.setLeafSize(voxel_params.voxel_size, voxel_params.voxel_size, voxel_params.voxel_size);
     grid.setFilterFieldName("z");
     grid.setFilterLimits(voxel_params.min_depth, voxel_params.max_depth);
-    std::vector<double> ours_ms, pcl_ms;
+    std::vector<double> ours_ms, pcl_ms, image_ms;
     Cloud out;
+    VoxelRow image_row;
+    image_row.frame = f.name + ", from depth image";
     for (int run = 0; run < repeat + 3; ++run)
     {
+      if (image_path)
+      {
+        const Clock::time_point start = Clock::now();
+        ours.filterDepthImage(depth, f.intrinsics, bgr, out);
+        if (run >= 3) image_ms.push_back(msSince(start));
+        image_row.ours_voxels = out.size();
+      }
       Clock::time_point start = Clock::now();
       ours.filter(*f.cloud, out);
       if (run >= 3) ours_ms.push_back(msSince(start));
@@ -361,9 +405,19 @@ int main(int argc, char** argv)
     v.ours = median(ours_ms);
     v.pcl = median(pcl_ms);
     voxel_rows.push_back(v);
+    if (image_path)
+    {
+      image_row.ours = median(image_ms);
+      image_row.pcl = v.pcl;  // pcl::VoxelGrid on the cloud of the same frame
+      image_row.pcl_voxels = v.pcl_voxels;
+      voxel_rows.push_back(image_row);
+    }
   }
 
-  std::cout << "\nvoxel = our voxel filter plus taking the RGB image from the cloud's colours (one pass). "
+  std::cout << "\nvoxel = our voxel filter plus taking the RGB image from the cloud's colours (one pass); "
+               "\"from depth image\" rows: the voxels straight from the registered depth image (16UC1 mm) and the "
+               "RGB image, without the XYZRGB cloud, in the same interleaved runs (their PCL columns repeat the "
+               "frame's PCL run). "
                "CPU = this thread's CPU time (the fair comparison when other processes share the cores).\n\n"
             << "## Voxel filter alone (0.06 m, depth 0.5-9 m)\n\n"
             << "| frame | ours | pcl::VoxelGrid | VoxelGrid / ours | voxels (ours) | voxels (VoxelGrid) |\n"
