@@ -96,6 +96,16 @@ DepthImageVoxelFilterRos::DepthImageVoxelFilterRos(ros::NodeHandle nh, ros::Node
                                       boost::placeholders::_2, boost::placeholders::_3));
 }
 
+void DepthImageVoxelFilterRos::reportBadFrame(const std::string& problem)
+{
+  // Throttled per problem: the same one every 5 s at most, a different one at once.
+  const ros::WallTime now = ros::WallTime::now();
+  if (problem == last_problem_ && (now - last_problem_time_).toSec() < 5.0) return;
+  last_problem_ = problem;
+  last_problem_time_ = now;
+  ROS_ERROR("depth_image_voxel_filter: %s; ignoring the frame", problem.c_str());
+}
+
 void DepthImageVoxelFilterRos::imagesCallback(const sensor_msgs::ImageConstPtr& depth,
                                               const sensor_msgs::CameraInfoConstPtr& info,
                                               const sensor_msgs::ImageConstPtr& rgb)
@@ -103,8 +113,8 @@ void DepthImageVoxelFilterRos::imagesCallback(const sensor_msgs::ImageConstPtr& 
   const std::string problem = depthImagesProblem(*depth, *info, *rgb);
   if (!problem.empty())
   {
-    ROS_ERROR_THROTTLE(5.0, "depth_image_voxel_filter: %s (%s, %s, %s); ignoring the frame", problem.c_str(),
-                       depth_sub_.getTopic().c_str(), info_sub_.getTopic().c_str(), rgb_sub_.getTopic().c_str());
+    reportBadFrame(problem + " (" + depth_sub_.getTopic() + ", " + info_sub_.getTopic() + ", " + rgb_sub_.getTopic() +
+                   ")");
     return;
   }
   // The depth buffer is read in place; the RGB image too when it is bgr8 (converted otherwise).
@@ -118,16 +128,14 @@ void DepthImageVoxelFilterRos::imagesCallback(const sensor_msgs::ImageConstPtr& 
   }
   catch (const cv_bridge::Exception& e)
   {
-    ROS_ERROR_THROTTLE(5.0, "depth_image_voxel_filter: cannot convert the RGB image on %s: %s; ignoring the frame",
-                       rgb_sub_.getTopic().c_str(), e.what());
+    reportBadFrame("cannot convert the RGB image on " + rgb_sub_.getTopic() + ": " + e.what());
     return;
   }
   const CameraIntrinsics intrinsics = depthIntrinsics(*info);
   const std::string mismatch = depthImageProblem(depth_image, intrinsics, bgr->image);
   if (!mismatch.empty())
   {
-    ROS_ERROR_THROTTLE(5.0, "depth_image_voxel_filter: %s (%s, %s); ignoring the frame", mismatch.c_str(),
-                       depth_sub_.getTopic().c_str(), rgb_sub_.getTopic().c_str());
+    reportBadFrame(mismatch + " (" + depth_sub_.getTopic() + ", " + rgb_sub_.getTopic() + ")");
     return;
   }
   RosCloudPtr output(new Cloud);

@@ -40,6 +40,7 @@ private:
 
   void imagesCallback(const sensor_msgs::ImageConstPtr& depth, const sensor_msgs::CameraInfoConstPtr& info,
                       const sensor_msgs::ImageConstPtr& rgb);
+  void reportBadFrame(const std::string& problem);
 
   ros::NodeHandle nh_, private_nh_;
   message_filters::Subscriber<sensor_msgs::Image> depth_sub_, rgb_sub_;
@@ -49,5 +50,7 @@ private:
   std::mutex mutex_;
   VoxelFilter filter_;
   std::unique_ptr<VoxelFilterReconfigure> reconfigure_;
+  std::string last_problem_;  // reportBadFrame's throttle (callbacks of one synchroniser are serial)
+  ros::WallTime last_problem_time_;
 };
 }  // namespace rgbd_people_tracking
