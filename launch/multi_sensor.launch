@@ -33,7 +33,7 @@
   <arg name="portrait" default="false"/>              <!-- every sensor mounted vertically -->
   <arg name="svm_file" default=""/>
   <arg name="confidence_threshold" default=""/>
-  <arg name="depth_images" default="false"/>          <!-- build each cloud from depth + RGB images -->
+  <arg name="depth_images" default="false"/>          <!-- voxels straight from each registered depth image -->
   <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>
   <arg name="respawn" default="true"/>                <!-- a crashed module comes back by itself -->
   <arg name="respawn_delay" default="1.0"/>           <!-- s; a module crashing at once is not hammered -->
