@@ -29,7 +29,8 @@ struct VoxelFilterParams
 // The same voxels as pcl::VoxelGrid (cells floor(p / voxel_size), one centroid per occupied cell),
 // several times faster: one pass over the points with a hash table of voxels, and on organized
 // clouds neighbouring pixels of a row usually fall in the voxel of the previous one, which skips
-// the hash look-up. Not safe to call filter() on one object from two threads at once.
+// the hash look-up. Not safe to call filter() or filterDepthImage() on one object from two threads
+// at once.
 class VoxelFilter
 {
 public:
