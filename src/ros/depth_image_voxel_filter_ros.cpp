@@ -13,29 +13,6 @@ namespace
 {
 namespace enc = sensor_msgs::image_encodings;
 
-bool littleEndianHost()
-{
-  const std::uint16_t one = 1;
-  return *reinterpret_cast<const unsigned char*>(&one) == 1;
-}
-
-std::string imageLayoutProblem(const sensor_msgs::Image& image, const char* what)
-{
-  const std::size_t bytes_per_pixel = std::size_t(enc::bitDepth(image.encoding) / 8) * enc::numChannels(image.encoding);
-  const std::string size = std::to_string(image.width) + "x" + std::to_string(image.height);
-  if (image.width == 0 || image.height == 0) return std::string("the ") + what + " image is empty (" + size + ")";
-  if (image.step < std::size_t(image.width) * bytes_per_pixel)
-    return std::string("the ") + what + " image's step " + std::to_string(image.step) + " is less than width " +
-           std::to_string(image.width) + " x " + std::to_string(bytes_per_pixel) + " bytes";
-  if (image.data.size() < std::size_t(image.step) * image.height)
-    return std::string("the ") + what + " image has " + std::to_string(image.data.size()) + " bytes of data, " + size +
-           " at step " + std::to_string(image.step) + " needs " + std::to_string(std::size_t(image.step) * image.height);
-  if (bytes_per_pixel > 1 && enc::bitDepth(image.encoding) > 8 && bool(image.is_bigendian) == littleEndianHost())
-    return std::string("the ") + what + " image is " + (image.is_bigendian ? "big" : "little") +
-           "-endian, this host is not";
-  return std::string();
-}
-
 // depth_image_proc's camera model: the projection matrix P (K when P is unset).
 CameraIntrinsics depthIntrinsics(const sensor_msgs::CameraInfo& info)
 {
@@ -51,33 +28,37 @@ CameraIntrinsics depthIntrinsics(const sensor_msgs::CameraInfo& info)
 }
 }  // namespace
 
-std::string depthImagesProblem(const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& info,
-                               const sensor_msgs::Image& rgb)
+InputCheck depthFrameProblem(const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& info,
+                             const sensor_msgs::Image& rgb)
 {
   if (depth.encoding != enc::TYPE_16UC1 && depth.encoding != enc::MONO16 && depth.encoding != enc::TYPE_32FC1)
-    return "the depth image's encoding is '" + depth.encoding + "', not 16UC1 (mm) or 32FC1 (m)";
-  std::string problem = imageLayoutProblem(depth, "depth");
-  if (!problem.empty()) return problem;
+    return InputProblem{"depth encoding", "the depth image's encoding is '" + depth.encoding +
+                                              "', not 16UC1 (mm) or 32FC1 (m)"};
+  if (bool(depth.is_bigendian) != hostIsBigEndian())
+    return InputProblem{"depth byte order", std::string("the depth image is ") + (depth.is_bigendian ? "big" : "little") +
+                                                "-endian, this host is not"};
+  if (info.width != depth.width || info.height != depth.height)
+    return InputProblem{"depth camera_info size", "the camera_info is for " + std::to_string(info.width) + "x" +
+                                                      std::to_string(info.height) + ", the depth image is " +
+                                                      std::to_string(depth.width) + "x" + std::to_string(depth.height)};
   const CameraIntrinsics k = depthIntrinsics(info);
   if (!(std::isfinite(k.fx) && k.fx > 0.0 && std::isfinite(k.fy) && k.fy > 0.0 && std::isfinite(k.cx) &&
         std::isfinite(k.cy)))
-    return "the camera_info has no finite positive fx, fy (or no finite cx, cy)";
-  if (info.width != depth.width || info.height != depth.height)
-    return "the camera_info is for " + std::to_string(info.width) + "x" + std::to_string(info.height) +
-           ", the depth image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height);
+    return InputProblem{"depth camera_info P", "the camera_info's P has no finite positive fx, fy (or no finite cx, cy)"};
   if (rgb.encoding != enc::BGR8 && rgb.encoding != enc::RGB8 && rgb.encoding != enc::BGRA8 && rgb.encoding != enc::RGBA8 &&
       rgb.encoding != enc::MONO8)
-    return "the RGB image's encoding is '" + rgb.encoding + "', not bgr8, rgb8, bgra8, rgba8 or mono8";
-  problem = imageLayoutProblem(rgb, "RGB");
-  if (!problem.empty()) return problem;
+    return InputProblem{"rgb encoding", "the RGB image's encoding is '" + rgb.encoding +
+                                            "', not bgr8, rgb8, bgra8, rgba8 or mono8"};
   // The RGB image's size against the depth image's is the core's check (depthImageProblem).
-  return std::string();
+  return std::nullopt;
 }
 
 DepthImageVoxelFilterRos::DepthImageVoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   : nh_(nh), private_nh_(private_nh)
 {
   reconfigure_ = std::make_unique<VoxelFilterReconfigure>(private_nh_, filter_, mutex_, "depth_image_voxel_filter");
+  guard_ = loadInputGuard(private_nh_);
+  guard_->publishDiagnostics(nh_);
 
   int queue_size = 5;
   private_nh_.param("queue_size", queue_size, queue_size);
@@ -92,29 +73,23 @@ DepthImageVoxelFilterRos::DepthImageVoxelFilterRos(ros::NodeHandle nh, ros::Node
   rgb_sub_.subscribe(nh_, "rgb/image_color", 2);
   sync_ = std::make_unique<message_filters::Synchronizer<SyncPolicy>>(SyncPolicy(queue_size), depth_sub_, info_sub_,
                                                                        rgb_sub_);
-  sync_->registerCallback(boost::bind(&DepthImageVoxelFilterRos::imagesCallback, this, boost::placeholders::_1,
-                                      boost::placeholders::_2, boost::placeholders::_3));
+  sync_->registerCallback(&DepthImageVoxelFilterRos::imagesCallback, this);
 }
 
-void DepthImageVoxelFilterRos::reportBadFrame(const std::string& problem)
+void DepthImageVoxelFilterRos::imagesCallback(const ImageEvent& depth_event, const CameraInfoEvent& info_event,
+                                              const ImageEvent& rgb_event)
 {
-  // Throttled per problem: the same one every 5 s at most, a different one at once.
-  const ros::WallTime now = ros::WallTime::now();
-  if (problem == last_problem_ && (now - last_problem_time_).toSec() < 5.0) return;
-  last_problem_ = problem;
-  last_problem_time_ = now;
-  ROS_ERROR("depth_image_voxel_filter: %s; ignoring the frame", problem.c_str());
-}
-
-void DepthImageVoxelFilterRos::imagesCallback(const sensor_msgs::ImageConstPtr& depth,
-                                              const sensor_msgs::CameraInfoConstPtr& info,
-                                              const sensor_msgs::ImageConstPtr& rgb)
-{
-  const std::string problem = depthImagesProblem(*depth, *info, *rgb);
-  if (!problem.empty())
+  const sensor_msgs::ImageConstPtr& depth = depth_event.getConstMessage();
+  const sensor_msgs::CameraInfoConstPtr& info = info_event.getConstMessage();
+  const sensor_msgs::ImageConstPtr& rgb = rgb_event.getConstMessage();
+  const std::string depth_sender = depth_event.getPublisherName();
+  if (!guard_->accept(*depth, depth_sub_.getTopic(), depth_sender) ||
+      !guard_->accept(*info, info_sub_.getTopic(), info_event.getPublisherName()) ||
+      !guard_->accept(*rgb, rgb_sub_.getTopic(), rgb_event.getPublisherName()))
+    return;
+  if (const InputCheck problem = depthFrameProblem(*depth, *info, *rgb))
   {
-    reportBadFrame(problem + " (" + depth_sub_.getTopic() + ", " + info_sub_.getTopic() + ", " + rgb_sub_.getTopic() +
-                   ")");
+    guard_->refuse(depth_sub_.getTopic(), depth_sender, *problem);
     return;
   }
   // The depth buffer is read in place; the RGB image too when it is bgr8 (converted otherwise).
@@ -128,14 +103,15 @@ void DepthImageVoxelFilterRos::imagesCallback(const sensor_msgs::ImageConstPtr& 
   }
   catch (const cv_bridge::Exception& e)
   {
-    reportBadFrame("cannot convert the RGB image on " + rgb_sub_.getTopic() + ": " + e.what());
+    guard_->refuse(rgb_sub_.getTopic(), rgb_event.getPublisherName(),
+                   InputProblem{"rgb conversion", std::string("cannot convert the RGB image: ") + e.what()});
     return;
   }
   const CameraIntrinsics intrinsics = depthIntrinsics(*info);
   const std::string mismatch = depthImageProblem(depth_image, intrinsics, bgr->image);
   if (!mismatch.empty())
   {
-    reportBadFrame(mismatch + " (" + depth_sub_.getTopic() + ", " + rgb_sub_.getTopic() + ")");
+    guard_->refuse(depth_sub_.getTopic(), depth_sender, InputProblem{"depth and rgb sizes", mismatch});
     return;
   }
   RosCloudPtr output(new Cloud);

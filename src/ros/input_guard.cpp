@@ -1,5 +1,7 @@
 #include "rgbd_people_tracking/ros/input_guard.h"
 
+#include "rgbd_people_tracking/ros/parameters.h"
+
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/subscription_callback_helper.h>
@@ -83,6 +85,12 @@ bool InputGuard::acceptUnless(const InputCheck& problem, const std::string& topi
   if (problem)
     refuse(topic, sender, *problem);
   return !problem;
+}
+
+std::shared_ptr<InputGuard> loadInputGuard(const ros::NodeHandle& private_nh)
+{
+  const ParamReader params(private_nh);
+  return std::make_shared<InputGuard>(private_nh.getNamespace(), loadMaxCloudPoints(params), loadMaxImagePixels(params));
 }
 
 void InputGuard::refuse(const std::string& topic, const std::string& sender, const InputProblem& problem)

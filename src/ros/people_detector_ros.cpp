@@ -31,8 +31,7 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
   }
   max_image_delay_ = params.getDouble("max_image_delay", 0.02, 0.0, 1.0);
   ground_guard_ = loadGroundGuardParams(params);
-  input_guard_ = std::make_shared<InputGuard>(private_nh_.getNamespace(), loadMaxCloudPoints(params),
-                                              loadMaxImagePixels(params));
+  input_guard_ = loadInputGuard(private_nh_);
 
   params_ = loadPeopleDetectorParams(params);
   const PeopleDetectorParams& p = params_;

@@ -10,39 +10,12 @@ namespace rgbd_people_tracking
 {
 VoxelFilterRos::VoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh) : nh_(nh), private_nh_(private_nh)
 {
-  const VoxelFilterParams p = loadVoxelFilterParams(ParamReader(private_nh_));
-  filter_.setParams(p);
-
-  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<VoxelFilterConfig>>(reconfigure_mutex_, private_nh_);
-  VoxelFilterConfig initial;
-  initial.voxel_size = p.voxel_size;
-  initial.min_depth = p.min_depth;
-  initial.max_depth = p.max_depth;
-  reconfigure_server_->updateConfig(initial);
-  reconfigure_server_->setCallback(boost::bind(&VoxelFilterRos::reconfigure, this, boost::placeholders::_1,
-                                               boost::placeholders::_2));
-
-  input_guard_ = std::make_shared<InputGuard>(private_nh_.getNamespace(), loadMaxCloudPoints(ParamReader(private_nh_)));
+  reconfigure_ = std::make_unique<VoxelFilterReconfigure>(private_nh_, filter_, mutex_, "voxel_filter");
+  input_guard_ = loadInputGuard(private_nh_);
   input_guard_->publishDiagnostics(nh_);
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);  // the missing-field case is reported above
   output_pub_ = private_nh_.advertise<Cloud>("output", 1);
   cloud_sub_ = private_nh_.subscribe("input", 1, &VoxelFilterRos::cloudCallback, this);
-}
-
-void VoxelFilterRos::reconfigure(VoxelFilterConfig& config, uint32_t)
-{
-  if (config.max_depth <= config.min_depth)
-  {
-    ROS_ERROR("voxel_filter: max_depth must exceed min_depth; keeping the previous range");
-    config.min_depth = filter_.params().min_depth;
-    config.max_depth = filter_.params().max_depth;
-  }
-  VoxelFilterParams p;
-  p.voxel_size = config.voxel_size;
-  p.min_depth = config.min_depth;
-  p.max_depth = config.max_depth;
-  std::lock_guard<std::mutex> lock(mutex_);
-  filter_.setParams(p);
 }
 
 void VoxelFilterRos::cloudCallback(const ros::MessageEvent<const sensor_msgs::PointCloud2>& event)

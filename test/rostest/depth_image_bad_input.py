@@ -26,6 +26,7 @@ from graph_ready import wait_for_graph
 PKG = 'rgbd_people_tracking'
 MANAGER = '/rgbd_people_tracking_manager'
 DEPTH_TOPIC = '/camera/depth_registered/image_raw'
+DEPTH_INFO_TOPIC = '/camera/depth_registered/camera_info'
 
 
 class DepthImageBadInput(unittest.TestCase):
@@ -34,7 +35,7 @@ class DepthImageBadInput(unittest.TestCase):
         rospy.Subscriber('/rosout', Log, self.log.append, queue_size=500)
         rospy.Subscriber('/detector/output', DetectionArray, self.detections.append, queue_size=100)
         self.depth_pub = rospy.Publisher(DEPTH_TOPIC, frame_messages.Image, queue_size=5)
-        self.depth_info_pub = rospy.Publisher('/camera/depth_registered/camera_info', frame_messages.CameraInfo,
+        self.depth_info_pub = rospy.Publisher(DEPTH_INFO_TOPIC, frame_messages.CameraInfo,
                                               queue_size=5)
         self.image_pub = rospy.Publisher('/camera/rgb/image_color', frame_messages.Image, queue_size=5)
         self.info_pub = rospy.Publisher('/camera/rgb/camera_info', frame_messages.CameraInfo, queue_size=5,
@@ -45,7 +46,7 @@ class DepthImageBadInput(unittest.TestCase):
         now = rospy.Time.now()
         identity = frame_messages.transform(now, 'odom', 'base_link', np.eye(4))
         self.static_tf.sendTransform([identity] + frame_messages.static_transforms(self.renderer.scene.sensors, now))
-        wait_for_graph(subscribed=[DEPTH_TOPIC, '/camera/depth_registered/camera_info', '/camera/voxel_grid/output',
+        wait_for_graph(subscribed=[DEPTH_TOPIC, DEPTH_INFO_TOPIC, '/camera/voxel_grid/output',
                                    '/camera/rgb/image_color', '/detector/output'])
         time.sleep(1.0)
 
@@ -95,10 +96,11 @@ class DepthImageBadInput(unittest.TestCase):
         time.sleep(1.0)
 
         self.assertTrue(rosnode.rosnode_ping(MANAGER, max_count=1), f'{MANAGER} died')
-        self.assertTrue(self.logged('bytes of data', DEPTH_TOPIC), 'no message about the truncated depth image')
-        self.assertTrue(self.logged('step', 'less than width', DEPTH_TOPIC), 'no message about the short step')
+        self.assertTrue(self.logged('[image data size]', DEPTH_TOPIC), 'no message about the truncated depth image')
+        self.assertTrue(self.logged('[image step too small]', DEPTH_TOPIC), 'no message about the short step')
         self.assertTrue(self.logged("encoding is '8UC1'", DEPTH_TOPIC), 'no message about the encoding')
-        self.assertTrue(self.logged('fx, fy', DEPTH_TOPIC), 'no message about the missing focal length')
+        self.assertTrue(self.logged('[camera_info focal length]', DEPTH_INFO_TOPIC),
+                        'no message about the missing focal length')
         self.assertTrue(self.logged('camera_info is for', DEPTH_TOPIC), 'no message about the camera_info size')
         self.assertTrue(self.logged('whole multiple', DEPTH_TOPIC), 'no message about the RGB size')
 

@@ -15,15 +15,16 @@
 #include <string>
 
 #include "rgbd_people_tracking/detection/voxel_filter.h"
+#include "rgbd_people_tracking/ros/input_guard.h"
 #include "rgbd_people_tracking/ros/voxel_filter_reconfigure.h"
 
 namespace rgbd_people_tracking
 {
-// Why a depth image, its camera_info or the RGB image cannot be read (encoding, width/height vs
-// step vs data size, endianness, fx/fy not finite and positive, camera_info for another size);
-// empty when they can. A local check of this nodelet until the wrappers share one for Image and CameraInfo.
-std::string depthImagesProblem(const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& info,
-                               const sensor_msgs::Image& rgb);
+// What the depth path needs beyond a readable Image and CameraInfo (InputGuard's checks): a depth
+// encoding it understands (16UC1 mm or 32FC1 m) in the host's byte order, camera_info for the depth
+// image's size with a finite projection, an RGB encoding cv_bridge turns into bgr8.
+InputCheck depthFrameProblem(const sensor_msgs::Image& depth, const sensor_msgs::CameraInfo& info,
+                             const sensor_msgs::Image& rgb);
 
 class DepthImageVoxelFilterRos
 {
@@ -38,9 +39,10 @@ private:
   using SyncPolicy =
       message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::CameraInfo, sensor_msgs::Image>;
 
-  void imagesCallback(const sensor_msgs::ImageConstPtr& depth, const sensor_msgs::CameraInfoConstPtr& info,
-                      const sensor_msgs::ImageConstPtr& rgb);
-  void reportBadFrame(const std::string& problem);
+  using ImageEvent = ros::MessageEvent<const sensor_msgs::Image>;
+  using CameraInfoEvent = ros::MessageEvent<const sensor_msgs::CameraInfo>;
+  // Events, not bare messages, so a refusal can name the sender.
+  void imagesCallback(const ImageEvent& depth, const CameraInfoEvent& info, const ImageEvent& rgb);
 
   ros::NodeHandle nh_, private_nh_;
   message_filters::Subscriber<sensor_msgs::Image> depth_sub_, rgb_sub_;
@@ -50,7 +52,6 @@ private:
   std::mutex mutex_;
   VoxelFilter filter_;
   std::unique_ptr<VoxelFilterReconfigure> reconfigure_;
-  std::string last_problem_;  // reportBadFrame's throttle (callbacks of one synchroniser are serial)
-  ros::WallTime last_problem_time_;
+  std::shared_ptr<InputGuard> guard_;  // refusals logged per input and kind, counted on /diagnostics
 };
 }  // namespace rgbd_people_tracking

@@ -60,6 +60,9 @@ private:
   ros::WallTimer diagnostics_timer_;
 };
 
+// An InputGuard named after the private namespace, with ~max_points and ~max_image_pixels.
+std::shared_ptr<InputGuard> loadInputGuard(const ros::NodeHandle& private_nh);
+
 // Subscribes `topic` as pcl::PointCloud: messages from a nodelet in the same manager arrive as the
 // publisher's shared pointer (no serialization, nothing to check), serialized ones are read as a
 // sensor_msgs/PointCloud2, checked by `guard` and only then converted (pcl_ros's own deserializer

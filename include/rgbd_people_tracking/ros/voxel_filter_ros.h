@@ -2,17 +2,15 @@
 // (as a shared pointer, so nodelets in one manager pass it without copies).
 #pragma once
 
-#include <boost/thread/recursive_mutex.hpp>
-#include <dynamic_reconfigure/server.h>
 #include <memory>
 #include <mutex>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 
-#include "rgbd_people_tracking/VoxelFilterConfig.h"
 #include "rgbd_people_tracking/detection/voxel_filter.h"
 #include "rgbd_people_tracking/ros/cloud_types.h"
 #include "rgbd_people_tracking/ros/input_guard.h"
+#include "rgbd_people_tracking/ros/voxel_filter_reconfigure.h"
 
 namespace rgbd_people_tracking
 {
@@ -25,7 +23,6 @@ public:
 
 private:
   void cloudCallback(const ros::MessageEvent<const sensor_msgs::PointCloud2>& event);
-  void reconfigure(VoxelFilterConfig& config, uint32_t level);
 
   ros::NodeHandle nh_, private_nh_;
   ros::Subscriber cloud_sub_;
@@ -33,7 +30,6 @@ private:
   std::shared_ptr<InputGuard> input_guard_;
   std::mutex mutex_;
   VoxelFilter filter_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<VoxelFilterConfig>> reconfigure_server_;
+  std::unique_ptr<VoxelFilterReconfigure> reconfigure_;
 };
 }  // namespace rgbd_people_tracking
