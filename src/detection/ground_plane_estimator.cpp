@@ -1,17 +1,14 @@
 #include "rgbd_people_tracking/detection/ground_plane_estimator.h"
 
 #include <Eigen/Eigenvalues>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
+#include "rgbd_people_tracking/common/atomic_file.h"
 #include "rgbd_people_tracking/detection/flat_yaml.h"
 
 namespace rgbd_people_tracking
@@ -215,24 +212,6 @@ bool saveGroundPlaneYaml(const std::string& path, const GroundPlane& plane, cons
        << plane.coefficients[2] << ", " << plane.coefficients[3] << "]\n";
   text << "frame_id: \"" << frame_id << "\"\n";
 
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) return setError(error, "cannot write " + path + ": cannot create " + tmp + ": " + std::strerror(errno));
-    out << text.str();
-    out.flush();
-    if (!out)
-    {
-      std::remove(tmp.c_str());
-      return setError(error, "cannot write " + path + ": writing " + tmp + " failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-  {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp.c_str());
-    return setError(error, "cannot write " + path + ": " + reason);
-  }
-  return true;
+  return writeFileAtomically(path, text.str(), error);
 }
 }  // namespace rgbd_people_tracking

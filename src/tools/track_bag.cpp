@@ -24,7 +24,9 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <sstream>
 
+#include "rgbd_people_tracking/common/atomic_file.h"
 #include "rgbd_people_tracking/ros/message_conversions.h"
 #include "rgbd_people_tracking/ros/parameters.h"
 
@@ -239,12 +241,7 @@ int main(int argc, char** argv)
       std::cerr << "track_bag: tracker: " << w << "\n";
   });
 
-  std::ofstream out(out_path + ".partial");
-  if (!out)
-  {
-    std::cerr << "track_bag: cannot write " << out_path << "\n";
-    return 1;
-  }
+  std::ostringstream out;  // written in one go at the end (writeFileAtomically)
 
   std::map<std::string, sensor_msgs::CameraInfo::ConstPtr> camera_info;
   std::map<std::string, std::map<double, SensorFrame>> pending;  // per namespace, by stamp
@@ -349,10 +346,10 @@ int main(int argc, char** argv)
     if (!ns.empty())
       processReady(ns);
   }
-  out.close();
-  if (std::rename((out_path + ".partial").c_str(), out_path.c_str()) != 0)
+  std::string write_error;
+  if (!writeFileAtomically(out_path, out.str(), &write_error))
   {
-    std::cerr << "track_bag: cannot move the result to " << out_path << "\n";
+    std::cerr << "track_bag: " << write_error << "\n";
     return 1;
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -49,8 +49,9 @@ bool fitPlaneLeastSquares(const std::vector<Eigen::Vector3f>& points, GroundPlan
 
 // Ground plane files: yaml with `ground_plane: [a, b, c, d]` and `frame_id: ...`.
 // Errors (missing file, malformed content) fill `error` with a message naming the file.
-// save writes a temporary file beside `path` and renames it, so a failure never leaves a
-// half-written or clobbered file; an invalid plane is refused before anything is written.
+// save writes through writeFileAtomically (common/atomic_file.h): a failure never leaves a
+// half-written or clobbered file, a symbolic link at `path` or at the temporary's name is never
+// followed; an invalid plane is refused before anything is written.
 bool loadGroundPlaneYaml(const std::string& path, GroundPlane& plane, std::string* frame_id, std::string* error);
 bool saveGroundPlaneYaml(const std::string& path, const GroundPlane& plane, const std::string& frame_id,
                          std::string* error);

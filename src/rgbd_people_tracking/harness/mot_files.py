@@ -14,6 +14,8 @@ are skipped. A frame may not hold the same id twice.
 import math
 from dataclasses import dataclass
 
+from ..atomic_files import atomic_output
+
 COLUMNS = ('frame', 'id', 'bb_left', 'bb_top', 'bb_width', 'bb_height', 'visibility', 'x', 'y', 'z')
 
 
@@ -147,9 +149,10 @@ def format_row(row):
 
 
 def write_mot_file(path, rows):
-    """Write rows sorted by (frame, id), one line each."""
+    """Write rows sorted by (frame, id), one line each (atomically, never through a symbolic link:
+    atomic_files.atomic_output)."""
     ordered = sorted(rows, key=lambda row: (row.frame, row.id))
-    with open(path, 'w', encoding='utf-8') as stream:
+    with atomic_output(path) as stream:
         for row in ordered:
             stream.write(format_row(row) + '\n')
 
@@ -242,8 +245,9 @@ def read_frames_file(path):
 
 
 def write_frames_file(path, stamps):
-    """Write FrameStamps as `frame,sensor_namespace,stamp` (decimal seconds), with that header."""
-    with open(path, 'w', encoding='utf-8') as stream:
+    """Write FrameStamps as `frame,sensor_namespace,stamp` (decimal seconds), with that header
+    (atomically, as write_mot_file)."""
+    with atomic_output(path) as stream:
         stream.write('frame,sensor_namespace,stamp\n')
         for stamp in sorted(stamps, key=lambda s: s.frame):
             seconds, nanoseconds = divmod(int(stamp.stamp_ns), 1_000_000_000)

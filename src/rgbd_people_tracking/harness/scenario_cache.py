@@ -12,6 +12,7 @@ import hashlib
 import os
 import shutil
 import sys
+import tempfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -66,10 +67,15 @@ def rendered_scenario(name_or_path, frames=None, resolution=None, directory=None
             p.is_file() for p in (result.bag, result.ground_truth, result.frames)):
         return result
     # Render beside the cache entry and swap it in, so an interrupted render never looks complete.
-    staging = out.with_name(f'{out.name}.rendering-{os.getpid()}')
-    shutil.rmtree(staging, ignore_errors=True)
-    render_scenario(scenario, staging, progress=sys.stderr.isatty() if progress is None else progress)
-    (staging / 'fingerprint.txt').write_text(fingerprint + '\n')
+    # A fresh directory (mkdtemp: O_EXCL), never a name someone may have planted a link at.
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(dir=out.parent, prefix=f'{out.name}.rendering-'))
+    try:
+        render_scenario(scenario, staging, progress=sys.stderr.isatty() if progress is None else progress)
+        (staging / 'fingerprint.txt').write_text(fingerprint + '\n')
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
     shutil.rmtree(out, ignore_errors=True)
     staging.rename(out)
     return result

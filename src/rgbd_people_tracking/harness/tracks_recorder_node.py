@@ -17,7 +17,6 @@ Private parameters:
   include_new             also unconfirmed tracks (default false)
   write_period            wall seconds between rewrites (default 1.0)
 """
-import os
 import sys
 import threading
 import time
@@ -43,9 +42,7 @@ class TracksRecorder:
         self.changed = self.changed or bool(conversion.rows)
 
     def write(self, path):
-        temporary = f'{path}.part'
-        mot_files.write_mot_file(temporary, list(self.rows.values()))
-        os.replace(temporary, path)
+        mot_files.write_mot_file(path, list(self.rows.values()))
         self.changed = False
 
 

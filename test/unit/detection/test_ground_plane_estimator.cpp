@@ -229,6 +229,39 @@ TEST_F(GroundPlaneYaml, FailedSaveLeavesTheExistingFileAlone)
   // No temporary file left behind.
   EXPECT_EQ(std::system(("test $(ls '" + dir_ + "' | wc -l) -eq 1").c_str()), 0);
 }
+
+// ground_initialization (often root) saves with this function: a link planted at the temporary's
+// name (path.tmp.<pid>) must not make it overwrite the link's target.
+TEST_F(GroundPlaneYaml, SymlinkAtTheTemporaryNameIsNotFollowed)
+{
+  const std::string victim = write("victim.conf", "precious\n");
+  const std::string path = dir_ + "/ground.yaml";
+  const std::string planted = path + ".tmp." + std::to_string(::getpid());
+  ASSERT_EQ(::symlink(victim.c_str(), planted.c_str()), 0);
+  std::string error;
+  ASSERT_TRUE(saveGroundPlaneYaml(path, GroundPlane(Eigen::Vector4f(0, -1, 0, 1.2f)), "cam", &error)) << error;
+  EXPECT_EQ(read(victim), "precious\n");
+  struct stat link_stat;
+  ASSERT_EQ(::lstat(planted.c_str(), &link_stat), 0);
+  EXPECT_TRUE(S_ISLNK(link_stat.st_mode)) << "the planted link is someone else's: left alone";
+  GroundPlane loaded;
+  ASSERT_TRUE(loadGroundPlaneYaml(path, loaded, nullptr, &error)) << error;
+  EXPECT_FLOAT_EQ(loaded.coefficients[3], 1.2f);
+}
+
+TEST_F(GroundPlaneYaml, SymlinkAtTheFinalNameIsRefusedNamingThePath)
+{
+  const std::string victim = write("victim.conf", "precious\n");
+  const std::string path = dir_ + "/ground.yaml";
+  ASSERT_EQ(::symlink(victim.c_str(), path.c_str()), 0);
+  std::string error;
+  EXPECT_FALSE(saveGroundPlaneYaml(path, GroundPlane(Eigen::Vector4f(0, -1, 0, 1.2f)), "cam", &error));
+  EXPECT_NE(error.find(path + ": it is a symbolic link"), std::string::npos) << error;
+  EXPECT_EQ(read(victim), "precious\n");
+  struct stat link_stat;
+  ASSERT_EQ(::lstat(path.c_str(), &link_stat), 0);
+  EXPECT_TRUE(S_ISLNK(link_stat.st_mode));
+}
 }  // namespace
 
 int main(int argc, char** argv)
