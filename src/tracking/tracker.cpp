@@ -518,5 +518,9 @@ std::vector<TrackOutput> Tracker::tracks() const { return impl_->outputs(impl_->
 
 void Tracker::reset() { impl_->resetState(); }
 
+int Tracker::nextTrackId() const { return impl_->next_id; }
+
+void Tracker::setNextTrackId(int id) { impl_->next_id = std::max(impl_->next_id, id); }
+
 const Tracker::Statistics& Tracker::statistics() const { return impl_->statistics; }
 }  // namespace rgbd_people_tracking

@@ -114,6 +114,12 @@ public:
   // Forgets every track and all time history (ids keep increasing).
   void reset();
 
+  // The id the next new track gets. setNextTrackId continues a numbering from before (a restarted
+  // tracker whose consumers may still follow the old ids); ids never decrease, so a smaller value
+  // is ignored.
+  int nextTrackId() const;
+  void setNextTrackId(int id);
+
   // Counters for tests and diagnostics.
   struct Statistics
   {
