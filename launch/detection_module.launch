@@ -1,6 +1,9 @@
 <!-- One sensor's detection module (paper Fig. 3): ground initialization, voxel filter and people
-     detector, in the sensor's namespace. With use_nodelets they load into `manager` (zero-copy);
-     otherwise each runs as its own process (`nodelet standalone`), with the same parameters. -->
+     detector, in the sensor's namespace. With use_nodelets they load into `manager` (zero-copy)
+     through nodelet_loader, which loads them again whenever the manager is respawned; otherwise each
+     runs as its own process (`nodelet standalone`), with the same parameters. With respawn, every
+     process comes back after respawn_delay when it dies, and ground_initialization stays up
+     (keep_alive: re-publishes its plane, ~reestimate / ~republish services). -->
 <launch>
   <arg name="camera" default="camera"/>                 <!-- sensor namespace -->
   <arg name="manager" default="rgbd_people_tracking_manager"/>  <!-- global name, started by the caller -->
@@ -12,29 +15,33 @@
   <arg name="ground" default="tf"/>
   <arg name="ground_file" default=""/>                  <!-- yaml to load (ground:=file) -->
   <arg name="ground_output_file" default=""/>           <!-- yaml to save the plane to -->
-  <arg name="sensor_height" default="-1"/>              <!-- prior for ground:=estimate (m) -->
+  <arg name="sensor_height" default="-1"/>              <!-- ground:=estimate: the sensor's height over the floor (m);
+                                                             planes disagreeing by more than 0.5 m are refused; -1: from tf, else unknown -->
   <arg name="portrait" default="false"/>                <!-- sensor mounted vertically -->
   <arg name="svm_file" default=""/>                     <!-- PCL-format SVM instead of OpenCV's -->
   <arg name="confidence_threshold" default=""/>         <!-- "" keeps config/people_detector.yaml's -->
   <arg name="depth_images" default="false"/>            <!-- build the cloud from depth + RGB images -->
   <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>  <!-- or pcl/VoxelGrid -->
-  <arg name="respawn" default="false"/>
-  <arg name="respawn_delay" default="0"/>               <!-- s before a crashed stage is restarted -->
+  <arg name="respawn" default="false"/>                 <!-- a stage that dies is started again -->
+  <arg name="respawn_delay" default="0.5"/>             <!-- s before a crashed stage is restarted -->
   <arg name="output" default="log"/>
 
-  <arg name="nodelet_mode" value="$(eval ('load ' if use_nodelets else 'standalone '))"/>
+  <!-- nodelets: `rosrun rgbd_people_tracking nodelet_loader TYPE /MANAGER`; nodes: `rosrun nodelet nodelet standalone TYPE` -->
+  <arg name="loader_pkg" value="$(eval 'rgbd_people_tracking' if use_nodelets else 'nodelet')"/>
+  <arg name="loader_type" value="$(eval 'nodelet_loader' if use_nodelets else 'nodelet')"/>
+  <arg name="nodelet_mode" value="$(eval ('' if use_nodelets else 'standalone '))"/>
   <arg name="nodelet_manager" value="$(eval ('/' + manager) if use_nodelets else '')"/>
 
   <group ns="$(arg camera)">
     <!-- depth_image_proc: organized XYZRGB cloud from the registered depth image and the RGB image -->
-    <node if="$(arg depth_images)" pkg="nodelet" type="nodelet" name="points_xyzrgb" output="$(arg output)"
+    <node if="$(arg depth_images)" pkg="$(arg loader_pkg)" type="$(arg loader_type)" name="points_xyzrgb" output="$(arg output)"
           args="$(arg nodelet_mode) depth_image_proc/point_cloud_xyzrgb $(arg nodelet_manager)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
       <remap from="rgb/image_rect_color" to="rgb/image_color"/>
       <remap from="depth_registered/image_rect" to="depth_registered/image_raw"/>
     </node>
 
     <node unless="$(eval ground == 'tf')" pkg="rgbd_people_tracking" type="ground_initialization"
-          name="ground_initialization" output="$(arg output)">
+          name="ground_initialization" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
       <param name="mode" value="$(arg ground)"/>
       <param name="input_file" value="$(arg ground_file)"/>
       <param name="output_file" value="$(arg ground_output_file)"/>
@@ -43,7 +50,7 @@
       <param name="keep_alive" value="$(arg respawn)"/>
     </node>
 
-    <node pkg="nodelet" type="nodelet" name="voxel_grid" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
+    <node pkg="$(arg loader_pkg)" type="$(arg loader_type)" name="voxel_grid" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
           args="$(arg nodelet_mode) $(arg voxel_filter) $(arg nodelet_manager)">
       <rosparam file="$(find rgbd_people_tracking)/config/voxel_filter.yaml" command="load"/>
       <!-- pcl/VoxelGrid's own names for the same settings -->
@@ -54,7 +61,7 @@
       <remap from="~input" to="depth_registered/points"/>
     </node>
 
-    <node pkg="nodelet" type="nodelet" name="people_detector" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
+    <node pkg="$(arg loader_pkg)" type="$(arg loader_type)" name="people_detector" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
           args="$(arg nodelet_mode) rgbd_people_tracking/people_detector $(arg nodelet_manager)">
       <rosparam file="$(find rgbd_people_tracking)/config/people_detector.yaml" command="load"/>
       <param name="fixed_frame" value="$(arg fixed_frame)"/>

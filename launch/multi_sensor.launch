@@ -112,6 +112,7 @@
     <arg name="fixed_frame" value="$(arg fixed_frame)"/>
     <arg name="image_topic" value="$(eval '/' + image_camera + '/rgb/image_color' if image_camera != '' else '')"/>
     <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 </launch>

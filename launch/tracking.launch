@@ -13,6 +13,8 @@
   <arg name="base_frame" default="base_link"/>
   <arg name="ground" default="tf"/>                 <!-- tf, estimate, click, file, auto -->
   <arg name="ground_file" default=""/>
+  <arg name="sensor_height" default="-1"/>          <!-- ground:=estimate: the sensor's height over the floor (m); a plane
+                                                         disagreeing by more than 0.5 m is refused; -1: from tf, else unknown -->
   <arg name="portrait" default="false"/>
   <arg name="svm_file" default=""/>
   <arg name="confidence_threshold" default=""/>
@@ -22,6 +24,8 @@
   <arg name="follower" default="false"/>
   <arg name="target_id" default="-1"/>              <!-- follower: -1 = the nearest person in front -->
   <arg name="output" default="log"/>
+  <arg name="respawn" default="true"/>              <!-- a stage (or the manager) that dies is started again; nodelets reload -->
+  <arg name="respawn_delay" default="0.5"/>         <!-- s before a dead process is started again -->
   <arg name="tracks_file" default=""/>              <!-- write /tracker/results here as NAME.tracks.txt ... -->
   <arg name="frames_file" default="$(eval bag[:-4] + '.frames.txt' if bag.endswith('.bag') else '')"/>  <!-- ... framed by this -->
 
@@ -30,7 +34,7 @@
         args="--clock --quiet --delay=$(arg bag_delay) --rate=$(arg bag_rate) $(arg bag)"/>
 
   <node if="$(arg use_nodelets)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
-        output="$(arg output)">
+        output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="num_worker_threads" value="4"/>
   </node>
 
@@ -42,11 +46,14 @@
     <arg name="base_frame" value="$(arg base_frame)"/>
     <arg name="ground" value="$(arg ground)"/>
     <arg name="ground_file" value="$(arg ground_file)"/>
+    <arg name="sensor_height" value="$(arg sensor_height)"/>
     <arg name="portrait" value="$(arg portrait)"/>
     <arg name="svm_file" value="$(arg svm_file)"/>
     <arg name="confidence_threshold" value="$(arg confidence_threshold)"/>
     <arg name="depth_images" value="$(arg depth_images)"/>
     <arg name="voxel_filter" value="$(arg voxel_filter)"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 
@@ -55,11 +62,13 @@
     <arg name="use_nodelets" value="$(arg use_nodelets)"/>
     <arg name="fixed_frame" value="$(arg fixed_frame)"/>
     <arg name="image_topic" value="/$(arg camera)/rgb/image_color"/>
+    <arg name="respawn" value="$(arg respawn)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 
   <node if="$(eval tracks_file != '')" pkg="rgbd_people_tracking" type="record_tracks" name="record_tracks"
-        output="$(arg output)">
+        output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="tracks_file" value="$(arg tracks_file)"/>
     <param name="frames_file" value="$(arg frames_file)"/>
   </node>

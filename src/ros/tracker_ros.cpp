@@ -1,6 +1,9 @@
 #include "rgbd_people_tracking/ros/tracker_ros.h"
 
 #include <cmath>
+#include <ctime>
+#include <iomanip>
+#include <sstream>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -13,6 +16,17 @@ namespace rgbd_people_tracking
 namespace
 {
 constexpr size_t kImageCacheSize = 10;
+constexpr double kRestartWarningSeconds = 10.0;  // the tracker's own status stays WARN this long after a restart
+
+std::string wallClockText(const ros::WallTime& time)
+{
+  const std::time_t seconds = static_cast<std::time_t>(time.sec);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char text[32];
+  std::strftime(text, sizeof(text), "%H:%M:%S UTC", &utc);
+  return text;
+}
 }
 
 TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
@@ -42,6 +56,9 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   reconfigure_server_->setCallback(boost::bind(&TrackerRos::reconfigure, this, boost::placeholders::_1,
                                                boost::placeholders::_2));
 
+  started_ = ros::WallTime::now();
+  restoreAfterRestart();
+
   results_pub_ = nh_.advertise<TrackArray>("/tracker/results", 10);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/tracker/markers", 10);
   image_pub_ = nh_.advertise<sensor_msgs::Image>("/tracker/image", 2);
@@ -52,19 +69,84 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &TrackerRos::publishDiagnostics, this);
 }
 
+void TrackerRos::restoreAfterRestart()
+{
+  int next_track_id = 0;
+  if (!private_nh_.getParam("restart_state/next_track_id", next_track_id))
+  {
+    saveRestartState(tracker_.nextTrackId(), 0, nullptr);  // so that a respawned tracker knows it is one
+    return;
+  }
+  int live_tracks = 0;
+  double alive_at = 0.0;
+  std::vector<std::string> sensors;
+  private_nh_.getParam("restart_state/live_tracks", live_tracks);
+  private_nh_.getParam("restart_state/alive_at", alive_at);
+  private_nh_.getParam("restart_state/sensors", sensors);
+  tracker_.setNextTrackId(next_track_id);
+  saved_next_track_id_ = tracker_.nextTrackId();
+  saved_live_tracks_ = 0;
+  private_nh_.setParam("restart_state/live_tracks", 0);
+  std::ostringstream report;
+  report << "restarted at " << wallClockText(started_);
+  if (alive_at > 0.0 && started_.toSec() >= alive_at)
+    report << " after an outage of about " << std::fixed << std::setprecision(1) << started_.toSec() - alive_at
+           << " s";
+  report << ": " << live_tracks << " tracks from before are gone, ids continue from " << saved_next_track_id_;
+  restart_report_ = report.str();
+  ROS_WARN("tracker %s", restart_report_.c_str());
+  for (const std::string& sensor : sensors)
+    sensors_[sensor].last_arrival = started_;  // listed as waiting until its detections come again
+}
+
+void TrackerRos::saveRestartState(int next_track_id, size_t live_tracks, const std::vector<std::string>* sensors)
+{
+  std::lock_guard<std::mutex> lock(restart_state_mutex_);
+  if (next_track_id > saved_next_track_id_)  // callbacks may finish out of order: never write an older id
+  {
+    private_nh_.setParam("restart_state/next_track_id", next_track_id);
+    saved_next_track_id_ = next_track_id;
+  }
+  if (live_tracks != saved_live_tracks_)
+  {
+    private_nh_.setParam("restart_state/live_tracks", static_cast<int>(live_tracks));
+    saved_live_tracks_ = live_tracks;
+  }
+  if (sensors)
+    private_nh_.setParam("restart_state/sensors", *sensors);
+}
+
 void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
 {
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
   const ros::WallTime now = ros::WallTime::now();
+  private_nh_.setParam("restart_state/alive_at", now.toSec());  // a successor tells from it how long the outage was
+
+  diagnostic_msgs::DiagnosticStatus self;
+  self.name = "rgbd_people_tracking: tracker";
+  self.hardware_id = private_nh_.getNamespace();
+  const bool just_restarted = !restart_report_.empty() && (now - started_).toSec() < kRestartWarningSeconds;
+  self.level = just_restarted ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
+  self.message = restart_report_.empty() ? "running since " + wallClockText(started_) : restart_report_;
+  diagnostic_msgs::KeyValue next_id;
+  next_id.key = "next track id";
   std::lock_guard<std::mutex> lock(mutex_);
+  next_id.value = std::to_string(tracker_.nextTrackId());
+  self.values.push_back(next_id);
+  array.status.push_back(self);
   for (auto& [frame, status] : sensors_)
   {
     diagnostic_msgs::DiagnosticStatus s;
     s.name = "rgbd_people_tracking: detections from " + frame;
     s.hardware_id = frame;
     const double silent = (now - status.last_arrival).toSec();
-    if (silent > sensor_timeout_)
+    if (status.frames == 0)
+    {
+      s.level = diagnostic_msgs::DiagnosticStatus::WARN;
+      s.message = "waiting for detections since the tracker restarted";
+    }
+    else if (silent > sensor_timeout_)
     {
       s.level = diagnostic_msgs::DiagnosticStatus::STALE;
       s.message = "no detections for " + std::to_string(static_cast<int>(silent)) + " s";
@@ -82,8 +164,7 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
     s.values.push_back(rate);
     array.status.push_back(s);
   }
-  if (!array.status.empty())
-    diagnostics_pub_.publish(array);
+  diagnostics_pub_.publish(array);
 }
 
 void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
@@ -134,8 +215,17 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
                       fixed_frame_.c_str(), detections->sensor_frame.c_str(), e.what());
   }
   TrackArray::Ptr results(new TrackArray);
+  int next_track_id = 0;
+  std::unique_ptr<std::vector<std::string>> sensor_names;  // set when a new sensor appears
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!sensors_.count(detections->sensor_frame))
+    {
+      sensor_names = std::make_unique<std::vector<std::string>>();
+      for (const auto& known : sensors_)
+        sensor_names->push_back(known.first);
+      sensor_names->push_back(detections->sensor_frame);
+    }
     SensorStatus& sensor = sensors_[detections->sensor_frame];
     sensor.last_arrival = ros::WallTime::now();
     ++sensor.frames;
@@ -148,7 +238,9 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     trails_.update(*results);
     if (markers_pub_.getNumSubscribers() > 0)
       markers_pub_.publish(makeTrackMarkers(*results, trails_));
+    next_track_id = tracker_.nextTrackId();
   }
+  saveRestartState(next_track_id, results->tracks.size(), sensor_names.get());  // only changes reach the master
   results_pub_.publish(results);
   if (image_pub_.getNumSubscribers() > 0)
     publishImage(*results, *detections);

@@ -8,6 +8,8 @@
 #include <dynamic_reconfigure/server.h>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <vector>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <tf2_ros/buffer.h>
@@ -30,8 +32,14 @@ private:
   void imageCallback(const sensor_msgs::ImageConstPtr& image);
   void reconfigure(TrackerConfig& config, uint32_t level);
   void publishImage(const TrackArray& tracks, const DetectionArray& detections);
-  // /diagnostics: one status per sensor seen, stale when it stops sending detections.
+  // /diagnostics: one status per sensor seen, stale when it stops sending detections, and one for
+  // the tracker itself (WARN for a while after a restart, saying when and what was lost).
   void publishDiagnostics(const ros::WallTimerEvent&);
+  // Restart state on the parameter server (~restart_state/...), which outlives this process and the
+  // nodelet manager: the next track id, the tracks a consumer could see, the sensors, a heartbeat.
+  // A tracker finding it there continues the ids and reports the restart.
+  void restoreAfterRestart();
+  void saveRestartState(int next_track_id, size_t live_tracks, const std::vector<std::string>* sensors);
 
   ros::NodeHandle nh_, private_nh_;
   std::string fixed_frame_;
@@ -56,5 +64,10 @@ private:
     size_t frames_at_last_report = 0;
   };
   std::map<std::string, SensorStatus> sensors_;
+  ros::WallTime started_;
+  std::string restart_report_;  // empty unless this tracker continues one that died
+  std::mutex restart_state_mutex_;  // guards the saved_ values (callbacks may run in parallel)
+  int saved_next_track_id_ = 0;
+  size_t saved_live_tracks_ = 0;
 };
 }  // namespace rgbd_people_tracking
