@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp rospy nodelet pluginlib std_msgs sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs
+  roscpp rospy nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs
   pcl_conversions pcl_ros tf2 tf2_ros tf2_eigen tf2_sensor_msgs tf2_geometry_msgs
   cv_bridge image_transport message_filters dynamic_reconfigure rosbag message_generation)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters search segmentation sample_consensus features people)

@@ -1,25 +1,39 @@
-// ground_initialization: finds the floor for one sensor, publishes it latched on
-// ~output (e.g. /camera/ground_initialization/output), optionally saves it, then exits.
+// ground_initialization: finds the floor for one sensor and publishes it latched on
+// ~output (e.g. /camera/ground_initialization/output), optionally saving it; then exits, or with
+// ~keep_alive stays up to correct it.
 //
 // ~mode: auto (default: file if ~input_file, else tf if the base frame is linked to the camera,
 //        else click when a display is available, else estimate), click, estimate, tf, file.
-// ~input_file / ~output_file: yaml `ground_plane: [a, b, c, d]`; the output is written atomically.
-// ~sensor_height: prior for estimate (m, < 0 unknown). ~up_axis: the sensor's up direction in its
-//        optical frame for estimate: -y (default, landscape), x or -x (portrait), ...
+// ~input_file / ~output_file: yaml `ground_plane: [a, b, c, d]`; the output is written atomically
+//        and never through a symbolic link (common/atomic_file.h).
+// ~sensor_height: prior for estimate (m above the floor, < 0 unknown: then taken from tf when
+//        ~base_frame is linked to the camera). Estimated planes farther than ~max_height_error
+//        (default 0.5 m) from it are refused, and so is a plane with fewer than ~min_floor_points
+//        (default 500, of the cloud subsampled to 20000) or less than half the points of the best
+//        level plane in view: with no floor in view the node says so, and where the plane it did
+//        see lies (a table top, a seat), instead of publishing a plane.
+// ~up_axis: the sensor's up direction in its optical frame for estimate: -y (default, landscape),
+//        x or -x (portrait), ...   ~max_tilt_deg: allowed tilt of the floor from it (default 30).
 // ~base_frame: for tf (default base_link).
-// ~keep_alive: stay up so detectors started later still get the latched plane (default false:
-//        exit once ~wait_for_subscribers subscribers have connected).
+// ~keep_alive (default false): stay up, re-publish the plane every ~republish_period s (default 5;
+//        0: never) so a wrong plane someone else published on the topic does not stick, keep
+//        trying when no plane could be found, and offer the std_srvs/Trigger services
+//        ~reestimate (estimate again from the next cloud; the old plane stays on failure) and
+//        ~republish. Without it the node exits once ~wait_for_subscribers subscribers have connected.
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgproc.hpp>
 #include <pcl_conversions/pcl_conversions.h>
 #include <pcl_ros/point_cloud.h>
 #include <ros/ros.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <cstdlib>
 #include <map>
+#include <mutex>
+#include <sstream>
 #include <vector>
 
 #include "rgbd_people_tracking/GroundPlaneStamped.h"
@@ -114,129 +128,311 @@ bool clickPlane(const Cloud& cloud, GroundPlane& plane)
   cv::destroyWindow(window);
   return points.size() == 3 && GroundPlaneEstimator::fromThreePoints(points[0], points[1], points[2], plane);
 }
-}  // namespace
 
-int main(int argc, char** argv)
+constexpr double kMinFloorShareOfBestPlane = 0.5;
+
+std::string planeText(const GroundPlane& plane)
 {
-  ros::init(argc, argv, "ground_initialization");
-  ros::NodeHandle nh, pnh("~");
-  const ParamReader params(pnh);
-  std::string mode = params.getString("mode", "auto");
-  const std::string input_file = params.getString("input_file", "");
-  const std::string output_file = params.getString("output_file", "");
-  const std::string base_frame = params.getString("base_frame", "base_link");
-  const bool keep_alive = params.getBool("keep_alive", false);
-  const int wait_for_subscribers = params.getInt("wait_for_subscribers", 1, 0, 1000);
-  GroundPlaneEstimatorParams estimator_params;
-  estimator_params.height_prior = params.getDouble("sensor_height", -1.0, -1.0, 20.0);
-  estimator_params.max_tilt_deg = params.getDouble("max_tilt_deg", estimator_params.max_tilt_deg, 1.0, 89.0);
+  std::ostringstream text;
+  text.precision(5);
+  text << std::fixed << "[" << plane.coefficients[0] << " " << plane.coefficients[1] << " " << plane.coefficients[2]
+       << " " << plane.coefficients[3] << "]";
+  return text.str();
+}
+
+// A plane and where it came from; empty source: none yet.
+struct FoundPlane
+{
+  GroundPlane plane;
+  std::string frame_id, source;
+};
+
+class GroundInitialization
+{
+public:
+  GroundInitialization(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+  // Obtains the plane by ~mode (see the top of the file); false with the reason logged.
+  bool initialize();
+  void publish();
+  bool keepAlive() const { return keep_alive_; }
+  void stayUp();
+  int exitWhenDelivered();
+
+private:
+  bool estimate(const Cloud& cloud, FoundPlane& found);
+  float heightPrior(const std::string& camera_frame, const ros::Time& stamp);
+  bool reestimate(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response);
+  bool republish(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response);
+  void accept(const FoundPlane& found);
+  FoundPlane currentPlane();
+
+  ros::NodeHandle nh_, pnh_;
+  std::string mode_, input_file_, output_file_, base_frame_;
+  bool keep_alive_ = false;
+  int wait_for_subscribers_ = 1;
+  int min_floor_points_ = 500;
+  double sensor_height_ = -1.0;
+  GroundPlaneEstimatorParams estimator_params_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Publisher pub_;
+  std::mutex mutex_;
+  FoundPlane current_;
+};
+
+GroundInitialization::GroundInitialization(ros::NodeHandle nh, ros::NodeHandle pnh)
+  : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_)
+{
+  const ParamReader params(pnh_);
+  mode_ = params.getString("mode", "auto");
+  input_file_ = params.getString("input_file", "");
+  output_file_ = params.getString("output_file", "");
+  base_frame_ = params.getString("base_frame", "base_link");
+  keep_alive_ = params.getBool("keep_alive", false);
+  wait_for_subscribers_ = params.getInt("wait_for_subscribers", 1, 0, 1000);
+  min_floor_points_ = params.getInt("min_floor_points", min_floor_points_, 3, 10000000);
+  sensor_height_ = params.getDouble("sensor_height", -1.0, -1.0, 20.0);
+  estimator_params_.max_height_error =
+      params.getDouble("max_height_error", estimator_params_.max_height_error, 0.01, 5.0);
+  estimator_params_.max_tilt_deg = params.getDouble("max_tilt_deg", estimator_params_.max_tilt_deg, 1.0, 89.0);
   const std::string up_axis = params.getString("up_axis", "-y");
   const std::map<std::string, Eigen::Vector3f> axes = { { "x", Eigen::Vector3f::UnitX() },  { "-x", -Eigen::Vector3f::UnitX() },
                                                         { "y", Eigen::Vector3f::UnitY() },  { "-y", -Eigen::Vector3f::UnitY() },
                                                         { "z", Eigen::Vector3f::UnitZ() },  { "-z", -Eigen::Vector3f::UnitZ() } };
   if (axes.count(up_axis))
-    estimator_params.up_prior = axes.at(up_axis);
+    estimator_params_.up_prior = axes.at(up_axis);
   else
     ROS_ERROR("ground_initialization: ~up_axis '%s' is not one of x, -x, y, -y, z, -z; using -y", up_axis.c_str());
-
-  if (mode != "auto" && mode != "click" && mode != "estimate" && mode != "tf" && mode != "file")
+  if (mode_ != "auto" && mode_ != "click" && mode_ != "estimate" && mode_ != "tf" && mode_ != "file")
   {
     ROS_ERROR("ground_initialization: ~mode '%s' is not one of auto, click, estimate, tf, file; using auto",
-              mode.c_str());
-    mode = "auto";
+              mode_.c_str());
+    mode_ = "auto";
   }
-  tf2_ros::Buffer tf_buffer;
-  tf2_ros::TransformListener tf_listener(tf_buffer);
+  pub_ = pnh_.advertise<GroundPlaneStamped>("output", 1, true);
+}
 
+// ~sensor_height, else the height of the camera over the base frame's floor from tf; < 0 unknown.
+float GroundInitialization::heightPrior(const std::string& camera_frame, const ros::Time& stamp)
+{
+  if (sensor_height_ >= 0.0)
+    return static_cast<float>(sensor_height_);
+  std::string error;
+  if (!tf_buffer_.canTransform(camera_frame, base_frame_, stamp, ros::Duration(1.0), &error))
+    return -1.0f;
+  const GroundPlane from_tf =
+      groundPlaneFromTransform(tf2::transformToEigen(tf_buffer_.lookupTransform(camera_frame, base_frame_, stamp)));
+  const float height = std::fabs(from_tf.coefficients[3]) / from_tf.coefficients.head<3>().norm();
+  ROS_INFO("ground_initialization: sensor height prior from tf (%s -> %s): %.2f m", base_frame_.c_str(),
+           camera_frame.c_str(), height);
+  return height;
+}
+
+bool GroundInitialization::estimate(const Cloud& cloud, FoundPlane& found)
+{
+  GroundPlaneEstimatorParams params = estimator_params_;
+  params.height_prior = heightPrior(cloud.header.frame_id, pcl_conversions::fromPCL(cloud.header.stamp));
+  // The best level plane whatever its height: the floor when it is in view, else a table top or a seat.
+  GroundPlaneEstimatorParams unconstrained = params;
+  unconstrained.height_prior = -1.0f;
+  GroundPlane seen;
+  int seen_inliers = 0;
+  const bool saw_plane = GroundPlaneEstimator(unconstrained).estimate(cloud, seen, &seen_inliers);
   GroundPlane plane;
-  std::string frame_id, source;
-  if (mode == "file" || (mode == "auto" && !input_file.empty()))
+  int inliers = 0;
+  const bool found_at_prior =
+      params.height_prior < 0.0f ? saw_plane : GroundPlaneEstimator(params).estimate(cloud, plane, &inliers);
+  if (params.height_prior < 0.0f)
+  {
+    plane = seen;
+    inliers = seen_inliers;
+  }
+  // A plane at the prior's height with a small fraction of the support of the best plane in view is
+  // a few points that happen to line up (a wall's foot, clutter), not the floor.
+  if (found_at_prior && inliers >= min_floor_points_ && inliers >= kMinFloorShareOfBestPlane * seen_inliers)
+  {
+    ROS_INFO("ground_initialization: floor estimated from %d points, %.2f m below the sensor%s", inliers,
+             plane.coefficients[3], params.height_prior >= 0.0f ? " (agrees with the sensor-height prior)" : "");
+    found = FoundPlane{ plane, cloud.header.frame_id, "estimated" };
+    return true;
+  }
+  std::ostringstream why;
+  why.precision(2);
+  why << std::fixed << "no floor visible in the cloud from " << cloud.header.frame_id << ": no plane";
+  if (params.height_prior >= 0.0f)
+    why << " " << params.height_prior << " +- " << params.max_height_error << " m below the sensor";
+  why << " with at least " << min_floor_points_ << " points and half the support of the best plane in view";
+  if (saw_plane)
+    why << "; the largest level plane in view is " << seen.coefficients[3] << " m below the sensor (" << seen_inliers
+        << " points: a table or a seat, or a wrong ~sensor_height?), not published";
+  ROS_WARN("ground_initialization: %s", why.str().c_str());
+  return false;
+}
+
+bool GroundInitialization::initialize()
+{
+  FoundPlane found;
+  if (mode_ == "file" || (mode_ == "auto" && !input_file_.empty()))
   {
     std::string error;
-    if (loadGroundPlaneYaml(input_file, plane, &frame_id, &error))
-      source = "file";
+    if (loadGroundPlaneYaml(input_file_, found.plane, &found.frame_id, &error))
+      found.source = "file";
     else
       ROS_ERROR("ground_initialization: %s", error.c_str());
   }
-  if (source.empty() && (mode == "tf" || mode == "auto"))
+  if (found.source.empty() && (mode_ == "tf" || mode_ == "auto"))
   {
-    const RosCloudConstPtr cloud = waitForCloud(nh);
+    const RosCloudConstPtr cloud = waitForCloud(nh_);
     if (!cloud)
-      return 0;
-    frame_id = cloud->header.frame_id;
+      return false;
+    found.frame_id = cloud->header.frame_id;
     const ros::Time stamp = pcl_conversions::fromPCL(cloud->header.stamp);
     std::string error;
-    if (tf_buffer.canTransform(frame_id, base_frame, stamp, ros::Duration(mode == "tf" ? 10.0 : 2.0), &error))
+    if (tf_buffer_.canTransform(found.frame_id, base_frame_, stamp, ros::Duration(mode_ == "tf" ? 10.0 : 2.0), &error))
     {
-      plane = groundPlaneFromTransform(tf2::transformToEigen(tf_buffer.lookupTransform(frame_id, base_frame, stamp)));
-      source = "tf";
+      found.plane = groundPlaneFromTransform(
+          tf2::transformToEigen(tf_buffer_.lookupTransform(found.frame_id, base_frame_, stamp)));
+      found.source = "tf";
     }
     else
-      ROS_WARN("ground_initialization: no transform %s -> %s (%s)", base_frame.c_str(), frame_id.c_str(),
+      ROS_WARN("ground_initialization: no transform %s -> %s (%s)", base_frame_.c_str(), found.frame_id.c_str(),
                error.c_str());
   }
-  if (source.empty() && mode != "file")
+  if (found.source.empty() && mode_ != "file")
   {
-    const RosCloudConstPtr cloud = waitForCloud(nh);
+    const RosCloudConstPtr cloud = waitForCloud(nh_);
     if (!cloud)
-      return 0;
-    frame_id = cloud->header.frame_id;
+      return false;
+    found.frame_id = cloud->header.frame_id;
     const bool display = std::getenv("DISPLAY") != nullptr;
-    if ((mode == "click" || mode == "auto") && display)
+    if ((mode_ == "click" || mode_ == "auto") && display)
     {
-      if (clickPlane(*cloud, plane))
-        source = "clicked";
+      if (clickPlane(*cloud, found.plane))
+        found.source = "clicked";
       else
         ROS_WARN("ground_initialization: clicking cancelled; estimating the plane instead");
     }
-    else if (mode == "click")
+    else if (mode_ == "click")
       ROS_WARN("ground_initialization: no display for clicking (DISPLAY unset); estimating the plane instead");
-    if (source.empty())
-    {
-      GroundPlaneEstimator estimator(estimator_params);
-      int inliers = 0;
-      if (estimator.estimate(*cloud, plane, &inliers))
-      {
-        source = "estimated";
-        ROS_INFO("ground_initialization: floor estimated from %d points", inliers);
-      }
-    }
+    if (found.source.empty())
+      estimate(*cloud, found);
   }
-  if (source.empty() || !plane.valid())
+  if (found.source.empty() || !found.plane.valid())
   {
-    ROS_ERROR("ground_initialization: could not obtain a ground plane (mode %s); the detector will keep waiting",
-              mode.c_str());
-    return 1;
+    ROS_ERROR("ground_initialization: could not obtain a ground plane (mode %s); the detector will keep waiting%s",
+              mode_.c_str(), keep_alive_ ? " (trying again; or call ~reestimate)" : "");
+    return false;
   }
-  ROS_INFO("ground_initialization: ground plane [%.5f %.5f %.5f %.5f] in '%s' (%s)", plane.coefficients[0],
-           plane.coefficients[1], plane.coefficients[2], plane.coefficients[3], frame_id.c_str(), source.c_str());
-  if (!output_file.empty())
+  accept(found);
+  return true;
+}
+
+void GroundInitialization::accept(const FoundPlane& found)
+{
+  ROS_INFO("ground_initialization: ground plane %s in '%s' (%s)", planeText(found.plane).c_str(),
+           found.frame_id.c_str(), found.source.c_str());
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    current_ = found;
+  }
+  if (!output_file_.empty())
   {
     std::string error;
-    if (!saveGroundPlaneYaml(output_file, plane, frame_id, &error))
+    if (!saveGroundPlaneYaml(output_file_, found.plane, found.frame_id, &error))
       ROS_ERROR("ground_initialization: %s", error.c_str());
   }
+  publish();
+}
 
-  ros::Publisher pub = pnh.advertise<GroundPlaneStamped>("output", 1, true);
+FoundPlane GroundInitialization::currentPlane()
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  return current_;
+}
+
+void GroundInitialization::publish()
+{
+  const FoundPlane current = currentPlane();
+  if (current.source.empty())
+    return;
   GroundPlaneStamped msg;
-  msg.header.frame_id = frame_id;
-  msg.header.stamp = ros::Time::now();
+  msg.header.frame_id = current.frame_id;
   for (int i = 0; i < 4; ++i)
-    msg.coefficients[i] = plane.coefficients[i];
-  msg.source = source;
-  pub.publish(msg);
+    msg.coefficients[i] = current.plane.coefficients[i];
+  msg.source = current.source;
+  msg.header.stamp = ros::Time::now();
+  pub_.publish(msg);
+}
 
-  if (keep_alive)
+bool GroundInitialization::reestimate(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response)
+{
+  const RosCloudConstPtr cloud = waitForCloud(nh_);
+  FoundPlane found;
+  response.success = cloud && estimate(*cloud, found);
+  if (response.success)
   {
-    ros::spin();
-    return 0;
+    accept(found);
+    response.message = "new ground plane " + planeText(found.plane) + " in '" + found.frame_id + "'";
   }
-  while (ros::ok() && int(pub.getNumSubscribers()) < wait_for_subscribers)
+  else
+    response.message = "no floor found in the next cloud (see the log); the previous plane stays";
+  return true;
+}
+
+bool GroundInitialization::republish(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response)
+{
+  const FoundPlane current = currentPlane();
+  response.success = !current.source.empty();
+  response.message = response.success ? "re-published " + planeText(current.plane) : "no ground plane yet";
+  if (response.success)
+    publish();
+  return true;
+}
+
+void GroundInitialization::stayUp()
+{
+  ros::ServiceServer reestimate_service = pnh_.advertiseService("reestimate", &GroundInitialization::reestimate, this);
+  ros::ServiceServer republish_service = pnh_.advertiseService("republish", &GroundInitialization::republish, this);
+  const double republish_period = ParamReader(pnh_).getDouble("republish_period", 5.0, 0.0, 3600.0);
+  ros::WallTimer republish_timer;
+  if (republish_period > 0.0)
+    republish_timer = nh_.createWallTimer(ros::WallDuration(republish_period),
+                                          [this](const ros::WallTimerEvent&) { publish(); });
+  ros::AsyncSpinner spinner(1);  // services and the timer, while this thread retries a missing plane
+  spinner.start();
+  while (ros::ok() && currentPlane().source.empty())  // ~reestimate may find one meanwhile
   {
-    ROS_INFO_THROTTLE(10.0, "ground_initialization: waiting for %d subscriber(s) on %s", wait_for_subscribers,
-                      pub.getTopic().c_str());
+    ros::WallDuration(5.0).sleep();
+    if (currentPlane().source.empty())
+      initialize();
+  }
+  ros::waitForShutdown();
+}
+
+int GroundInitialization::exitWhenDelivered()
+{
+  while (ros::ok() && int(pub_.getNumSubscribers()) < wait_for_subscribers_)
+  {
+    ROS_INFO_THROTTLE(10.0, "ground_initialization: waiting for %d subscriber(s) on %s", wait_for_subscribers_,
+                      pub_.getTopic().c_str());
     ros::Duration(0.1).sleep();
   }
   ros::Duration(1.0).sleep();  // let the latched message reach them
   return 0;
 }
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "ground_initialization");
+  GroundInitialization node{ ros::NodeHandle(), ros::NodeHandle("~") };
+  const bool found = node.initialize();
+  if (node.keepAlive())
+  {
+    node.stayUp();
+    return 0;
+  }
+  return found ? node.exitWhenDelivered() : 1;
+}
+
