@@ -3,6 +3,7 @@
 #include <cmath>
 #include <ctime>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -26,6 +27,17 @@ std::string wallClockText(const ros::WallTime& time)
   char text[32];
   std::strftime(text, sizeof(text), "%H:%M:%S UTC", &utc);
   return text;
+}
+
+// ros::param::set waits for the master as long as it is down, which would stall the tracker with
+// it; this fails at once instead (the caller writes again later).
+bool setParamWithoutWaiting(const ros::NodeHandle& nh, const std::string& key, const XmlRpc::XmlRpcValue& value)
+{
+  XmlRpc::XmlRpcValue request, result, payload;
+  request[0] = ros::this_node::getName();
+  request[1] = nh.resolveName(key);
+  request[2] = value;
+  return ros::master::execute("setParam", request, result, payload, false);
 }
 }
 
@@ -86,7 +98,7 @@ void TrackerRos::restoreAfterRestart()
   tracker_.setNextTrackId(next_track_id);
   saved_next_track_id_ = tracker_.nextTrackId();
   saved_live_tracks_ = 0;
-  private_nh_.setParam("restart_state/live_tracks", 0);
+  setParamWithoutWaiting(private_nh_, "restart_state/live_tracks", 0);
   std::ostringstream report;
   report << "restarted at " << wallClockText(started_);
   if (alive_at > 0.0 && started_.toSec() >= alive_at)
@@ -102,18 +114,57 @@ void TrackerRos::restoreAfterRestart()
 void TrackerRos::saveRestartState(int next_track_id, size_t live_tracks, const std::vector<std::string>* sensors)
 {
   std::lock_guard<std::mutex> lock(restart_state_mutex_);
-  if (next_track_id > saved_next_track_id_)  // callbacks may finish out of order: never write an older id
-  {
-    private_nh_.setParam("restart_state/next_track_id", next_track_id);
+  // Callbacks may finish out of order: never write an older id. A failed write is tried again next frame.
+  if (next_track_id > saved_next_track_id_ &&
+      setParamWithoutWaiting(private_nh_, "restart_state/next_track_id", next_track_id))
     saved_next_track_id_ = next_track_id;
-  }
-  if (live_tracks != saved_live_tracks_)
-  {
-    private_nh_.setParam("restart_state/live_tracks", static_cast<int>(live_tracks));
+  if (live_tracks != saved_live_tracks_ &&
+      setParamWithoutWaiting(private_nh_, "restart_state/live_tracks", static_cast<int>(live_tracks)))
     saved_live_tracks_ = live_tracks;
-  }
   if (sensors)
-    private_nh_.setParam("restart_state/sensors", *sensors);
+  {
+    XmlRpc::XmlRpcValue names;
+    names.setSize(static_cast<int>(sensors->size()));
+    for (size_t i = 0; i < sensors->size(); ++i)
+      names[static_cast<int>(i)] = (*sensors)[i];
+    setParamWithoutWaiting(private_nh_, "restart_state/sensors", names);
+  }
+}
+
+void TrackerRos::checkMaster(diagnostic_msgs::DiagnosticStatus& self)
+{
+  if (!ros::master::check())
+  {
+    self.level = diagnostic_msgs::DiagnosticStatus::ERROR;
+    self.message = "the ROS master " + ros::master::getURI() + " is unreachable";
+    ROS_ERROR_THROTTLE(10.0, "tracker: %s; connections made before go on, nothing new can connect",
+                       self.message.c_str());
+    return;
+  }
+  std::string run_id;
+  if (!ros::param::get("/run_id", run_id) || run_id == master_run_id_)
+  {
+    if (!master_restart_report_.empty())
+    {
+      self.level = diagnostic_msgs::DiagnosticStatus::ERROR;
+      self.message = master_restart_report_;
+    }
+    return;
+  }
+  if (!master_run_id_.empty())
+  {
+    master_restart_report_ = "the ROS master " + ros::master::getURI() +
+                             " was restarted: the nodes started before it are not registered with it, so new "
+                             "subscribers (rviz, rostopic, a respawned stage) cannot reach them; connections made "
+                             "before go on. Restart the launch to register the graph again";
+    ROS_ERROR("tracker: %s", master_restart_report_.c_str());
+    self.level = diagnostic_msgs::DiagnosticStatus::ERROR;
+    self.message = master_restart_report_;
+    std::lock_guard<std::mutex> lock(restart_state_mutex_);
+    saved_next_track_id_ = 0;  // the new master has no restart state: write it again on the next frame
+    saved_live_tracks_ = std::numeric_limits<size_t>::max();
+  }
+  master_run_id_ = run_id;
 }
 
 void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
@@ -121,7 +172,7 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
   const ros::WallTime now = ros::WallTime::now();
-  private_nh_.setParam("restart_state/alive_at", now.toSec());  // a successor tells from it how long the outage was
+  setParamWithoutWaiting(private_nh_, "restart_state/alive_at", now.toSec());  // a successor tells from it how long the outage was
 
   diagnostic_msgs::DiagnosticStatus self;
   self.name = "rgbd_people_tracking: tracker";
@@ -129,6 +180,7 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
   const bool just_restarted = !restart_report_.empty() && (now - started_).toSec() < kRestartWarningSeconds;
   self.level = just_restarted ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
   self.message = restart_report_.empty() ? "running since " + wallClockText(started_) : restart_report_;
+  checkMaster(self);
   diagnostic_msgs::KeyValue next_id;
   next_id.key = "next track id";
   std::lock_guard<std::mutex> lock(mutex_);

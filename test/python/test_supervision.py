@@ -5,6 +5,8 @@ manager, and within 5 s tracks come out of /tracker/results again, with ids abov
 before (a follower never jumps to someone else); /diagnostics goes silent with the tracker, then
 says it restarted (when, after how long, what was lost), and the sensor is OK again.
 
+A restarted roscore, which forgets every running node, is reported by the tracker (last test).
+
 The bag plays at RATE so that its 2 s last long enough for the kill and the recovery on the wall
 clock, which is what the 5 s are measured on.
 """
@@ -109,3 +111,27 @@ def test_killed_pipeline_tracks_again_within_5_s_with_new_ids(tmp_path, use_node
     gap = [r['wall'] for r in records if 'status' in r]
     silent = max(b - a for a, b in zip(gap, gap[1:]))
     assert silent > 1.5, f'/diagnostics went on as if nothing happened (largest gap {silent:.1f} s)'
+
+
+def test_a_restarted_roscore_is_reported_not_silent(tmp_path):
+    """A new roscore knows none of the running nodes; nothing new can reach them. The tracker notices
+    the master's /run_id change and says so on /diagnostics (ERROR, to the subscribers connected
+    before) and in its log."""
+    require_ros_graph()
+    from rgbd_people_tracking.architecture.ros_session import RosSession
+    records = tmp_path / 'probe.jsonl'
+    with RosSession(tmp_path) as ros:
+        graph = ros.launch('graph', 'tracker.launch', {'use_nodelets': 'false', 'output': 'screen'})
+        ros.wait_for_subscriptions(['/detector/output'], watch=[graph])
+        ros.start('probe', [sys.executable, str(PROBE), str(records)])
+        wait_for(records, lambda r: any(h == '/tracker' and level == OK for h, level, _ in r.get('status', [])),
+                 30.0, 'no tracker status before the restart', ros.processes.log_dir)
+        ros.master.stop(timeout=10.0)
+        ros._start_master()  # same port, a new run_id
+        restarted = wait_for(records, lambda r: any(h == '/tracker' and level == 2 and 'was restarted' in message
+                                                    for h, level, message in r.get('status', [])),
+                             15.0, 'the master restart was never reported on /diagnostics', ros.processes.log_dir)
+        assert graph.running()
+    message = next(m for h, _, m in restarted['status'] if h == '/tracker')
+    assert ros.master_uri in message and 'Restart the launch' in message, message
+    assert 'was restarted' in (ros.processes.log_dir / 'graph.log').read_text(errors='replace')

@@ -5,6 +5,7 @@
 #include <deque>
 #include <map>
 #include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <dynamic_reconfigure/server.h>
 #include <memory>
 #include <mutex>
@@ -40,6 +41,9 @@ private:
   // A tracker finding it there continues the ids and reports the restart.
   void restoreAfterRestart();
   void saveRestartState(int next_track_id, size_t live_tracks, const std::vector<std::string>* sensors);
+  // A restarted roscore forgets every registration while the nodes run on, unreachable for anything
+  // new: noticed by its /run_id changing, reported (log, /diagnostics ERROR) instead of passing silently.
+  void checkMaster(diagnostic_msgs::DiagnosticStatus& self);
 
   ros::NodeHandle nh_, private_nh_;
   std::string fixed_frame_;
@@ -65,7 +69,8 @@ private:
   };
   std::map<std::string, SensorStatus> sensors_;
   ros::WallTime started_;
-  std::string restart_report_;  // empty unless this tracker continues one that died
+  std::string restart_report_;
+  std::string master_run_id_, master_restart_report_;  // empty unless this tracker continues one that died
   std::mutex restart_state_mutex_;  // guards the saved_ values (callbacks may run in parallel)
   int saved_next_track_id_ = 0;
   size_t saved_live_tracks_ = 0;
