@@ -86,7 +86,7 @@ void TrackerRos::restoreAfterRestart()
   int next_track_id = 0;
   if (!private_nh_.getParam("restart_state/next_track_id", next_track_id))
   {
-    saveRestartState(tracker_.nextTrackId(), 0, nullptr);  // so that a respawned tracker knows it is one
+    saveRestartState(tracker_.nextTrackId(), nullptr, nullptr);  // so that a respawned tracker knows it is one
     return;
   }
   int live_tracks = 0;
@@ -111,16 +111,16 @@ void TrackerRos::restoreAfterRestart()
     sensors_[sensor].last_arrival = started_;  // listed as waiting until its detections come again
 }
 
-void TrackerRos::saveRestartState(int next_track_id, size_t live_tracks, const std::vector<std::string>* sensors)
+void TrackerRos::saveRestartState(int next_track_id, const size_t* live_tracks, const std::vector<std::string>* sensors)
 {
   std::lock_guard<std::mutex> lock(restart_state_mutex_);
   // Callbacks may finish out of order: never write an older id. A failed write is tried again next frame.
   if (next_track_id > saved_next_track_id_ &&
       setParamWithoutWaiting(private_nh_, "restart_state/next_track_id", next_track_id))
     saved_next_track_id_ = next_track_id;
-  if (live_tracks != saved_live_tracks_ &&
-      setParamWithoutWaiting(private_nh_, "restart_state/live_tracks", static_cast<int>(live_tracks)))
-    saved_live_tracks_ = live_tracks;
+  if (live_tracks && *live_tracks != saved_live_tracks_ &&
+      setParamWithoutWaiting(private_nh_, "restart_state/live_tracks", static_cast<int>(*live_tracks)))
+    saved_live_tracks_ = *live_tracks;
   if (sensors)
   {
     XmlRpc::XmlRpcValue names;
@@ -183,8 +183,10 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
   checkMaster(self);
   diagnostic_msgs::KeyValue next_id;
   next_id.key = "next track id";
-  std::lock_guard<std::mutex> lock(mutex_);
-  next_id.value = std::to_string(tracker_.nextTrackId());
+  std::unique_lock<std::mutex> lock(mutex_);
+  const int next_track_id = tracker_.nextTrackId();
+  const size_t live_tracks = live_tracks_;
+  next_id.value = std::to_string(next_track_id);
   self.values.push_back(next_id);
   array.status.push_back(self);
   for (auto& [frame, status] : sensors_)
@@ -216,7 +218,9 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
     s.values.push_back(rate);
     array.status.push_back(s);
   }
+  lock.unlock();
   diagnostics_pub_.publish(array);
+  saveRestartState(next_track_id, &live_tracks, nullptr);  // the count of tracks a crash would lose, once a second
 }
 
 void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
@@ -291,8 +295,10 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     if (markers_pub_.getNumSubscribers() > 0)
       markers_pub_.publish(makeTrackMarkers(*results, trails_));
     next_track_id = tracker_.nextTrackId();
+    live_tracks_ = results->tracks.size();
   }
-  saveRestartState(next_track_id, results->tracks.size(), sensor_names.get());  // only changes reach the master
+  // Before the ids reach anyone; only a new id or sensor costs a call to the master.
+  saveRestartState(next_track_id, nullptr, sensor_names.get());
   results_pub_.publish(results);
   if (image_pub_.getNumSubscribers() > 0)
     publishImage(*results, *detections);

@@ -40,7 +40,7 @@ private:
   // nodelet manager: the next track id, the tracks a consumer could see, the sensors, a heartbeat.
   // A tracker finding it there continues the ids and reports the restart.
   void restoreAfterRestart();
-  void saveRestartState(int next_track_id, size_t live_tracks, const std::vector<std::string>* sensors);
+  void saveRestartState(int next_track_id, const size_t* live_tracks, const std::vector<std::string>* sensors);
   // A restarted roscore forgets every registration while the nodes run on, unreachable for anything
   // new: noticed by its /run_id changing, reported (log, /diagnostics ERROR) instead of passing silently.
   void checkMaster(diagnostic_msgs::DiagnosticStatus& self);
@@ -74,5 +74,6 @@ private:
   std::mutex restart_state_mutex_;  // guards the saved_ values (callbacks may run in parallel)
   int saved_next_track_id_ = 0;
   size_t saved_live_tracks_ = 0;
+  size_t live_tracks_ = 0;  // in the last results (under mutex_)
 };
 }  // namespace rgbd_people_tracking
