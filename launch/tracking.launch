@@ -67,8 +67,9 @@
     <arg name="output" value="$(arg output)"/>
   </include>
 
+  <!-- not respawned: a new record_tracks would start the file again without the rows before the crash -->
   <node if="$(eval tracks_file != '')" pkg="rgbd_people_tracking" type="record_tracks" name="record_tracks"
-        output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+        output="$(arg output)">
     <param name="tracks_file" value="$(arg tracks_file)"/>
     <param name="frames_file" value="$(arg frames_file)"/>
   </node>
