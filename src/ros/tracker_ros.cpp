@@ -1,7 +1,10 @@
 #include "rgbd_people_tracking/ros/tracker_ros.h"
 
 #include <cmath>
+#include <ctime>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -41,6 +44,29 @@ Tracker::WarningHandler throttledWarnings()
     throttle.suppressed = 0;
   };
 }
+
+constexpr double kRestartWarningSeconds = 10.0;  // the tracker's own status stays WARN this long after a restart
+
+std::string wallClockText(const ros::WallTime& time)
+{
+  const std::time_t seconds = static_cast<std::time_t>(time.sec);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char text[32];
+  std::strftime(text, sizeof(text), "%H:%M:%S UTC", &utc);
+  return text;
+}
+
+// ros::param::set waits for the master as long as it is down, which would stall the tracker with
+// it; this fails at once instead (the caller writes again later).
+bool setParamWithoutWaiting(const ros::NodeHandle& nh, const std::string& key, const XmlRpc::XmlRpcValue& value)
+{
+  XmlRpc::XmlRpcValue request, result, payload;
+  request[0] = ros::this_node::getName();
+  request[1] = nh.resolveName(key);
+  request[2] = value;
+  return ros::master::execute("setParam", request, result, payload, false);
+}
 }  // namespace
 
 TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
@@ -74,6 +100,9 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   reconfigure_server_->setCallback(boost::bind(&TrackerRos::reconfigure, this, boost::placeholders::_1,
                                                boost::placeholders::_2));
 
+  started_ = ros::WallTime::now();
+  restoreAfterRestart();
+
   results_pub_ = nh_.advertise<TrackArray>("/tracker/results", 10);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/tracker/markers", 10);
   image_pub_ = nh_.advertise<sensor_msgs::Image>("/tracker/image", 2);
@@ -84,19 +113,126 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &TrackerRos::publishDiagnostics, this);
 }
 
+void TrackerRos::restoreAfterRestart()
+{
+  int next_track_id = 0;
+  if (!private_nh_.getParam("restart_state/next_track_id", next_track_id))
+  {
+    saveRestartState(tracker_.nextTrackId(), nullptr, nullptr);  // so that a respawned tracker knows it is one
+    return;
+  }
+  int live_tracks = 0;
+  double alive_at = 0.0;
+  std::vector<std::string> sensors;
+  private_nh_.getParam("restart_state/live_tracks", live_tracks);
+  private_nh_.getParam("restart_state/alive_at", alive_at);
+  private_nh_.getParam("restart_state/sensors", sensors);
+  tracker_.setNextTrackId(next_track_id);
+  saved_next_track_id_ = tracker_.nextTrackId();
+  saved_live_tracks_ = 0;
+  setParamWithoutWaiting(private_nh_, "restart_state/live_tracks", 0);
+  std::ostringstream report;
+  report << "restarted at " << wallClockText(started_);
+  if (alive_at > 0.0 && started_.toSec() >= alive_at)
+    report << " after an outage of about " << std::fixed << std::setprecision(1) << started_.toSec() - alive_at
+           << " s";
+  report << ": " << live_tracks << " tracks from before are gone, ids continue from " << saved_next_track_id_;
+  restart_report_ = report.str();
+  ROS_WARN("tracker %s", restart_report_.c_str());
+  for (const std::string& sensor : sensors)
+    sensors_[sensor].last_arrival = started_;  // listed as waiting until its detections come again
+}
+
+void TrackerRos::saveRestartState(int next_track_id, const size_t* live_tracks, const std::vector<std::string>* sensors)
+{
+  std::lock_guard<std::mutex> lock(restart_state_mutex_);
+  // Callbacks may finish out of order: never write an older id. A failed write is tried again next frame.
+  if (next_track_id > saved_next_track_id_ &&
+      setParamWithoutWaiting(private_nh_, "restart_state/next_track_id", next_track_id))
+    saved_next_track_id_ = next_track_id;
+  if (live_tracks && *live_tracks != saved_live_tracks_ &&
+      setParamWithoutWaiting(private_nh_, "restart_state/live_tracks", static_cast<int>(*live_tracks)))
+    saved_live_tracks_ = *live_tracks;
+  if (sensors)
+  {
+    XmlRpc::XmlRpcValue names;
+    names.setSize(static_cast<int>(sensors->size()));
+    for (size_t i = 0; i < sensors->size(); ++i)
+      names[static_cast<int>(i)] = (*sensors)[i];
+    setParamWithoutWaiting(private_nh_, "restart_state/sensors", names);
+  }
+}
+
+void TrackerRos::checkMaster(diagnostic_msgs::DiagnosticStatus& self)
+{
+  if (!ros::master::check())
+  {
+    self.level = diagnostic_msgs::DiagnosticStatus::ERROR;
+    self.message = "the ROS master " + ros::master::getURI() + " is unreachable";
+    ROS_ERROR_THROTTLE(10.0, "tracker: %s; connections made before go on, nothing new can connect",
+                       self.message.c_str());
+    return;
+  }
+  std::string run_id;
+  if (!ros::param::get("/run_id", run_id) || run_id == master_run_id_)
+  {
+    if (!master_restart_report_.empty())
+    {
+      self.level = diagnostic_msgs::DiagnosticStatus::ERROR;
+      self.message = master_restart_report_;
+    }
+    return;
+  }
+  if (!master_run_id_.empty())
+  {
+    master_restart_report_ = "the ROS master " + ros::master::getURI() +
+                             " was restarted: the nodes started before it are not registered with it, so new "
+                             "subscribers (rviz, rostopic, a respawned stage) cannot reach them; connections made "
+                             "before go on. Restart the launch to register the graph again";
+    ROS_ERROR("tracker: %s", master_restart_report_.c_str());
+    self.level = diagnostic_msgs::DiagnosticStatus::ERROR;
+    self.message = master_restart_report_;
+    std::lock_guard<std::mutex> lock(restart_state_mutex_);
+    saved_next_track_id_ = 0;  // the new master has no restart state: write it again on the next frame
+    saved_live_tracks_ = std::numeric_limits<size_t>::max();
+  }
+  master_run_id_ = run_id;
+}
+
 void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
 {
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
   const ros::WallTime now = ros::WallTime::now();
-  std::lock_guard<std::mutex> lock(mutex_);
+  setParamWithoutWaiting(private_nh_, "restart_state/alive_at", now.toSec());  // a successor tells from it how long the outage was
+
+  diagnostic_msgs::DiagnosticStatus self;
+  self.name = "rgbd_people_tracking: tracker";
+  self.hardware_id = private_nh_.getNamespace();
+  const bool just_restarted = !restart_report_.empty() && (now - started_).toSec() < kRestartWarningSeconds;
+  self.level = just_restarted ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
+  self.message = restart_report_.empty() ? "running since " + wallClockText(started_) : restart_report_;
+  checkMaster(self);
+  diagnostic_msgs::KeyValue next_id;
+  next_id.key = "next track id";
+  std::unique_lock<std::mutex> lock(mutex_);
+  const int next_track_id = tracker_.nextTrackId();
+  const size_t live_tracks = live_tracks_;
+  next_id.value = std::to_string(next_track_id);
+  self.values.push_back(next_id);
+  array.status.push_back(self);
   for (auto& [frame, status] : sensors_)
   {
     diagnostic_msgs::DiagnosticStatus s;
     s.name = "rgbd_people_tracking: detections from " + frame;
     s.hardware_id = frame;
     const double silent = (now - status.last_arrival).toSec();
-    if (silent > sensor_timeout_)
+    if (status.frames == 0)
+    {
+      s.level = diagnostic_msgs::DiagnosticStatus::WARN;
+      s.message = "waiting for detections since the tracker restarted";
+    }
+    else if (silent > sensor_timeout_)
     {
       s.level = diagnostic_msgs::DiagnosticStatus::STALE;
       s.message = "no detections for " + std::to_string(static_cast<int>(silent)) + " s";
@@ -115,8 +251,9 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
     array.status.push_back(s);
   }
   array.status.push_back(input_guard_.diagnostics());
-  if (!array.status.empty())
-    diagnostics_pub_.publish(array);
+  lock.unlock();
+  diagnostics_pub_.publish(array);
+  saveRestartState(next_track_id, &live_tracks, nullptr);  // the count of tracks a crash would lose, once a second
 }
 
 void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
@@ -169,8 +306,17 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
                       fixed_frame_.c_str(), detections->sensor_frame.c_str(), e.what());
   }
   TrackArray::Ptr results(new TrackArray);
+  int next_track_id = 0;
+  std::unique_ptr<std::vector<std::string>> sensor_names;  // set when a new sensor appears
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!sensors_.count(detections->sensor_frame))
+    {
+      sensor_names = std::make_unique<std::vector<std::string>>();
+      for (const auto& known : sensors_)
+        sensor_names->push_back(known.first);
+      sensor_names->push_back(detections->sensor_frame);
+    }
     SensorStatus& sensor = sensors_[detections->sensor_frame];
     sensor.last_arrival = ros::WallTime::now();
     ++sensor.frames;
@@ -190,7 +336,11 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     trails_.update(*results);
     if (markers_pub_.getNumSubscribers() > 0)
       markers_pub_.publish(makeTrackMarkers(*results, trails_));
+    next_track_id = tracker_.nextTrackId();
+    live_tracks_ = results->tracks.size();
   }
+  // Before the ids reach anyone; only a new id or sensor costs a call to the master.
+  saveRestartState(next_track_id, nullptr, sensor_names.get());
   results_pub_.publish(results);
   if (image_pub_.getNumSubscribers() > 0)
     publishImage(*results, *detections);

@@ -5,9 +5,12 @@
 #include <deque>
 #include <map>
 #include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <dynamic_reconfigure/server.h>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <vector>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <tf2_ros/buffer.h>
@@ -31,8 +34,17 @@ private:
   void imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event);
   void reconfigure(TrackerConfig& config, uint32_t level);
   void publishImage(const TrackArray& tracks, const DetectionArray& detections);
-  // /diagnostics: one status per sensor seen, stale when it stops sending detections.
+  // /diagnostics: one status per sensor seen, stale when it stops sending detections, and one for
+  // the tracker itself (WARN for a while after a restart, saying when and what was lost).
   void publishDiagnostics(const ros::WallTimerEvent&);
+  // Restart state on the parameter server (~restart_state/...), which outlives this process and the
+  // nodelet manager: the next track id, the tracks a consumer could see, the sensors, a heartbeat.
+  // A tracker finding it there continues the ids and reports the restart.
+  void restoreAfterRestart();
+  void saveRestartState(int next_track_id, const size_t* live_tracks, const std::vector<std::string>* sensors);
+  // A restarted roscore forgets every registration while the nodes run on, unreachable for anything
+  // new: noticed by its /run_id changing, reported (log, /diagnostics ERROR) instead of passing silently.
+  void checkMaster(diagnostic_msgs::DiagnosticStatus& self);
 
   ros::NodeHandle nh_, private_nh_;
   std::string fixed_frame_;
@@ -58,5 +70,12 @@ private:
     size_t frames_at_last_report = 0;
   };
   std::map<std::string, SensorStatus> sensors_;
+  ros::WallTime started_;
+  std::string restart_report_;
+  std::string master_run_id_, master_restart_report_;  // empty unless this tracker continues one that died
+  std::mutex restart_state_mutex_;  // guards the saved_ values (callbacks may run in parallel)
+  int saved_next_track_id_ = 0;
+  size_t saved_live_tracks_ = 0;
+  size_t live_tracks_ = 0;  // in the last results (under mutex_)
 };
 }  // namespace rgbd_people_tracking
