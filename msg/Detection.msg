@@ -8,7 +8,9 @@ geometry_msgs/Point bottom      # the centroid projected onto the floor
 float32 distance                # from the sensor to the centroid, metres
 float32 height                  # top above the floor, metres
 sensor_msgs/RegionOfInterest box  # person box in the RGB image, pixels
-float32 confidence              # HOG classifier score (higher is more person-like)
+float32 confidence              # HOG classifier score (higher is more person-like; its scale is the classifier's)
+float32 evidence                # the same score on a classifier-independent scale: 0 at the
+                                # classifier's reference threshold, 1 at a typical person (people_detector.h)
 bool fully_visible              # the box lies inside the image and the feet are seen
 # Appearance descriptor: a normalized colour histogram of the person's points
 # (bins_per_channel^3 bins, RGB order), in place of the raw image patch.

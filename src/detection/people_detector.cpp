@@ -314,6 +314,7 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
     d.height = c.height;
     d.distance = c.centre.norm();
     d.confidence = float(confidence);
+    d.evidence = personEvidence(confidence, classifier_->usesPclSvm());
     d.num_points = c.size();
     // The person box: head top to floor point, as wide as the cluster's points project (each
     // point a voxel wide), so it hugs the person the way a ground-truth box does; the HOG window

@@ -87,6 +87,7 @@ DetectionArray makeDetectionArray(const std::vector<PersonDetection>& people, co
     d.height = person.height;
     d.box = toRoi(person.box);
     d.confidence = person.confidence;
+    d.evidence = person.evidence;
     d.fully_visible = person.fully_visible;
     d.histogram_bins_per_channel = static_cast<uint8_t>(person.histogram_bins_per_channel);
     d.color_histogram = person.color_histogram;
@@ -108,6 +109,7 @@ std::vector<TrackerDetection> trackerDetectionsFromMsg(const DetectionArray& arr
     t.height = d.height;
     t.distance = d.distance;
     t.confidence = d.confidence;
+    t.evidence = d.evidence;
     t.color_histogram = d.color_histogram;
     t.box = ImageBox{ static_cast<int>(d.box.x_offset), static_cast<int>(d.box.y_offset),
                       static_cast<int>(d.box.width), static_cast<int>(d.box.height) };

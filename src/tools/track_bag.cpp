@@ -3,7 +3,9 @@
 // from the bag; writes the tracks in the evaluator's format (architecture.md).
 //
 //   track_bag BAG --out NAME.tracks.txt [--config DIR] [--camera NS]... [--svm FILE]
-//             [--set STAGE.KEY=VALUE]... [--quiet]
+//             [--set STAGE.KEY=VALUE]... [--detections FILE] [--quiet]
+// --detections FILE writes every detection too, one line each:
+//   frame,x,y,height,confidence,evidence,box_x,box_y,box_w,box_h,fully_visible (fixed frame, m).
 // STAGE is voxel_filter, people_detector or tracker (the yaml files of config/); e.g.
 // --set tracker.appearance_weight=0 for an ablation.
 #include <rosbag/bag.h>
@@ -34,7 +36,8 @@ namespace
 {
 const char* kUsage =
     "usage: track_bag BAG --out NAME.tracks.txt [--config DIR] [--camera NS]... [--fixed-frame F]\n"
-    "                 [--base-frame F] [--svm FILE] [--set STAGE.KEY=VALUE]... [--quiet]\n";
+    "                 [--base-frame F] [--svm FILE] [--set STAGE.KEY=VALUE]... [--detections FILE]\n"
+    "                 [--quiet]\n";
 
 // A yaml parameter file with command-line overrides applied on top.
 class OverriddenYamlSource : public ParamSource
@@ -93,7 +96,7 @@ std::string topicNamespace(const std::string& topic, const std::string& suffix)
 
 int main(int argc, char** argv)
 {
-  std::string bag_path, out_path, fixed_frame = "odom", base_frame = "base_link", svm_file;
+  std::string bag_path, out_path, detections_path, fixed_frame = "odom", base_frame = "base_link", svm_file;
   std::string config_dir = ros::package::getPath("rgbd_people_tracking") + "/config";
   std::set<std::string> cameras;
   std::map<std::string, std::map<std::string, std::string>> overrides;
@@ -123,6 +126,8 @@ int main(int argc, char** argv)
       svm_file = next();
     else if (arg == "--quiet")
       quiet = true;
+    else if (arg == "--detections")
+      detections_path = next();
     else if (arg == "--set")
     {
       const std::string kv = next();
@@ -158,6 +163,10 @@ int main(int argc, char** argv)
     return 2;
   }
 
+  // --svm is people_detector.svm_file, given before the parameters are read so that the default
+  // confidence_threshold follows the classifier (-1.5 for PCL's SVM, not OpenCV's -1.0).
+  if (!svm_file.empty())
+    overrides["people_detector"]["svm_file"] = svm_file;
   VoxelFilterParams voxel_params;
   PeopleDetectorParams detector_params;
   TrackerParams tracker_params;
@@ -178,8 +187,6 @@ int main(int argc, char** argv)
     std::cerr << "track_bag: " << e.what() << "\n";
     return 1;
   }
-  if (!svm_file.empty())
-    detector_params.svm_file = svm_file;
 
   rosbag::Bag bag;
   try
@@ -246,6 +253,17 @@ int main(int argc, char** argv)
     return 1;
   }
 
+  std::ofstream detections_out;
+  if (!detections_path.empty())
+  {
+    detections_out.open(detections_path);
+    if (!detections_out)
+    {
+      std::cerr << "track_bag: cannot write " << detections_path << "\n";
+      return 1;
+    }
+  }
+
   std::map<std::string, sensor_msgs::CameraInfo::ConstPtr> camera_info;
   std::map<std::string, std::map<double, SensorFrame>> pending;  // per namespace, by stamp
   rosbag::View view(bag, rosbag::TopicQuery(topics));
@@ -291,6 +309,11 @@ int main(int argc, char** argv)
     header.frame_id = f.cloud->header.frame_id;
     const DetectionArray array = makeDetectionArray(people, header, fixed_frame, fixed_from_sensor, intrinsics, ground);
     tracker.processFrame(stamp.toSec(), array.sensor_frame, trackerDetectionsFromMsg(array));
+    if (detections_out.is_open())
+      for (const Detection& d : array.detections)
+        detections_out << frame_index << ',' << d.bottom.x << ',' << d.bottom.y << ',' << d.height << ','
+                       << d.confidence << ',' << d.evidence << ',' << d.box.x_offset << ',' << d.box.y_offset << ','
+                       << d.box.width << ',' << d.box.height << ',' << int(d.fully_visible) << '\n';
     const Eigen::Isometry3d sensor_from_fixed = fixed_from_sensor.inverse();
     for (const Track& track : tracksAfterFrame(tracker.tracks(), array, &sensor_from_fixed, predicted_box_timeout).tracks)
     {

@@ -17,6 +17,22 @@ namespace rgbd_people_tracking
 // 0.5 to the people and 1.2 to the rest. PCL's SVM has its own scale: its reference run uses -1.5.
 constexpr float kDefaultOpenCvHogThreshold = -1.0f;
 constexpr float kDefaultPclSvmThreshold = -1.5f;
+// Person evidence on one scale for both classifiers, for the tracker's start and update rules
+// (tracker.h): (score - the classifier's reference threshold above) / scale, so 0 at that threshold
+// and about 1 at a typical person, whatever the classifier and whatever publishing threshold the
+// user set. The scale is the median margin of people over the reference threshold, measured on the
+// real five_people.pcd and on the rendered tuning scene tuning_furniture.yaml (never on a scored one):
+//   OpenCV: real 2.36, rendered 2.06 -> 2.0;  PCL SVM: real 1.58, rendered 0.59 -> 1.0 (between the
+//   two: the SVM scores rendered people much lower than real ones).
+// With these, the weakest real person of five_people.pcd is at 0.47 with either classifier, and
+// furniture candidates (cabinets, coats, boxes) stay below 0 (OpenCV max -0.05, SVM max -0.01).
+constexpr float kOpenCvHogEvidenceScale = 2.0f;
+constexpr float kPclSvmEvidenceScale = 1.0f;
+inline float personEvidence(double confidence, bool pcl_svm)
+{
+  return pcl_svm ? float((confidence - kDefaultPclSvmThreshold) / kPclSvmEvidenceScale)
+                 : float((confidence - kDefaultOpenCvHogThreshold) / kOpenCvHogEvidenceScale);
+}
 // Width of a person's image box over its height (arms and gait included), when the person's
 // points do not show it (partly hidden, cut by the image edge, or only predicted by the tracker).
 constexpr float kPersonWidthToHeight = 0.25f;

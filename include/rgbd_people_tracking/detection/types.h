@@ -72,7 +72,8 @@ struct PersonDetection
   float height = 0.0f;    // highest point above the floor (m)
   float distance = 0.0f;  // sensor to centroid (m)
   ImageBox box;           // the person (top to bottom, half as wide) in the RGB image, clipped to it
-  float confidence = 0.0f;
+  float confidence = 0.0f;  // the classifier's own score (scales differ between classifiers)
+  float evidence = 0.0f;    // classifier-independent: personEvidence() of the confidence
   bool fully_visible = true;
   int histogram_bins_per_channel = 0;
   std::vector<float> color_histogram;  // bins^3, sums to 1 (RGB order)

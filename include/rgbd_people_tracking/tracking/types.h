@@ -17,7 +17,9 @@ struct TrackerDetection
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // floor point in the fixed frame, m
   double height = 0.0;                             // m
   double distance = 0.0;                           // from the sensor, m
-  double confidence = 0.0;                         // detector (HOG) score
+  double confidence = 0.0;                         // detector (HOG) score, on its classifier's scale
+  double evidence = 0.0;                           // classifier-independent score: 0 at the classifier's
+                                                   // reference threshold, 1 at a typical person
   std::vector<float> color_histogram;              // normalized, any length (same for all detections)
   ImageBox box;                                    // in that sensor's RGB image
   bool fully_visible = true;
