@@ -14,7 +14,12 @@ motion_weight: 1.0               # (live)
 appearance_weight: 1.0           # (live)
 detector_weight: 1.0             # (live)
 # Track management (seconds)
-min_confidence_new_track: 0.5    # (live) detector score needed to start a track
+# Evidence of a detection: its classifier score rescaled (people_detector.h) to 0 at the
+# classifier's reference threshold and 1 at a typical person; see tracker.h for the rules.
+min_evidence_new_track: 0.0      # (live) an unassociated detection needs this to start a New track
+min_mean_evidence_to_confirm: 0.25 # (live) mean evidence over evidence_window to confirm a New track
+min_evidence_update: 0.1         # (live) weaker detections neither move nor keep alive a confirmed track
+evidence_window: 1.0             # s: a track's mean evidence is taken over its detections this recent
 min_distance_new_track: 0.2      # (live) m: no new track this close to an existing one
 detections_to_confirm: 3
 new_track_timeout: 0.5

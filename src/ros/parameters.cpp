@@ -74,7 +74,11 @@ TrackerParams loadTrackerParams(const ParamReader& params)
   p.motion_weight = params.getDouble("motion_weight", p.motion_weight, 0, 100);
   p.appearance_weight = params.getDouble("appearance_weight", p.appearance_weight, 0, 100);
   p.detector_weight = params.getDouble("detector_weight", p.detector_weight, 0, 100);
-  p.min_confidence_new_track = params.getDouble("min_confidence_new_track", p.min_confidence_new_track, -100, 100);
+  p.min_evidence_new_track = params.getDouble("min_evidence_new_track", p.min_evidence_new_track, -100, 100);
+  p.min_mean_evidence_to_confirm =
+      params.getDouble("min_mean_evidence_to_confirm", p.min_mean_evidence_to_confirm, -100, 100);
+  p.min_evidence_update = params.getDouble("min_evidence_update", p.min_evidence_update, -100, 100);
+  p.evidence_window = params.getDouble("evidence_window", p.evidence_window, 0.0, 600);
   p.min_distance_new_track = params.getDouble("min_distance_new_track", p.min_distance_new_track, 0.0, 10);
   p.detections_to_confirm = params.getInt("detections_to_confirm", p.detections_to_confirm, 1, 1000);
   p.new_track_timeout = params.getDouble("new_track_timeout", p.new_track_timeout, 0.01, 600);

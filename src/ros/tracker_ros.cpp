@@ -33,7 +33,9 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   initial.gate_distance = p.gate_distance;
   initial.max_association_distance = p.max_association_distance;
   initial.min_distance_new_track = p.min_distance_new_track;
-  initial.min_confidence_new_track = p.min_confidence_new_track;
+  initial.min_evidence_new_track = p.min_evidence_new_track;
+  initial.min_mean_evidence_to_confirm = p.min_mean_evidence_to_confirm;
+  initial.min_evidence_update = p.min_evidence_update;
   initial.motion_weight = p.motion_weight;
   initial.appearance_weight = p.appearance_weight;
   initial.detector_weight = p.detector_weight;
@@ -93,7 +95,9 @@ void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
   p.gate_distance = config.gate_distance;
   p.max_association_distance = config.max_association_distance;
   p.min_distance_new_track = config.min_distance_new_track;
-  p.min_confidence_new_track = config.min_confidence_new_track;
+  p.min_evidence_new_track = config.min_evidence_new_track;
+  p.min_mean_evidence_to_confirm = config.min_mean_evidence_to_confirm;
+  p.min_evidence_update = config.min_evidence_update;
   p.motion_weight = config.motion_weight;
   p.appearance_weight = config.appearance_weight;
   p.detector_weight = config.detector_weight;

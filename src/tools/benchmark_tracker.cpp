@@ -102,6 +102,7 @@ std::vector<Frame> simulate(int people, int frames, unsigned seed)
       d.height = 1.75;
       d.distance = 4.0;
       d.confidence = 1.5;
+      d.evidence = 1.0;
       d.color_histogram = histogram(random, w);
       frame.detections.push_back(std::move(d));
     }

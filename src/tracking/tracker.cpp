@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -54,6 +55,8 @@ struct Tracker::Impl
     double created = 0.0;
     double last_detection_time = 0.0;
     int detections = 0;
+    // (stamp, evidence) of the detections associated within the last evidence_window seconds.
+    std::deque<std::pair<double, double>> recent_evidence;
     double height = 0.0;
     double confidence = 0.0;
     std::unique_ptr<OnlineAdaBoost> classifier;
@@ -178,6 +181,8 @@ struct Tracker::Impl
         reject(i, "height " + std::to_string(d.height) + " m outside [0, max_person_height]");
       else if (!std::isfinite(d.confidence))
         reject(i, "non-finite confidence");
+      else if (!std::isfinite(d.evidence))
+        reject(i, "non-finite evidence");
       else if (!d.sensor_frame.empty() && d.sensor_frame != sensor_frame)
         reject(i, "sensor_frame '" + d.sensor_frame + "' differs from the frame's '" + sensor_frame + "'");
       else if (d.stamp != 0.0 && !(std::abs(d.stamp - stamp) <= 1e-3))
@@ -291,20 +296,67 @@ struct Tracker::Impl
       track.classifier->update(valid[others[k].second].features.data(), false);
   }
 
-  void associate(Track& track, const ValidDetection& v, double stamp, const std::string& sensor_frame)
+  // Evidence bookkeeping (tracker.h, "Evidence"): the window of a track's recent detections, up to
+  // its newest detection (call after last_detection_time is updated).
+  void recordEvidence(Track& track, double stamp, double evidence) const
+  {
+    track.recent_evidence.emplace_back(stamp, evidence);
+    const double oldest_kept = track.last_detection_time - params.evidence_window;
+    while (track.recent_evidence.size() > 1 && track.recent_evidence.front().first < oldest_kept)
+      track.recent_evidence.pop_front();
+  }
+
+  // Mean evidence of the track's window, with `extra` more detections of evidence `extra_evidence`.
+  static double meanEvidence(const Track& track, int extra = 0, double extra_evidence = 0.0)
+  {
+    const size_t count = track.recent_evidence.size() + static_cast<size_t>(extra);
+    if (count == 0)
+      return 0.0;
+    double sum = extra * extra_evidence;
+    for (const auto& e : track.recent_evidence)
+      sum += e.second;
+    return sum / static_cast<double>(count);
+  }
+
+  // A New track becomes a person once it has been seen often enough and its detections, on
+  // average over the window, look like one.
+  bool confirmable(const Track& track) const
+  {
+    return track.detections >= params.detections_to_confirm && meanEvidence(track) >= params.min_mean_evidence_to_confirm;
+  }
+
+  // Whether an associated detection may move a track and keep it alive. New tracks take every
+  // detection (that is how they gather evidence). A confirmed track takes a detection only if it is
+  // not weak itself and keeps the track's mean evidence at the confirmation bound: detections of
+  // static furniture (just above the classifier's threshold) then cannot keep a track alive or pull
+  // it away from a person who went behind the furniture; the track coasts and is deleted unseen.
+  bool supportsTrack(const Track& track, const ValidDetection& v) const
+  {
+    if (track.state == TrackState::New)
+      return true;
+    const double evidence = v.detection->evidence;
+    return evidence >= params.min_evidence_update &&
+           meanEvidence(track, 1, evidence) >= params.min_mean_evidence_to_confirm;
+  }
+
+  // Returns whether the detection updated the track (see supportsTrack).
+  bool associate(Track& track, const ValidDetection& v, double stamp, const std::string& sensor_frame)
   {
     const TrackerDetection& d = *v.detection;
+    if (!supportsTrack(track, v))
+      return false;
     track.filter.update(d.position, track.prediction);
     track.last_detection_time = std::max(track.last_detection_time, stamp);
     ++track.detections;
+    recordEvidence(track, stamp, d.evidence);
     track.height += kHeightRate * (d.height - track.height);
     track.confidence = d.confidence;
     track.associated_in_last_frame = true;
     track.sensor_frame = sensor_frame;
     track.box = d.box;
-    if (track.state == TrackState::Occluded ||
-        (track.state == TrackState::New && track.detections >= params.detections_to_confirm))
+    if (track.state == TrackState::Occluded || (track.state == TrackState::New && confirmable(track)))
       track.state = TrackState::Visible;
+    return true;
   }
 
   void startTrack(const ValidDetection& v, double stamp, const std::string& sensor_frame)
@@ -318,13 +370,16 @@ struct Tracker::Impl
     track.created = stamp;
     track.last_detection_time = stamp;
     track.detections = 1;
+    recordEvidence(track, stamp, d.evidence);
     track.height = d.height;
     track.confidence = d.confidence;
     track.classifier = makeClassifier(track.id);
     track.associated_in_last_frame = true;
     track.sensor_frame = sensor_frame;
     track.box = d.box;
-    track.state = params.detections_to_confirm <= 1 ? TrackState::Visible : TrackState::New;
+    track.state = TrackState::New;
+    if (confirmable(track))
+      track.state = TrackState::Visible;
     tracks.push_back(std::move(track));
     ++statistics.tracks_created;
   }
@@ -414,14 +469,14 @@ struct Tracker::Impl
       if (track_of_detection[j] < 0)
         continue;
       Track& track = tracks[track_of_detection[j]];
-      learnAppearance(track, j, valid);
-      associate(track, valid[j], stamp, sensor_frame);
+      if (associate(track, valid[j], stamp, sensor_frame))
+        learnAppearance(track, j, valid);
     }
 
-    // New tracks from confident, unassociated detections away from every track.
+    // New tracks from unassociated detections with some evidence, away from every track.
     for (int j = 0; j < cols; ++j)
     {
-      if (track_of_detection[j] >= 0 || valid[j].detection->confidence < params.min_confidence_new_track)
+      if (track_of_detection[j] >= 0 || valid[j].detection->evidence < params.min_evidence_new_track)
         continue;
       const Eigen::Vector2d& z = valid[j].detection->position;
       bool near_track = false;

@@ -17,17 +17,46 @@
 // is solved exactly (Hungarian method, linear_assignment.h). The detector term is the same for every
 // track, so it only decides which of several detections competing for tracks win them.
 //
-// Appearance learning: each associated (or newly created) track's classifier takes its detection as
+// Appearance learning: each track updated by (or created from) a detection takes it as
 // a positive and up to adaboost_max_negatives other detections of the same frame (nearest first) as
 // negatives. With appearance_weight = 0 the classifiers are neither trained nor evaluated.
 //
+// Evidence: each detection carries `evidence`, its classifier score on one scale for every
+// classifier (people_detector.h: 0 at the classifier's reference threshold, about 1 at a typical
+// person; measured: the weakest real person of five_people.pcd 0.47 with either classifier, rendered
+// people median 0.6 to 1.0, rendered furniture that reaches the classifier below 0). A track keeps
+// the evidence of the detections that updated it over the last evidence_window seconds. Rules, and
+// why:
+//   start    any unassociated detection with evidence >= min_evidence_new_track (0: what the
+//            detector publishes at its reference threshold) starts a New track. One frame's score
+//            cannot tell a weak person from furniture (real people score lower than rendered ones:
+//            the old rule, score >= 0.5 in one frame, never started 2 of the 5 real people), so
+//            the decision is left to the confirmation.
+//   confirm  New -> Visible once the track has detections_to_confirm detections and their MEAN
+//            evidence over the window is >= min_mean_evidence_to_confirm (0.25, half way between
+//            furniture, below 0, and the weakest real person, 0.47). A mean, not a sum of log-odds:
+//            a static object seen in 300 identical frames would pile up evidence without bound,
+//            while the mean of identical frames is that of one frame, so 300 frames of a cabinet
+//            stay below the bound and 30 frames of a weakly scored standing person stay above it.
+//            The detection count still asks for several consistent detections.
+//   update   a New track takes every associated detection (that is how it gathers evidence). A
+//            confirmed track is moved and kept alive only by a detection with evidence >=
+//            min_evidence_update (0.1) that keeps its window mean >= min_mean_evidence_to_confirm;
+//            weaker ones are still assigned to it (so they start no duplicate), but it coasts. So
+//            static furniture scoring just above the threshold cannot keep a track alive or pull
+//            it off a person who went behind it (the track coasts, goes Occluded and is deleted
+//            after delete_after), while a person who stands still keeps the track for as long as
+//            they look like a person on average, however long that is.
+// The detector term of the association (above) still uses the raw confidence.
+//
 // Track states (times are seconds since the last associated detection from any sensor, "unseen"):
-//   (new)   an unassociated detection with confidence >= min_confidence_new_track, at least
+//   (new)   an unassociated detection with evidence >= min_evidence_new_track, at least
 //           min_distance_new_track from every track, starts a New track.
-//   New -> Visible   after detections_to_confirm associated detections (the first included).
+//   New -> Visible   when the confirmation rule above holds.
 //   New -> deleted   when unseen > new_track_timeout.
-//   Visible -> Occluded   when unseen >= occluded_after (predicted only, probably behind someone).
-//   Occluded -> Visible   on the next associated detection.
+//   Visible -> Occluded   when unseen >= occluded_after (predicted only, probably behind someone,
+//                         or coasting past furniture whose detections it ignores).
+//   Occluded -> Visible   on the next detection that updates it.
 //   Visible/Occluded -> deleted   when unseen > delete_after.
 //
 // Time: frames are processed as they arrive. A frame older than a track's filter (another sensor
@@ -68,9 +97,13 @@ struct TrackerParams
   double appearance_weight = 1.0;
   double detector_weight = 1.0;
   // Track management
-  double min_confidence_new_track = 0.5;    // detector score an unassociated detection needs to start a track
+  // Evidence (detection evidence: 0 at the classifier's reference threshold, 1 at a typical person)
+  double min_evidence_new_track = 0.0;      // an unassociated detection needs this to start a New track
+  double min_mean_evidence_to_confirm = 0.25; // mean over the window a New track needs to be confirmed
+  double min_evidence_update = 0.1;         // a confirmed track ignores (coasts through) weaker detections
+  double evidence_window = 1.0;             // s: the detections a track's mean evidence is taken over
   double min_distance_new_track = 0.2;      // m: no new track this close to an existing one
-  int detections_to_confirm = 3;            // consistent detections before a track leaves New
+  int detections_to_confirm = 3;            // associated detections before a track leaves New
   double new_track_timeout = 0.5;           // s: a New track unseen this long is dropped
   double occluded_after = 0.2;              // s unseen before a Visible track is called Occluded
   double delete_after = 4.0;                // s unseen before a track is deleted (people stay 2.5 s behind a pillar)

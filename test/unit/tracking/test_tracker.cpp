@@ -35,6 +35,7 @@ struct SimPerson
   Eigen::Vector3d shirt = kRed, trousers = kBlue;
   std::function<bool(double)> visible = [](double) { return true; };
   std::function<double(double)> confidence = [](double) { return 1.5; };
+  std::function<double(double)> evidence = [](double) { return 1.0; };  // a typical person
 };
 
 SimPerson walker(Eigen::Vector2d start, Eigen::Vector2d velocity, Eigen::Vector3d shirt = kRed,
@@ -79,6 +80,7 @@ std::vector<Frame> makeFrames(const std::vector<SimPerson>& people, double durat
       d.height = 1.75;
       d.distance = 3.0;
       d.confidence = person.confidence(frame.stamp);
+      d.evidence = person.evidence(frame.stamp);
       d.color_histogram = personHistogram(random, person.shirt, person.trousers);
       d.box.width = 50;
       d.box.height = 120;
@@ -360,29 +362,109 @@ TEST(Tracker, UnseenTracksAreDeletedAfterDeleteAfter)
   }
 }
 
-TEST(Tracker, LowConfidenceDetectionsDoNotStartTracksButUpdateThem)
+// Gives `person` the evidence `evidence(t)` and the OpenCV HOG score that goes with it.
+void setEvidence(SimPerson& person, std::function<double(double)> evidence)
 {
-  SimPerson weak = walker({0.0, 0.0}, {1.0, 0.0});
-  weak.confidence = [](double) { return 0.2; };
+  person.evidence = evidence;
+  person.confidence = [evidence](double t) { return -1.0 + 2.0 * evidence(t); };
+}
+
+// Something static that the detector publishes every frame with evidence just above its threshold
+// (the side of a cabinet, coats on a rack).
+SimPerson furniture(Eigen::Vector2d at, double evidence = 0.05)
+{
+  SimPerson f;
+  f.path = [at](double) -> Eigen::Vector2d { return at; };
+  f.shirt = kGrey;
+  f.trousers = kGrey;
+  setEvidence(f, [evidence](double) { return evidence; });
+  return f;
+}
+
+int confirmedTracks(const std::vector<TrackOutput>& tracks)
+{
+  return static_cast<int>(std::count_if(tracks.begin(), tracks.end(),
+                                        [](const TrackOutput& t) { return t.state != TrackState::New; }));
+}
+
+TEST(Tracker, WeaklyScoredPeopleAreConfirmedFromTheirMeanEvidence)
+{
+  // The weakest real person of five_people.pcd (evidence 0.47), standing, 30 frames; and a person
+  // whose score alternates between the threshold and a clear person (mean 0.45): neither is ever
+  // above the old one-frame start rule, both are people on average.
+  SimPerson steady = walker({2.0, -0.8}, {0.0, 0.0});
+  setEvidence(steady, [](double) { return 0.47; });
+  SimPerson flickering = walker({3.0, 1.0}, {0.0, 0.0}, kGreen, kDark);
+  setEvidence(flickering, [](double t) { return std::lround(t * kRate) % 2 ? 0.9 : 0.0; });
+  const std::vector<SimPerson> people = {steady, flickering};
+  Tracker tracker;
+  const TrackedRun run = runFrames(tracker, makeFrames(people, 1.0, 12), people);
+  EXPECT_EQ(confirmedTracks(tracker.tracks()), 2);
+  EXPECT_EQ(run.totalSwitches(), 0);
+  EXPECT_EQ(tracker.statistics().tracks_created, 2);
+}
+
+TEST(Tracker, StaticFurnitureNeverBecomesATrackHoweverLongItIsSeen)
+{
+  // 300 identical frames: a sum of per-frame evidence would grow without bound, the mean does not.
+  const std::vector<SimPerson> room = {furniture({3.0, 0.5}), furniture({4.0, -1.0}, 0.2)};
+  Tracker tracker;
+  for (const Frame& frame : makeFrames(room, 10.0, 13))
   {
-    const std::vector<SimPerson> people = {weak};
-    Tracker tracker;
-    runFrames(tracker, makeFrames(people, 3.0, 6), people);
-    EXPECT_EQ(tracker.statistics().tracks_created, 0);
-    EXPECT_TRUE(tracker.tracks().empty());
+    tracker.processFrame(frame.stamp, frame.sensor, frame.detections);
+    ASSERT_EQ(confirmedTracks(tracker.tracks()), 0) << "at " << frame.stamp << " s";
   }
+}
+
+TEST(Tracker, FurnitureDoesNotCaptureATrackWhosePersonWentBehindIt)
+{
+  // A person walks past a cabinet and disappears behind it at t = 3 s. The cabinet's detections
+  // are in the track's gate, but they must neither keep the track alive nor pull it onto the
+  // cabinet: the track coasts on, unseen, and is deleted after delete_after.
+  SimPerson person = walker({0.0, 0.0}, {1.0, 0.0});
+  person.visible = [](double t) { return t < 3.0; };
+  const Eigen::Vector2d cabinet(3.2, 0.45);
+  const std::vector<SimPerson> scene = {person, furniture(cabinet)};
+  Tracker tracker;
+  tracker.setWarningHandler(nullptr);
+  int person_id = -1;
+  for (const Frame& frame : makeFrames(scene, 8.0, 14))
   {
-    SimPerson fading = weak;
-    fading.confidence = [](double t) { return t < 1.0 ? 1.0 : 0.2; };
-    const std::vector<SimPerson> people = {fading};
-    Tracker tracker;
-    const TrackedRun run = runFrames(tracker, makeFrames(people, 3.0, 6), people);
-    EXPECT_EQ(tracker.statistics().tracks_created, 1);
-    EXPECT_EQ(run.trackedFraction(0), 1.0);
-    ASSERT_EQ(tracker.tracks().size(), 1u);
-    EXPECT_EQ(tracker.tracks()[0].state, TrackState::Visible);
-    EXPECT_NEAR(tracker.tracks()[0].confidence, 0.2, 1e-9);
+    tracker.processFrame(frame.stamp, frame.sensor, frame.detections);
+    for (const TrackOutput& t : tracker.tracks(frame.stamp))
+    {
+      if (t.state == TrackState::New)
+        continue;
+      if (frame.stamp < 3.0)
+      {
+        EXPECT_TRUE(person_id < 0 || person_id == t.id) << "at " << frame.stamp << " s";
+        person_id = t.id;
+        continue;
+      }
+      EXPECT_GT(t.time_since_detection, 0.0) << "track " << t.id << " updated by the cabinet at " << frame.stamp << " s";
+      EXPECT_LT(std::abs(t.position.y()), 0.25) << "track " << t.id << " pulled towards the cabinet at " << frame.stamp << " s";
+    }
   }
+  EXPECT_GT(person_id, 0);
+  EXPECT_EQ(confirmedTracks(tracker.tracks()), 0);
+}
+
+TEST(Tracker, APersonStandingStillForAMinuteKeepsTheTrack)
+{
+  // Real standing people score anywhere between the threshold and a clear person from frame to
+  // frame; a coat rack stands next to them.
+  SimPerson standing = walker({2.5, 0.0}, {0.0, 0.0});
+  setEvidence(standing, [](double t) {  // scattered over [0.05, 1), a function of the time
+    const double hash = std::sin(t * 12.9898) * 43758.5453;
+    return 0.05 + 0.95 * (hash - std::floor(hash));
+  });
+  const std::vector<SimPerson> scene = {standing, furniture({2.5, 1.0})};
+  Tracker tracker;
+  const TrackedRun run = runFrames(tracker, makeFrames(scene, 60.0, 16), scene);
+  EXPECT_EQ(run.switches(0), 0);
+  EXPECT_GT(run.trackedFraction(0, 10), 0.99);
+  EXPECT_EQ(confirmedTracks(tracker.tracks()), 1);
+  EXPECT_EQ(tracker.statistics().tracks_created, 2);  // the person, and a New track on the rack
 }
 
 TEST(Tracker, SingleFalsePositiveNeverBecomesVisible)
