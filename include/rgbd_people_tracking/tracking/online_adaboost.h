@@ -48,13 +48,19 @@ private:
     int lo[3] = {0, 0, 0};
     int hi[3] = {1, 1, 1};  // exclusive
   };
+  // A box's eight corners as offsets into the summed-area table, in the order boxSum adds them.
+  struct Corners
+  {
+    int offset[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  };
   struct Feature
   {
-    Box positive;
+    Corners positive;
     bool has_negative = false;
-    Box negative;
+    Corners negative;
   };
-  double boxSum(const std::vector<double>& integral, const Box& box) const;
+  Corners corners(const Box& box) const;
+  double boxSum(const std::vector<double>& integral, const Corners& corners) const;
 
   int histogram_size_ = 0;
   int dims_[3] = {0, 1, 1};
@@ -87,37 +93,38 @@ public:
   int featureOfSelector(int selector) const;  // bank index, -1 when not selected yet
 
 private:
-  struct RunningGaussian
+  // Running Gaussian estimates of one class (positives or negatives) for every pool member, one
+  // column each over the padded pool, so that update() runs over two members at a time. A member
+  // with count 0 has no sample of the class yet.
+  struct GaussianColumns
   {
-    double mean = 0.0;
-    double variance = 0.0;
-    double log_variance = 0.0;
-    int count = 0;
+    std::vector<double> mean, variance, log_variance, count;
   };
-  struct WeakClassifier
-  {
-    int feature = 0;
-    int age = 0;  // samples seen since it entered the pool
-    RunningGaussian positive, negative;
-  };
-  int classify(const WeakClassifier& weak, double value) const;
-  void learn(RunningGaussian& gaussian, double value) const;
-  double logDensity(const RunningGaussian& gaussian, double value) const;
+  int classify(size_t member, double value) const;  // 1 or -1
   void resetWeakClassifier(int index, int feature);
   int randomUnusedFeature();
 
   OnlineAdaBoostParams params_;
   int feature_count_;
   std::mt19937 random_;
-  std::vector<WeakClassifier> pool_;
-  // Importance-weighted counts of correct and wrong answers, selectors x pool, row-major.
+  size_t pool_size_ = 0;
+  size_t padded_pool_size_ = 0;  // pool size rounded up to a multiple of 4
+  std::vector<int> feature_;     // bank feature of each pool member (0 for padding)
+  std::vector<double> age_;      // samples each member has seen since it entered the pool
+  GaussianColumns positive_, negative_;
+  // Importance-weighted counts of correct and wrong answers, selectors x padded pool, row-major (one
+  // selector's row is contiguous: the update runs along it four members at a time).
   std::vector<double> correct_, wrong_;
   std::vector<int> selected_;
   std::vector<double> alpha_;
   double alpha_sum_ = 0.0;
   int samples_ = 0;
   double min_variance_;
-  std::vector<int> predictions_;  // scratch
-  std::vector<char> taken_;       // scratch
+  std::vector<long long> in_pool_;  // padded pool size: all bits set for a real member, 0 for padding
+  // Scratch of update(), padded pool size: each member's feature value, 1 / 0 for a right / wrong
+  // answer on the sample (0 / 1 in miss_; 0 in both for padding), and whether a member may still be
+  // selected (all bits set) or not.
+  std::vector<double> value_, hit_, miss_;
+  std::vector<long long> eligible_;
 };
 }  // namespace rgbd_people_tracking
