@@ -73,10 +73,6 @@ template <bool kLowest>
 int countAndScan(double* correct, double* wrong, const double* hit, const double* miss, double lambda,
                  const long long* eligible, size_t size, double& best_wrong, double& best_total)
 {
-  auto beats = [&](size_t m) {
-    const double w = wrong[m], t = correct[m] + wrong[m];
-    return eligible[m] && (kLowest ? w * best_total < best_wrong * t : w * best_total > best_wrong * t);
-  };
   const Double2 lambda2 = {lambda, lambda};
   int best = -1;
   Double2 pair_best_wrong = {best_wrong, best_wrong}, pair_best_total = {best_total, best_total};
@@ -93,13 +89,15 @@ int countAndScan(double* correct, double* wrong, const double* hit, const double
   {
     if (!anyLane(count_pair(m) | count_pair(m + 2)))
       continue;
-    for (size_t k = m; k < m + 4; ++k)
-      if (beats(k))
-      {
-        best = static_cast<int>(k);
-        best_wrong = wrong[k];
-        best_total = correct[k] + wrong[k];
-      }
+    for (size_t k = m; k < m + 4; ++k)  // selects, not branches: which member wins is unpredictable
+    {
+      const double w = wrong[k], t = correct[k] + wrong[k];
+      const bool beats =
+          (eligible[k] != 0) & (kLowest ? w * best_total < best_wrong * t : w * best_total > best_wrong * t);
+      best = beats ? static_cast<int>(k) : best;
+      best_wrong = beats ? w : best_wrong;
+      best_total = beats ? t : best_total;
+    }
     pair_best_wrong = Double2{best_wrong, best_wrong};
     pair_best_total = Double2{best_total, best_total};
   }
