@@ -108,9 +108,12 @@ def test_killed_pipeline_tracks_again_within_5_s_with_new_ids(tmp_path, use_node
     # report comes before it) and ends OK (run_with_kill waited for that).
     camera = [(level, message) for wall, h, level, message in statuses if wall > killed_at and h == 'camera_rgb_optical_frame']
     assert camera and camera[-1][0] == OK and all(level in (OK, WARN) for level, _ in camera), camera
-    gap = [r['wall'] for r in records if 'status' in r]
-    silent = max(b - a for a, b in zip(gap, gap[1:]))
-    assert silent > 1.5, f'/diagnostics went on as if nothing happened (largest gap {silent:.1f} s)'
+    # The tracker's own reports (the voxel filter and detector publish theirs on /diagnostics too, and in
+    # nodes mode the voxel filter's process lives on).
+    from_tracker = [r['wall'] for r in records
+                    if any(h == '/tracker' or h.endswith('rgb_optical_frame') for h, _, _ in r.get('status', []))]
+    silent = max(b - a for a, b in zip(from_tracker, from_tracker[1:]))
+    assert silent > 1.5, f'the tracker\'s /diagnostics went on as if nothing happened (largest gap {silent:.1f} s)'
 
 
 def test_a_restarted_roscore_is_reported_not_silent(tmp_path):

@@ -84,7 +84,8 @@ class BadInput(unittest.TestCase):
             array.header.stamp = rospy.Time.now()
             array.header.frame_id = frame_id
             array.sensor_frame = self.sensor.optical_frame
-            d = Detection(sensor_frame=self.sensor.optical_frame, stamp=array.header.stamp, height=1.7, confidence=2.0)
+            d = Detection(sensor_frame=self.sensor.optical_frame, stamp=array.header.stamp, height=1.7, confidence=2.0,
+                          evidence=1.5)
             d.bottom.x, d.bottom.y = position
             array.detections.append(d)
             self.detections_pub.publish(array)

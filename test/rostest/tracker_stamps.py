@@ -45,7 +45,7 @@ class TrackerStamps(unittest.TestCase):
         array = DetectionArray()
         array.header.stamp, array.header.frame_id, array.sensor_frame = stamp, 'odom', SENSOR
         for (x0, y0), (vx, vy) in PEOPLE:
-            d = Detection(sensor_frame=SENSOR, stamp=stamp, height=1.75, distance=3.0, confidence=2.0)
+            d = Detection(sensor_frame=SENSOR, stamp=stamp, height=1.75, distance=3.0, confidence=2.0, evidence=1.5)
             d.bottom.x, d.bottom.y = x0 + vx * t, y0 + vy * t
             array.detections.append(d)
         if nan:
