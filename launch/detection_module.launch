@@ -5,34 +5,33 @@
      process comes back after respawn_delay when it dies, and ground_initialization stays up
      (keep_alive: re-publishes its plane, ~reestimate / ~republish services). -->
 <launch>
-  <arg name="camera" default="camera"/>                 <!-- sensor namespace -->
-  <arg name="manager" default="rgbd_people_tracking_manager"/>  <!-- global name, started by the caller -->
-  <arg name="use_nodelets" default="true"/>
-  <arg name="fixed_frame" default="odom"/>
-  <arg name="base_frame" default="base_link"/>
+  <arg name="camera" default="camera" doc="sensor namespace: topics &lt;camera&gt;/depth_registered/points, &lt;camera&gt;/rgb/image_color, &lt;camera&gt;/rgb/camera_info"/>
+  <arg name="manager" default="rgbd_people_tracking_manager" doc="name of the nodelet manager (global; one per host)"/>
+  <arg name="use_nodelets" default="true" doc="true: voxel filter, detector and tracker in one nodelet manager (zero copy); false: each in its own process"/>
+  <arg name="fixed_frame" default="odom" doc="frame the detections and tracks are expressed in (z up, z = 0 on the floor)"/>
+  <arg name="base_frame" default="base_link" doc="robot base frame whose z = 0 plane is the floor (ground:=tf)"/>
   <!-- ground: tf (floor of base_frame; needs no person, follows a moving robot), estimate (RANSAC
        on the first cloud), click (three floor points in the image), file (ground_file), auto -->
-  <arg name="ground" default="tf"/>
-  <arg name="ground_file" default=""/>                  <!-- yaml to load (ground:=file) -->
-  <arg name="ground_output_file" default=""/>           <!-- yaml to save the plane to -->
-  <arg name="sensor_height" default="-1"/>              <!-- ground:=estimate: the sensor's height over the floor (m);
-                                                             planes disagreeing by more than 0.5 m are refused; -1: from tf, else unknown -->
-  <arg name="portrait" default="false"/>                <!-- sensor mounted vertically -->
-  <arg name="svm_file" default=""/>                     <!-- PCL-format SVM instead of OpenCV's -->
-  <arg name="confidence_threshold" default=""/>         <!-- "" keeps config/people_detector.yaml's -->
+  <arg name="ground" default="tf" doc="where the floor comes from: tf (base_frame z = 0), estimate (RANSAC on a cloud), click (three points), file (ground_file), auto"/>
+  <arg name="ground_file" default="" doc="yaml ground plane to load (ground:=file)"/>
+  <arg name="ground_output_file" default="" doc="yaml file to save the ground plane to"/>
+  <arg name="sensor_height" default="-1" doc="ground:=estimate: the sensor's height over the floor (m); planes more than 0.5 m off are refused; -1: from tf, else unknown"/>
+  <arg name="portrait" default="false" doc="sensor mounted vertically (images turned upright)"/>
+  <arg name="svm_file" default="" doc="PCL-format HOG SVM (yaml) instead of OpenCV's default people detector"/>
+  <arg name="confidence_threshold" default="" doc="HOG score a cluster needs to be a detection; empty: config/people_detector.yaml's"/>
   <!-- depth_images: the sensor's registered depth image (+ camera_info, RGB image) instead of its
        cloud; the voxels come straight from the images (rgbd_people_tracking/depth_image_voxel_filter),
        or, with voxel_filter:=pcl/VoxelGrid, from depth_image_proc's cloud -->
-  <arg name="depth_images" default="false"/>
-  <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>  <!-- or pcl/VoxelGrid -->
-  <arg name="respawn" default="false"/>                 <!-- a stage that dies is started again -->
-  <arg name="respawn_delay" default="0.5"/>             <!-- s before a crashed stage is restarted -->
-  <arg name="output" default="log"/>
+  <arg name="depth_images" default="false" doc="true: voxels straight from depth_registered/image_raw + camera_info + rgb/image_color (no XYZRGB cloud)"/>
+  <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter" doc="voxel filter nodelet: rgbd_people_tracking/voxel_filter or pcl/VoxelGrid"/>
+  <arg name="respawn" default="false" doc="a stage (or the manager) that dies is started again; nodelets are loaded again"/>
+  <arg name="respawn_delay" default="0.5" doc="s before a dead process is started again"/>
+  <arg name="output" default="log" doc="log or screen: where the nodes print"/>
 
   <!-- nodelets: `rosrun rgbd_people_tracking nodelet_loader TYPE /MANAGER`; nodes: `rosrun nodelet nodelet standalone TYPE` -->
   <arg name="loader_pkg" value="$(eval 'rgbd_people_tracking' if use_nodelets else 'nodelet')"/>
   <arg name="loader_type" value="$(eval 'nodelet_loader' if use_nodelets else 'nodelet')"/>
-  <arg name="nodelet_mode" value="$(eval ('' if use_nodelets else 'standalone '))"/>
+  <arg name="nodelet_mode" value="$(eval ('' if use_nodelets else 'standalone '))" doc="internal: nodelet's 'standalone' in nodes mode (not to be set)"/>
   <arg name="nodelet_manager" value="$(eval ('/' + manager) if use_nodelets else '')"/>
   <arg name="voxel_plugin" value="$(eval 'rgbd_people_tracking/depth_image_voxel_filter' if depth_images and voxel_filter == 'rgbd_people_tracking/voxel_filter' else voxel_filter)"/>
 

@@ -15,29 +15,28 @@
                                manager:=cam1_manager use_sim_time:=true
      test/python/test_multi_host.py runs exactly this over network namespaces. -->
 <launch>
-  <arg name="cameras" default="cam1 cam2 cam3"/>     <!-- sensor namespaces, space separated, at most three -->
-  <arg name="detection" default="true"/>              <!-- false on a host that only runs the tracker -->
-  <arg name="tracker" default="true"/>                <!-- false on a host that only runs detection modules -->
-  <arg name="image_camera" default="$(eval (cameras.split() + [''])[len(cameras.split()) // 2])"/>
-                                                      <!-- whose RGB image /tracker/image draws on -->
-  <arg name="bag" default=""/>                        <!-- play this bag (with its clock) -->
-  <arg name="bag_rate" default="1.0"/>
-  <arg name="bag_delay" default="3.0"/>               <!-- s before playing: every module loads first -->
-  <arg name="use_sim_time" default="$(eval bag != '')"/>
-  <arg name="use_nodelets" default="true"/>           <!-- false: every stage in its own process -->
-  <arg name="manager" default="rgbd_people_tracking_manager"/>  <!-- one per host -->
-  <arg name="num_worker_threads" default="4"/>
-  <arg name="fixed_frame" default="odom"/>
-  <arg name="base_frame" default="base_link"/>
-  <arg name="ground" default="tf"/>                   <!-- tf, estimate, click, file, auto (every sensor) -->
-  <arg name="portrait" default="false"/>              <!-- every sensor mounted vertically -->
-  <arg name="svm_file" default=""/>
-  <arg name="confidence_threshold" default=""/>
-  <arg name="depth_images" default="false"/>          <!-- voxels straight from each registered depth image -->
-  <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>
-  <arg name="respawn" default="true"/>                <!-- a crashed module comes back by itself -->
-  <arg name="respawn_delay" default="1.0"/>           <!-- s; a module crashing at once is not hammered -->
-  <arg name="output" default="log"/>
+  <arg name="cameras" default="cam1 cam2 cam3" doc="sensor namespaces, space separated, at most three"/>
+  <arg name="detection" default="true" doc="false on a host that only runs the tracker"/>
+  <arg name="tracker" default="true" doc="false on a host that only runs detection modules"/>
+  <arg name="image_camera" default="$(eval (cameras.split() + [''])[len(cameras.split()) // 2])" doc="the sensor whose RGB image /tracker/image draws on (default: the middle one)"/>
+  <arg name="bag" default="" doc="play this bag (with its clock) instead of live topics; empty: live sensor topics"/>
+  <arg name="bag_rate" default="1.0" doc="rosbag play --rate"/>
+  <arg name="bag_delay" default="3.0" doc="s before playing the bag, so that the graph is up"/>
+  <arg name="use_sim_time" default="$(eval bag != '')" doc="true when a bag (played here or elsewhere) gives /clock; default: true when bag is set"/>
+  <arg name="use_nodelets" default="true" doc="true: voxel filter, detector and tracker in one nodelet manager (zero copy); false: each in its own process"/>
+  <arg name="manager" default="rgbd_people_tracking_manager" doc="name of the nodelet manager (global; one per host)"/>
+  <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
+  <arg name="fixed_frame" default="odom" doc="frame the detections and tracks are expressed in (z up, z = 0 on the floor)"/>
+  <arg name="base_frame" default="base_link" doc="robot base frame whose z = 0 plane is the floor (ground:=tf)"/>
+  <arg name="ground" default="tf" doc="where the floor comes from: tf (base_frame z = 0), estimate (RANSAC on a cloud), click (three points), file (ground_file), auto"/>
+  <arg name="portrait" default="false" doc="sensor mounted vertically (images turned upright)"/>
+  <arg name="svm_file" default="" doc="PCL-format HOG SVM (yaml) instead of OpenCV's default people detector"/>
+  <arg name="confidence_threshold" default="" doc="HOG score a cluster needs to be a detection; empty: config/people_detector.yaml's"/>
+  <arg name="depth_images" default="false" doc="true: voxels straight from depth_registered/image_raw + camera_info + rgb/image_color (no XYZRGB cloud)"/>
+  <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter" doc="voxel filter nodelet: rgbd_people_tracking/voxel_filter or pcl/VoxelGrid"/>
+  <arg name="respawn" default="true" doc="a stage (or the manager) that dies is started again; nodelets are loaded again"/>
+  <arg name="respawn_delay" default="1.0" doc="s before a dead process is started again"/>
+  <arg name="output" default="log" doc="log or screen: where the nodes print"/>
 
   <arg name="camera1" value="$(eval (cameras.split() + ['', '', ''])[0] if detection else '')"/>
   <arg name="camera2" value="$(eval (cameras.split() + ['', '', ''])[1] if detection else '')"/>

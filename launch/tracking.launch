@@ -2,32 +2,31 @@
      roslaunch rgbd_people_tracking tracking.launch bag:=/path/scenario.bag
      roslaunch rgbd_people_tracking tracking.launch camera:=camera ground:=estimate   (live sensor) -->
 <launch>
-  <arg name="camera" default="camera"/>
-  <arg name="bag" default=""/>                      <!-- play this bag (with its clock) instead of live topics -->
-  <arg name="bag_rate" default="1.0"/>
-  <arg name="bag_delay" default="2.0"/>             <!-- s before playing, so the graph is up -->
-  <arg name="use_sim_time" default="$(eval bag != '')"/>  <!-- true when a bag (played here or elsewhere) gives /clock -->
-  <arg name="use_nodelets" default="true"/>         <!-- false: each stage in its own process -->
-  <arg name="manager" default="rgbd_people_tracking_manager"/>
-  <arg name="fixed_frame" default="odom"/>
-  <arg name="base_frame" default="base_link"/>
-  <arg name="ground" default="tf"/>                 <!-- tf, estimate, click, file, auto -->
-  <arg name="ground_file" default=""/>
-  <arg name="sensor_height" default="-1"/>          <!-- ground:=estimate: the sensor's height over the floor (m); a plane
-                                                         disagreeing by more than 0.5 m is refused; -1: from tf, else unknown -->
-  <arg name="portrait" default="false"/>
-  <arg name="svm_file" default=""/>
-  <arg name="confidence_threshold" default=""/>
-  <arg name="depth_images" default="false"/>        <!-- true: voxels from depth_registered/image_raw + camera_info + rgb/image_color -->
-  <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter"/>
-  <arg name="rviz" default="false"/>
-  <arg name="follower" default="false"/>
-  <arg name="target_id" default="-1"/>              <!-- follower: -1 = the nearest person in front -->
-  <arg name="output" default="log"/>
-  <arg name="respawn" default="true"/>              <!-- a stage (or the manager) that dies is started again; nodelets reload -->
-  <arg name="respawn_delay" default="0.5"/>         <!-- s before a dead process is started again -->
-  <arg name="tracks_file" default=""/>              <!-- write /tracker/results here as NAME.tracks.txt ... -->
-  <arg name="frames_file" default="$(eval bag[:-4] + '.frames.txt' if bag.endswith('.bag') else '')"/>  <!-- ... framed by this -->
+  <arg name="camera" default="camera" doc="sensor namespace: topics &lt;camera&gt;/depth_registered/points, &lt;camera&gt;/rgb/image_color, &lt;camera&gt;/rgb/camera_info"/>
+  <arg name="bag" default="" doc="play this bag (with its clock) instead of live topics; empty: live sensor topics"/>
+  <arg name="bag_rate" default="1.0" doc="rosbag play --rate"/>
+  <arg name="bag_delay" default="2.0" doc="s before playing the bag, so that the graph is up"/>
+  <arg name="use_sim_time" default="$(eval bag != '')" doc="true when a bag (played here or elsewhere) gives /clock; default: true when bag is set"/>
+  <arg name="use_nodelets" default="true" doc="true: voxel filter, detector and tracker in one nodelet manager (zero copy); false: each in its own process"/>
+  <arg name="manager" default="rgbd_people_tracking_manager" doc="name of the nodelet manager (global; one per host)"/>
+  <arg name="fixed_frame" default="odom" doc="frame the detections and tracks are expressed in (z up, z = 0 on the floor)"/>
+  <arg name="base_frame" default="base_link" doc="robot base frame whose z = 0 plane is the floor (ground:=tf)"/>
+  <arg name="ground" default="tf" doc="where the floor comes from: tf (base_frame z = 0), estimate (RANSAC on a cloud), click (three points), file (ground_file), auto"/>
+  <arg name="ground_file" default="" doc="yaml ground plane to load (ground:=file)"/>
+  <arg name="sensor_height" default="-1" doc="ground:=estimate: the sensor's height over the floor (m); planes more than 0.5 m off are refused; -1: from tf, else unknown"/>
+  <arg name="portrait" default="false" doc="sensor mounted vertically (images turned upright)"/>
+  <arg name="svm_file" default="" doc="PCL-format HOG SVM (yaml) instead of OpenCV's default people detector"/>
+  <arg name="confidence_threshold" default="" doc="HOG score a cluster needs to be a detection; empty: config/people_detector.yaml's"/>
+  <arg name="depth_images" default="false" doc="true: voxels straight from depth_registered/image_raw + camera_info + rgb/image_color (no XYZRGB cloud)"/>
+  <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter" doc="voxel filter nodelet: rgbd_people_tracking/voxel_filter or pcl/VoxelGrid"/>
+  <arg name="rviz" default="false" doc="open rviz with config/tracking.rviz"/>
+  <arg name="follower" default="false" doc="start the person follower (publishes /cmd_vel)"/>
+  <arg name="target_id" default="-1" doc="follower: the track id to follow; -1 = the nearest person in front"/>
+  <arg name="output" default="log" doc="log or screen: where the nodes print"/>
+  <arg name="respawn" default="true" doc="a stage (or the manager) that dies is started again; nodelets are loaded again"/>
+  <arg name="respawn_delay" default="0.5" doc="s before a dead process is started again"/>
+  <arg name="tracks_file" default="" doc="write /tracker/results to this NAME.tracks.txt (evaluator format); empty: none"/>
+  <arg name="frames_file" default="$(eval bag[:-4] + '.frames.txt' if bag.endswith('.bag') else '')" doc="frame list for tracks_file (a scenario's NAME.frames.txt); default: beside the bag"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <node if="$(eval bag != '')" pkg="rosbag" type="play" name="player" output="$(arg output)" required="true"
