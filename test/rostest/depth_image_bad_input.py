@@ -9,19 +9,15 @@ import sys
 import time
 import unittest
 
-import numpy as np
 import rosnode
 import rospy
 import rostest
-import tf2_ros
 from rosgraph_msgs.msg import Log
 
 from rgbd_people_tracking.harness import frame_messages
-from rgbd_people_tracking.harness.renderer import ScenarioRenderer
-from rgbd_people_tracking.harness.scenario import load_scenario
 from rgbd_people_tracking.msg import DetectionArray
 
-from graph_ready import wait_for_graph
+from graph_ready import rendered_sensor_with_tf, wait_for_graph
 
 PKG = 'rgbd_people_tracking'
 MANAGER = '/rgbd_people_tracking_manager'
@@ -40,12 +36,7 @@ class DepthImageBadInput(unittest.TestCase):
         self.image_pub = rospy.Publisher('/camera/rgb/image_color', frame_messages.Image, queue_size=5)
         self.info_pub = rospy.Publisher('/camera/rgb/camera_info', frame_messages.CameraInfo, queue_size=5,
                                         latch=True)
-        self.renderer = ScenarioRenderer(load_scenario('ci_short'))
-        self.sensor = self.renderer.scene.sensors[0]
-        self.static_tf = tf2_ros.StaticTransformBroadcaster()
-        now = rospy.Time.now()
-        identity = frame_messages.transform(now, 'odom', 'base_link', np.eye(4))
-        self.static_tf.sendTransform([identity] + frame_messages.static_transforms(self.renderer.scene.sensors, now))
+        self.renderer, self.sensor, self.static_tf = rendered_sensor_with_tf('ci_short')
         wait_for_graph(subscribed=[DEPTH_TOPIC, DEPTH_INFO_TOPIC, '/camera/voxel_grid/output',
                                    '/camera/rgb/image_color', '/detector/output'])
         time.sleep(1.0)

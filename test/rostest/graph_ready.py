@@ -24,3 +24,22 @@ def wait_for_graph(subscribed=(), published=(), subscribed_by=(), timeout=90.0, 
         if time.time() > deadline:
             raise AssertionError(f'the graph did not come up in {timeout:.0f} s: no {", no ".join(missing)}')
         time.sleep(0.2)
+
+
+def rendered_sensor_with_tf(scenario='ci_short'):
+    """A renderer of a built-in scenario and its first sensor, with odom -> base_link (identity) and
+    the sensors' static transforms broadcast, for rostests that publish rendered frames themselves.
+    Returns (renderer, sensor, broadcaster); keep the broadcaster alive while the test runs."""
+    import numpy as np
+    import rospy
+    import tf2_ros
+    from rgbd_people_tracking.harness import frame_messages
+    from rgbd_people_tracking.harness.renderer import ScenarioRenderer
+    from rgbd_people_tracking.harness.scenario import load_scenario
+
+    renderer = ScenarioRenderer(load_scenario(scenario))
+    broadcaster = tf2_ros.StaticTransformBroadcaster()
+    now = rospy.Time.now()
+    identity = frame_messages.transform(now, 'odom', 'base_link', np.eye(4))
+    broadcaster.sendTransform([identity] + frame_messages.static_transforms(renderer.scene.sensors, now))
+    return renderer, renderer.scene.sensors[0], broadcaster
