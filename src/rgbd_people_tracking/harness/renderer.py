@@ -19,7 +19,8 @@ the first). The returned Frame holds
     labels         int32 (H, W): what each RGB pixel shows (0 room, a person's id, 1000+k obstacle k)
     rgb_camera, depth_camera   CameraModel (intrinsics) of the two images
     t_odom_optical 4x4 pose of <sensor>_rgb_optical_frame in odom
-    clean_depth    float32 (H, W) exact depth before the sensor model, inf where nothing
+    clean_depth    float32 (H, W) exact depth before the sensor model, inf where nothing (and on a
+                   shiny floor, `room: {floor_depth: false}`, where the floor is seen)
 (`ScenarioRenderer(..., noise=False)` returns the exact depth, NaN where nothing, as `depth`.)
 `PersonTruth.box` is (left, top, width, height) in RGB pixels with the image spanning [0, W] x [0, H]
 (pixel (u, v) is the square [u, u+1) x [v, v+1)): the amodal box of the whole body from the top of
@@ -166,6 +167,7 @@ def draw_room(room, buffers, grid, rotation_cw, origin):
     buffers.rgb[...] = room.atlas[index]
     buffers.depth[...] = t
     buffers.labels[...] = 0
+    return face
 
 
 def _lattice(lo, hi, stride):
@@ -223,12 +225,14 @@ class ScenarioRenderer:
         if cached is not None and cached[0] == key:
             return cached[1]
         buffers = _Buffers(sensor.camera.height, sensor.camera.width)
-        draw_room(self.scene.room, buffers, grid, t_odom_optical[:3, :3], t_odom_optical[:3, 3])
+        face = draw_room(self.scene.room, buffers, grid, t_odom_optical[:3, :3], t_odom_optical[:3, 3])
         for label, primitives in self.scene.obstacles:
             for primitive in primitives:
                 draw_primitive(primitive.transformed(rotation_oc, translation_oc), label, buffers, grid, light)
-        self._static_cache[sensor.name] = (key, buffers)
-        return buffers
+        # A shiny floor: the pixels where the floor is seen past the obstacles (people may still cover them).
+        shiny_floor = None if self.scenario.room.floor_depth else (face == 0) & (buffers.labels == 0)
+        self._static_cache[sensor.name] = (key, (buffers, shiny_floor))
+        return buffers, shiny_floor
 
     def frame_rng(self, sensor, t):
         key = int(round(t * 1e6))
@@ -247,7 +251,9 @@ class ScenarioRenderer:
         light = rotation_oc @ scene.light
         grid = self._grid(sensor)
         camera = sensor.camera
-        buffers = self._static_layer(sensor, grid, t_odom_optical, rotation_oc, translation_oc, light).copy()
+        static_buffers, shiny_floor = self._static_layer(sensor, grid, t_odom_optical, rotation_oc, translation_oc,
+                                                         light)
+        buffers = static_buffers.copy()
 
         bodies = []
         for person in scene.people:
@@ -271,6 +277,8 @@ class ScenarioRenderer:
         people = [truth for truth in (self._person_truth(*body, buffers, grid, rotation_oc, translation_oc, t)
                                       for body in bodies) if truth is not None]
         clean = buffers.depth
+        if shiny_floor is not None:
+            clean = np.where(shiny_floor & (buffers.labels == 0), np.float32(np.inf), clean).astype(FLOAT)
         if self.noise:
             depth = kinect_depth(clean, self.frame_rng(sensor, t))
         else:

@@ -12,6 +12,8 @@ colours as [r, g, b] 0..255 or a name from COLOR_NAMES, `carpet` being the room'
     start_stamp: 1600000000.0  # ROS time of the first frame, seconds
     gt_max_depth: 9.0          # people farther (optical z) get visibility 0 in the ground truth (don't care)
     room: {x: [-3, 20], y: [-4, 4], height: 3.0, carpet: [110, 100, 92], wall: [200, 196, 185]}
+                               # room.floor_depth: false -> a shiny floor: the depth sensor gets no
+                               # return from it (NaN depth where the floor is seen, RGB unchanged)
     robot:                     # either a fixed pose or a path walked like a person's
       pose: [0, 0, 0]          # x, y, yaw
       path: [[0, 0], [7.5, 0]] # waypoints (as for people); the robot faces along the path
@@ -170,6 +172,7 @@ class RoomSpec:
     height: float = 3.0
     carpet: tuple = DEFAULT_CARPET
     wall: tuple = DEFAULT_WALL
+    floor_depth: bool = True    # False: a shiny floor that returns no depth
 
 
 @dataclass
@@ -398,10 +401,11 @@ def parse_scenario(data, source='<memory>', default_name='scenario'):
                                      'obstacles', 'people'))
     room = RoomSpec()
     if top.has('room'):
-        rf = _Fields(top.raw('room'), 'room', source, ('x', 'y', 'height', 'carpet', 'wall'))
+        rf = _Fields(top.raw('room'), 'room', source, ('x', 'y', 'height', 'carpet', 'wall', 'floor_depth'))
         room = RoomSpec(x=_range(rf, 'x', RoomSpec.x), y=_range(rf, 'y', RoomSpec.y),
                         height=float(rf.number('height', 3.0, minimum=2.0, maximum=10.0)),
-                        carpet=rf.color('carpet', DEFAULT_CARPET), wall=rf.color('wall', DEFAULT_WALL))
+                        carpet=rf.color('carpet', DEFAULT_CARPET), wall=rf.color('wall', DEFAULT_WALL),
+                        floor_depth=rf.boolean('floor_depth', True))
     carpet = room.carpet
     robot = RobotSpec()
     if top.has('robot'):
