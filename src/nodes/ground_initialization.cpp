@@ -11,9 +11,19 @@
 //        (default 0.5 m) from it are refused, and so is a plane with fewer than ~min_floor_points
 //        (default 500, of the cloud subsampled to 20000) or less than half the points of the best
 //        level plane in view: with no floor in view the node says so, and where the plane it did
-//        see lies (a table top, a seat), instead of publishing a plane.
+//        see lies (a table top, a seat), and never publishes that plane.
 // ~up_axis: the sensor's up direction in its optical frame for estimate: -y (default, landscape),
 //        x or -x (portrait), ...   ~max_tilt_deg: allowed tilt of the floor from it (default 30).
+// No floor in view (a shiny floor that returns no depth, a view full of furniture): estimate then
+//        publishes the prior plane, with source "prior ...", only when the prior fixes the whole
+//        plane, not just its height: the floor of ~base_frame from tf when the base frame is linked
+//        to the camera (the mount's tilt included), else, when ~up_axis is set explicitly and
+//        ~sensor_height is given, the plane ~sensor_height below the sensor square to ~up_axis (the
+//        user states the sensor is mounted level; an unknown tilt of a few degrees moves the floor
+//        by ~sensor_height * tan(tilt) per metre of range, so a height alone is not published).
+//        Otherwise it publishes nothing, says what it is missing, and with ~keep_alive retries
+//        every 5 s. With ~keep_alive a prior plane is replaced by an estimate once the floor comes
+//        into view, and ~reestimate never replaces an estimated plane by the prior.
 // ~base_frame: for tf (default base_link).
 // ~keep_alive (default false): stay up, re-publish the plane every ~republish_period s (default 5;
 //        0: never) so a wrong plane someone else published on the topic does not stick, keep
@@ -179,8 +189,15 @@ public:
   int exitWhenDelivered();
 
 private:
+  struct FloorPrior
+  {
+    float height = -1.0f;  // of the sensor over the floor (m); < 0 unknown
+    FoundPlane plane;      // the whole plane when the prior fixes it (source empty: it does not)
+  };
+  // Estimates the floor; with no floor in view, the prior plane if there is one (see the top).
   bool estimate(const Cloud& cloud, FoundPlane& found);
-  float heightPrior(const std::string& camera_frame, const ros::Time& stamp);
+  FloorPrior floorPrior(const std::string& camera_frame, const ros::Time& stamp);
+  bool estimateReplacingPrior();
   bool reestimate(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response);
   bool republish(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response);
   void accept(const FoundPlane& found);
@@ -189,6 +206,7 @@ private:
   ros::NodeHandle nh_, pnh_;
   std::string mode_, input_file_, output_file_, base_frame_;
   bool keep_alive_ = false;
+  bool up_axis_given_ = false;
   int wait_for_subscribers_ = 1;
   int min_floor_points_ = 500;
   double sensor_height_ = -1.0;
@@ -215,6 +233,7 @@ GroundInitialization::GroundInitialization(ros::NodeHandle nh, ros::NodeHandle p
   estimator_params_.max_height_error =
       params.getDouble("max_height_error", estimator_params_.max_height_error, 0.01, 5.0);
   estimator_params_.max_tilt_deg = params.getDouble("max_tilt_deg", estimator_params_.max_tilt_deg, 1.0, 89.0);
+  up_axis_given_ = pnh_.hasParam("up_axis");
   const std::string up_axis = params.getString("up_axis", "-y");
   const std::map<std::string, Eigen::Vector3f> axes = { { "x", Eigen::Vector3f::UnitX() },  { "-x", -Eigen::Vector3f::UnitX() },
                                                         { "y", Eigen::Vector3f::UnitY() },  { "-y", -Eigen::Vector3f::UnitY() },
@@ -222,7 +241,10 @@ GroundInitialization::GroundInitialization(ros::NodeHandle nh, ros::NodeHandle p
   if (axes.count(up_axis))
     estimator_params_.up_prior = axes.at(up_axis);
   else
+  {
+    up_axis_given_ = false;
     ROS_ERROR("ground_initialization: ~up_axis '%s' is not one of x, -x, y, -y, z, -z; using -y", up_axis.c_str());
+  }
   if (mode_ != "auto" && mode_ != "click" && mode_ != "estimate" && mode_ != "tf" && mode_ != "file")
   {
     ROS_ERROR("ground_initialization: ~mode '%s' is not one of auto, click, estimate, tf, file; using auto",
@@ -232,26 +254,43 @@ GroundInitialization::GroundInitialization(ros::NodeHandle nh, ros::NodeHandle p
   pub_ = pnh_.advertise<GroundPlaneStamped>("output", 1, true);
 }
 
-// ~sensor_height, else the height of the camera over the base frame's floor from tf; < 0 unknown.
-float GroundInitialization::heightPrior(const std::string& camera_frame, const ros::Time& stamp)
+bool isPrior(const FoundPlane& found) { return found.source.rfind("prior", 0) == 0; }
+
+// The height: ~sensor_height, else the camera's height over the base frame's floor from tf. The
+// plane: tf's when the base frame is linked, else one from ~sensor_height and an explicit ~up_axis.
+GroundInitialization::FloorPrior GroundInitialization::floorPrior(const std::string& camera_frame,
+                                                                  const ros::Time& stamp)
 {
-  if (sensor_height_ >= 0.0)
-    return static_cast<float>(sensor_height_);
+  FloorPrior prior;
+  prior.height = static_cast<float>(sensor_height_);
+  const bool plane_from_parameters = sensor_height_ >= 0.0 && up_axis_given_;
   std::string error;
-  if (!tf_buffer_.canTransform(camera_frame, base_frame_, stamp, ros::Duration(1.0), &error))
-    return -1.0f;
-  const GroundPlane from_tf =
-      groundPlaneFromTransform(tf2::transformToEigen(tf_buffer_.lookupTransform(camera_frame, base_frame_, stamp)));
-  const float height = std::fabs(from_tf.coefficients[3]) / from_tf.coefficients.head<3>().norm();
-  ROS_INFO("ground_initialization: sensor height prior from tf (%s -> %s): %.2f m", base_frame_.c_str(),
-           camera_frame.c_str(), height);
-  return height;
+  if (!plane_from_parameters &&
+      tf_buffer_.canTransform(camera_frame, base_frame_, stamp, ros::Duration(1.0), &error))
+  {
+    const GroundPlane from_tf =
+        groundPlaneFromTransform(tf2::transformToEigen(tf_buffer_.lookupTransform(camera_frame, base_frame_, stamp)));
+    const float height = std::fabs(from_tf.coefficients[3]) / from_tf.coefficients.head<3>().norm();
+    if (prior.height < 0.0f)
+    {
+      prior.height = height;
+      ROS_INFO("ground_initialization: sensor height prior from tf (%s -> %s): %.2f m", base_frame_.c_str(),
+               camera_frame.c_str(), height);
+    }
+    prior.plane = FoundPlane{ from_tf, camera_frame, "prior from tf (" + base_frame_ + ")" };
+  }
+  else if (plane_from_parameters)
+    prior.plane = FoundPlane{ GroundPlane(Eigen::Vector4f(estimator_params_.up_prior.x(), estimator_params_.up_prior.y(),
+                                                          estimator_params_.up_prior.z(), prior.height)),
+                              camera_frame, "prior from ~sensor_height and ~up_axis" };
+  return prior;
 }
 
 bool GroundInitialization::estimate(const Cloud& cloud, FoundPlane& found)
 {
   GroundPlaneEstimatorParams params = estimator_params_;
-  params.height_prior = heightPrior(cloud.header.frame_id, pcl_conversions::fromPCL(cloud.header.stamp));
+  const FloorPrior prior = floorPrior(cloud.header.frame_id, pcl_conversions::fromPCL(cloud.header.stamp));
+  params.height_prior = prior.height;
   // The best level plane whatever its height: the floor when it is in view, else a table top or a seat.
   GroundPlaneEstimatorParams unconstrained = params;
   unconstrained.height_prior = -1.0f;
@@ -285,8 +324,16 @@ bool GroundInitialization::estimate(const Cloud& cloud, FoundPlane& found)
   if (saw_plane)
     why << "; the largest level plane in view is " << seen.coefficients[3] << " m below the sensor (" << seen_inliers
         << " points: a table or a seat, or a wrong ~sensor_height?), not published";
+  if (!prior.plane.source.empty())
+  {
+    why << "; publishing the " << prior.plane.source << " instead";
+    found = prior.plane;
+  }
+  else
+    why << "; no prior plane to fall back on (give ~sensor_height with ~up_axis, or link ~base_frame '" << base_frame_
+        << "' to the camera in tf)";
   ROS_WARN("ground_initialization: %s", why.str().c_str());
-  return false;
+  return !found.source.empty();
 }
 
 bool GroundInitialization::initialize()
@@ -388,11 +435,13 @@ bool GroundInitialization::reestimate(std_srvs::Trigger::Request&, std_srvs::Tri
 {
   const RosCloudConstPtr cloud = waitForCloud(nh_);
   FoundPlane found;
-  response.success = cloud && estimate(*cloud, found);
+  const FoundPlane current = currentPlane();
+  // An estimated plane is worth more than the prior: a view without floor does not replace it.
+  response.success = cloud && estimate(*cloud, found) && (!isPrior(found) || current.source.empty() || isPrior(current));
   if (response.success)
   {
     accept(found);
-    response.message = "new ground plane " + planeText(found.plane) + " in '" + found.frame_id + "'";
+    response.message = "new ground plane " + planeText(found.plane) + " in '" + found.frame_id + "' (" + found.source + ")";
   }
   else
     response.message = "no floor found in the next cloud (see the log); the previous plane stays";
@@ -420,13 +469,27 @@ void GroundInitialization::stayUp()
                                           [this](const ros::WallTimerEvent&) { publish(); });
   ros::AsyncSpinner spinner(1);  // services and the timer, while this thread retries a missing plane
   spinner.start();
-  while (ros::ok() && currentPlane().source.empty())  // ~reestimate may find one meanwhile
+  // Until there is a plane better than the prior (~reestimate may find one meanwhile).
+  while (ros::ok() && (currentPlane().source.empty() || isPrior(currentPlane())))
   {
     ros::WallDuration(5.0).sleep();
     if (currentPlane().source.empty())
       initialize();
+    else if (isPrior(currentPlane()))
+      estimateReplacingPrior();
   }
   ros::waitForShutdown();
+}
+
+// With the prior published: the floor estimated from the next cloud replaces it once it is in view.
+bool GroundInitialization::estimateReplacingPrior()
+{
+  const RosCloudConstPtr cloud = waitForCloud(nh_);
+  FoundPlane found;
+  if (!cloud || !estimate(*cloud, found) || isPrior(found))
+    return false;
+  accept(found);
+  return true;
 }
 
 int GroundInitialization::exitWhenDelivered()
