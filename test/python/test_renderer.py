@@ -315,3 +315,24 @@ def test_person_boxes_match_where_their_depth_points_project():
         assert np.percentile(odom[:, 2], 99.5) == pytest.approx(person.height, abs=0.12)
         checked += 1
     assert checked >= 2
+
+
+def test_a_shiny_floor_returns_no_depth_and_looks_the_same():
+    from dataclasses import replace
+    shiny = load_scenario('shiny_floor')
+    matte = replace(shiny, room=replace(shiny.room, floor_depth=True))
+    a = ScenarioRenderer(shiny, depth_resolution='vga', noise=False).render(1.0)
+    b = ScenarioRenderer(matte, depth_resolution='vga', noise=False).render(1.0)
+    assert np.array_equal(a.rgb, b.rgb) and np.array_equal(a.labels, b.labels)
+    # the height over the floor (z in odom) of what each pixel of the matte floor's render shows
+    v, u = np.nonzero(np.isfinite(b.depth))
+    rays = np.stack([(u - a.rgb_camera.cx) / a.rgb_camera.fx, (v - a.rgb_camera.cy) / a.rgb_camera.fy,
+                     np.ones(len(u))]) * b.depth[v, u]
+    z_odom = (a.t_odom_optical[:3, :3] @ rays + a.t_odom_optical[:3, 3:4])[2]
+    lost = np.isnan(a.depth[v, u])
+    assert lost.sum() > 0.2 * a.depth.size, 'the floor should fill much of the view'
+    assert (np.abs(z_odom[lost]) < 0.01).all() and (b.labels[v[lost], u[lost]] == 0).all(), \
+        'only the floor loses its depth'
+    assert lost[(np.abs(z_odom) < 1e-4) & (b.labels[v, u] == 0)].all(), 'all the floor loses its depth'
+    assert np.array_equal(a.depth[v[~lost], u[~lost]], b.depth[v[~lost], u[~lost]])
+    assert [p.visibility for p in a.people] == [p.visibility for p in b.people]
