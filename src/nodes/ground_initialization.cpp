@@ -194,8 +194,9 @@ private:
     float height = -1.0f;  // of the sensor over the floor (m); < 0 unknown
     FoundPlane plane;      // the whole plane when the prior fixes it (source empty: it does not)
   };
-  // Estimates the floor; with no floor in view, the prior plane if there is one (see the top).
-  bool estimate(const Cloud& cloud, FoundPlane& found);
+  // Estimates the floor; with no floor in view, the prior plane if there is one (see the top), and
+  // why no floor was found in *no_floor (else empty).
+  bool estimate(const Cloud& cloud, FoundPlane& found, std::string* no_floor);
   FloorPrior floorPrior(const std::string& camera_frame, const ros::Time& stamp);
   bool estimateReplacingPrior();
   bool reestimate(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response);
@@ -286,8 +287,9 @@ GroundInitialization::FloorPrior GroundInitialization::floorPrior(const std::str
   return prior;
 }
 
-bool GroundInitialization::estimate(const Cloud& cloud, FoundPlane& found)
+bool GroundInitialization::estimate(const Cloud& cloud, FoundPlane& found, std::string* no_floor)
 {
+  no_floor->clear();
   GroundPlaneEstimatorParams params = estimator_params_;
   const FloorPrior prior = floorPrior(cloud.header.frame_id, pcl_conversions::fromPCL(cloud.header.stamp));
   params.height_prior = prior.height;
@@ -325,14 +327,11 @@ bool GroundInitialization::estimate(const Cloud& cloud, FoundPlane& found)
     why << "; the largest level plane in view is " << seen.coefficients[3] << " m below the sensor (" << seen_inliers
         << " points: a table or a seat, or a wrong ~sensor_height?), not published";
   if (!prior.plane.source.empty())
-  {
-    why << "; publishing the " << prior.plane.source << " instead";
     found = prior.plane;
-  }
   else
     why << "; no prior plane to fall back on (give ~sensor_height with ~up_axis, or link ~base_frame '" << base_frame_
         << "' to the camera in tf)";
-  ROS_WARN("ground_initialization: %s", why.str().c_str());
+  *no_floor = why.str();
   return !found.source.empty();
 }
 
@@ -382,7 +381,13 @@ bool GroundInitialization::initialize()
     else if (mode_ == "click")
       ROS_WARN("ground_initialization: no display for clicking (DISPLAY unset); estimating the plane instead");
     if (found.source.empty())
-      estimate(*cloud, found);
+    {
+      std::string no_floor;
+      if (estimate(*cloud, found, &no_floor) && isPrior(found))
+        no_floor += "; publishing the " + found.source + " instead";
+      if (!no_floor.empty())
+        ROS_WARN("ground_initialization: %s", no_floor.c_str());
+    }
   }
   if (found.source.empty() || !found.plane.valid())
   {
@@ -437,14 +442,20 @@ bool GroundInitialization::reestimate(std_srvs::Trigger::Request&, std_srvs::Tri
   FoundPlane found;
   const FoundPlane current = currentPlane();
   // An estimated plane is worth more than the prior: a view without floor does not replace it.
-  response.success = cloud && estimate(*cloud, found) && (!isPrior(found) || current.source.empty() || isPrior(current));
+  std::string no_floor;
+  response.success = cloud && estimate(*cloud, found, &no_floor) &&
+                     (!isPrior(found) || current.source.empty() || isPrior(current));
+  if (response.success && isPrior(found))
+    no_floor += "; publishing the " + found.source + " instead";
+  if (!no_floor.empty())
+    ROS_WARN("ground_initialization: %s", no_floor.c_str());
   if (response.success)
   {
     accept(found);
     response.message = "new ground plane " + planeText(found.plane) + " in '" + found.frame_id + "' (" + found.source + ")";
   }
   else
-    response.message = "no floor found in the next cloud (see the log); the previous plane stays";
+    response.message = (no_floor.empty() ? std::string("no cloud") : no_floor) + "; the previous plane stays";
   return true;
 }
 
@@ -452,7 +463,8 @@ bool GroundInitialization::republish(std_srvs::Trigger::Request&, std_srvs::Trig
 {
   const FoundPlane current = currentPlane();
   response.success = !current.source.empty();
-  response.message = response.success ? "re-published " + planeText(current.plane) : "no ground plane yet";
+  response.message =
+      response.success ? "re-published " + planeText(current.plane) + " (" + current.source + ")" : "no ground plane yet";
   if (response.success)
     publish();
   return true;
@@ -486,7 +498,12 @@ bool GroundInitialization::estimateReplacingPrior()
 {
   const RosCloudConstPtr cloud = waitForCloud(nh_);
   FoundPlane found;
-  if (!cloud || !estimate(*cloud, found) || isPrior(found))
+  std::string no_floor;
+  const bool estimated = cloud && estimate(*cloud, found, &no_floor) && !isPrior(found);
+  if (!no_floor.empty())  // retried every 5 s while the floor stays out of view
+    ROS_WARN_THROTTLE(60.0, "ground_initialization: %s; the %s stays (trying again every 5 s)", no_floor.c_str(),
+                      currentPlane().source.c_str());
+  if (!estimated)
     return false;
   accept(found);
   return true;

@@ -6,10 +6,13 @@ floor that returns no depth, so the only level planes in the clouds are table to
   publishes nothing (a height alone does not fix the plane of a tilted sensor);
 - given tf (the bag's base_link -> camera) or ~up_axis, it publishes the prior plane instead, never a
   table's: every plane it publishes is within 0.1 m of the true sensor height;
+- with ~keep_alive, the prior gives way to the estimated floor once a floor comes into view;
 - the detection module in estimate mode with tf detects the people on the shiny floor where they are.
 """
 import bisect
 import re
+import subprocess
+import time
 
 import pytest
 
@@ -132,3 +135,35 @@ def test_detection_in_estimate_mode_with_tf_finds_the_people_on_the_shiny_floor(
     assert share >= MIN_MATCHED_SHARE, \
         f'{matched} of {required} visible people detected within {POSITION_TOLERANCE} m ({share:.0%}); ' \
         f'nearest-detection errors (m): {sorted(round(e, 2) for e in errors)}'
+
+
+def wait_for_plane(ros, node, source, timeout):
+    """The ~republish answer once the node's plane comes from `source`."""
+    deadline = time.monotonic() + timeout
+    while True:
+        assert node.running(), f'{node.name} exited:\n{node.log_tail()}'
+        completed = subprocess.run(['rosservice', 'call', '--wait', '/camera/ground_initialization/republish'],
+                                   env=ros.env(), capture_output=True, text=True, timeout=timeout)
+        if f'({source})' in completed.stdout:
+            return completed.stdout
+        assert time.monotonic() < deadline, f'no plane from {source} within {timeout:.0f} s: {completed.stdout}' \
+                                            f'{completed.stderr}\n{node.log_tail()}'
+        time.sleep(0.5)
+
+
+def test_with_keep_alive_the_prior_gives_way_to_the_floor_once_it_is_in_view(tmp_path, scenario):
+    from rgbd_people_tracking.architecture.ros_session import RosSession
+    from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+    matte = rendered_scenario('ci_short')  # the same mount, a floor that returns depth
+    with RosSession(tmp_path / 'kept') as ros:
+        shiny = ros.start('shiny', ['rosbag', 'play', '--loop', '--quiet', str(scenario.bag), '--topics',
+                                    '/camera/depth_registered/points', '/tf_static', '__name:=shiny'])
+        node = ros.start('kept', NODE + ['_keep_alive:=true'])
+        prior = wait_for_plane(ros, node, 'prior from tf (base_link)', 40.0)
+        shiny.stop(timeout=10.0)
+        ros.start('matte', ['rosbag', 'play', '--loop', '--quiet', str(matte.bag), '--topics',
+                            '/camera/depth_registered/points', '__name:=matte'])
+        estimated = wait_for_plane(ros, node, 'estimated', 40.0)
+        assert node.running(), 'keep_alive: the node must stay up'
+    offsets = [float(re.search(r'\[(?:-?[\d.]+ ){3}(-?[\d.]+)\]', text).group(1)) for text in (prior, estimated)]
+    assert all(abs(d - SENSOR_HEIGHT) < 0.1 for d in offsets), f'planes at {offsets}'
