@@ -201,4 +201,25 @@ TrackArray trackArrayToMsg(const std::vector<TrackOutput>& tracks, const std_msg
     array.tracks.push_back(trackToMsg(t));
   return array;
 }
+geometry_msgs::PoseArray confirmedTrackPoses(const TrackArray& tracks)
+{
+  geometry_msgs::PoseArray poses;
+  poses.header = tracks.header;
+  for (const Track& t : tracks.tracks)
+  {
+    if (t.state == Track::NEW)
+      continue;
+    geometry_msgs::Pose pose;
+    pose.position = t.position;
+    pose.orientation.w = 1.0;
+    if (std::hypot(t.velocity.x, t.velocity.y) >= kMinSpeedForHeading)
+    {
+      const double yaw = std::atan2(t.velocity.y, t.velocity.x);
+      pose.orientation.z = std::sin(yaw / 2);
+      pose.orientation.w = std::cos(yaw / 2);
+    }
+    poses.poses.push_back(pose);
+  }
+  return poses;
+}
 }  // namespace rgbd_people_tracking

@@ -106,6 +106,7 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   restoreAfterRestart();
 
   results_pub_ = nh_.advertise<TrackArray>("/tracker/results", 10);
+  poses_pub_ = nh_.advertise<geometry_msgs::PoseArray>("/tracker/poses", 10);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/tracker/markers", 10);
   image_pub_ = nh_.advertise<sensor_msgs::Image>("/tracker/image", 2);
   if (!image_topic.empty())
@@ -346,6 +347,7 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
   // Before the ids reach anyone; only a new id or sensor costs a call to the master.
   saveRestartState(next_track_id, nullptr, sensor_names.get());
   results_pub_.publish(results);
+  poses_pub_.publish(confirmedTrackPoses(*results));
   if (image_pub_.getNumSubscribers() > 0)
     publishImage(*results, *detections);
 }

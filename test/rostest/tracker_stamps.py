@@ -4,6 +4,8 @@ nodelet, stamped with the wall clock); one frame stamped 1 s late and one stampe
 come in between. Neither may reset the tracker: the ids on /tracker/results stay the same, no new
 track starts, no result is stamped with an outlier's stamp, and /rosout names each outlier once. A clock that really jumps back (twice, the
 second right after another warning) resets the tracker each time, and each reset is logged.
+/tracker/poses carries, with every result, the confirmed tracks' positions in their order, headed
+along their velocity.
 """
 import math
 import re
@@ -14,6 +16,7 @@ import unittest
 import rosnode
 import rospy
 import rostest
+from geometry_msgs.msg import PoseArray
 from rosgraph_msgs.msg import Log
 
 from rgbd_people_tracking.msg import Detection, DetectionArray, TrackArray
@@ -30,12 +33,14 @@ PEOPLE = [((-1.5, 2.0), (0.4, 0.0)), ((0.0, 3.5), (0.0, 0.3)), ((1.5, 2.5), (-0.
 
 class TrackerStamps(unittest.TestCase):
     def setUp(self):
-        self.log, self.results = [], []
+        self.log, self.results, self.poses = [], [], []
         rospy.Subscriber('/rosout', Log, self.log.append, queue_size=500)
         rospy.Subscriber('/tracker/results', TrackArray, self.results.append, queue_size=100)
+        rospy.Subscriber('/tracker/poses', PoseArray, self.poses.append, queue_size=100)
         self.publisher = rospy.Publisher('/detector/output', DetectionArray, queue_size=20)
         wait_for_graph(subscribed=['/detector/output'], published=['/tracker/results'],
-                       subscribed_by=[('/tracker/results', rospy.get_name()), ('/rosout', rospy.get_name())])
+                       subscribed_by=[('/tracker/results', rospy.get_name()), ('/tracker/poses', rospy.get_name()),
+                                      ('/rosout', rospy.get_name())])
         time.sleep(0.5)
         self.start = time.time()
 
@@ -96,6 +101,45 @@ class TrackerStamps(unittest.TestCase):
         ahead = float(re.search(r'([0-9.]+) s ahead of the clock', future[0]).group(1))
         self.assertAlmostEqual(ahead, 11 * 86400, delta=2.0, msg=future[0])
         self.assertEqual(self.logged('resetting the tracker'), [])
+        self.check_poses_follow_the_results()
+
+    def check_poses_follow_the_results(self):
+        poses_by_stamp = {p.header.stamp: p for p in self.poses}
+        for result in self.results:
+            poses = poses_by_stamp.get(result.header.stamp)
+            self.assertIsNotNone(poses, f'no /tracker/poses stamped {result.header.stamp.to_sec():.3f}')
+            self.assertEqual(poses.header.frame_id, result.header.frame_id)
+            confirmed = [t for t in result.tracks if t.state != t.NEW]
+            self.assertEqual([(p.position.x, p.position.y) for p in poses.poses],
+                             [(t.position.x, t.position.y) for t in confirmed])
+            for pose, track in zip(poses.poses, confirmed):
+                q = pose.orientation
+                self.assertAlmostEqual(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2, 1.0, places=6)
+                self.assertAlmostEqual(q.x, 0.0)
+                self.assertAlmostEqual(q.y, 0.0)
+                if math.hypot(track.velocity.x, track.velocity.y) < 0.1:
+                    self.assertAlmostEqual(q.w, 1.0, msg=f'track {track.id} nearly still: identity expected')
+                else:
+                    self.assertAlmostEqual(self.yaw(q), math.atan2(track.velocity.y, track.velocity.x), places=5)
+        # Each person's pose, at the end, points the way that person walks.
+        last = poses_by_stamp[self.results[-1].header.stamp].poses
+        self.assertEqual(len(last), len(PEOPLE))
+        walking_directions = [math.atan2(vy, vx) for _, (vx, vy) in PEOPLE]
+        for pose in last:
+            closest = min(range(len(PEOPLE)), key=lambda i: math.dist(
+                (pose.position.x, pose.position.y), self.true_position(i, self.results[-1].header.stamp)))
+            error = abs(math.remainder(self.yaw(pose.orientation) - walking_directions[closest], 2 * math.pi))
+            self.assertLess(error, 0.5, f'person {closest} walks at {walking_directions[closest]:.2f} rad, '
+                                        f'its pose is headed {self.yaw(pose.orientation):.2f} rad')
+
+    @staticmethod
+    def yaw(q):
+        return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y ** 2 + q.z ** 2))
+
+    def true_position(self, person, stamp):
+        (x0, y0), (vx, vy) = PEOPLE[person]
+        t = stamp.to_sec() - self.start
+        return x0 + vx * t, y0 + vy * t
 
     def test_two_clock_jumps_back_reset_twice_and_both_are_logged(self):
         self.walk(1.5)

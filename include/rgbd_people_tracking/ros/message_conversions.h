@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <geometry_msgs/PoseArray.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <std_msgs/Header.h>
 #include <string>
@@ -36,6 +37,14 @@ std::vector<TrackerDetection> trackerDetectionsFromMsg(const DetectionArray& arr
 
 Track trackToMsg(const TrackOutput& track);
 TrackArray trackArrayToMsg(const std::vector<TrackOutput>& tracks, const std_msgs::Header& header);
+
+// Below this speed (m/s) a person's walking direction is noise: the pose keeps the identity orientation.
+constexpr double kMinSpeedForHeading = 0.1;
+
+// The confirmed (not NEW) tracks as poses for consumers that do not read our messages (planners,
+// costmap layers, rviz's PoseArray display): floor position, yaw along the velocity, in the
+// order of `tracks` and with its header.
+geometry_msgs::PoseArray confirmedTrackPoses(const TrackArray& tracks);
 
 // The image box of a person `height` tall standing at `floor_position` (fixed frame), in a camera at
 // `sensor_from_fixed`; empty when the person is behind the camera or outside the image.

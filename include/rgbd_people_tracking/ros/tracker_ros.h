@@ -51,7 +51,7 @@ private:
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Subscriber detections_sub_, image_sub_;
-  ros::Publisher results_pub_, markers_pub_, image_pub_, diagnostics_pub_;
+  ros::Publisher results_pub_, poses_pub_, markers_pub_, image_pub_, diagnostics_pub_;
   ros::WallTimer diagnostics_timer_;
   InputGuard input_guard_;  // checks the images; its refusal counts join the diagnostics
   double predicted_box_timeout_ = 0.0;
