@@ -71,9 +71,21 @@ DepthImageVoxelFilterRos::DepthImageVoxelFilterRos(ros::NodeHandle nh, ros::Node
   depth_sub_.subscribe(nh_, "depth_registered/image_raw", 2);
   info_sub_.subscribe(nh_, "depth_registered/camera_info", 2);
   rgb_sub_.subscribe(nh_, "rgb/image_color", 2);
+  watchInput(depth_sub_, "sensor_msgs/Image");
+  watchInput(info_sub_, "sensor_msgs/CameraInfo");
+  watchInput(rgb_sub_, "sensor_msgs/Image");
   sync_ = std::make_unique<message_filters::Synchronizer<SyncPolicy>>(SyncPolicy(queue_size), depth_sub_, info_sub_,
                                                                        rgb_sub_);
   sync_->registerCallback(&DepthImageVoxelFilterRos::imagesCallback, this);
+}
+
+template <typename Message>
+void DepthImageVoxelFilterRos::watchInput(message_filters::Subscriber<Message>& subscriber, const std::string& type)
+{
+  // Each input on its own: the synchronized callback alone could not tell which one is missing.
+  const std::string topic = subscriber.getTopic();
+  guard_->watch(topic, type);
+  subscriber.registerCallback([guard = guard_, topic](const boost::shared_ptr<const Message>&) { guard->received(topic); });
 }
 
 void DepthImageVoxelFilterRos::imagesCallback(const ImageEvent& depth_event, const CameraInfoEvent& info_event,

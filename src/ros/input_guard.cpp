@@ -60,9 +60,88 @@ std::string senderOf(const ros::M_string& connection_header)
   return caller == connection_header.end() || caller->second.empty() ? "unknown sender" : caller->second;
 }
 
-InputGuard::InputGuard(std::string stage, uint64_t max_points, uint64_t max_image_pixels)
-  : stage_(std::move(stage)), max_points_(max_points), max_image_pixels_(max_image_pixels)
+InputGuard::InputGuard(std::string stage, uint64_t max_points, uint64_t max_image_pixels, double input_timeout)
+  : stage_(std::move(stage)), max_points_(max_points), max_image_pixels_(max_image_pixels), input_timeout_(input_timeout)
 {
+}
+
+namespace
+{
+constexpr double kSilentInputWarningPeriod = 30.0;  // s between two warnings about one silent input
+
+// The published topics of `type` but the stage's own (under `own_namespace`), as a list for a
+// message; asks the master without waiting for it (ros::master::getTopics would block this
+// stage's timer for as long as the master is down).
+std::string publishedTopicsOfType(const std::string& type, const std::string& own_namespace)
+{
+  XmlRpc::XmlRpcValue request, result, payload;
+  request[0] = ros::this_node::getName();
+  request[1] = std::string();
+  if (!ros::master::execute("getPublishedTopics", request, result, payload, false))
+    return "(the master is unreachable)";
+  std::string topics;
+  for (int i = 0; i < payload.size(); ++i)
+    if (std::string(payload[i][1]) == type && std::string(payload[i][0]).rfind(own_namespace + "/", 0) != 0)
+      topics += (topics.empty() ? "" : ", ") + std::string(payload[i][0]);
+  return topics.empty() ? "none" : topics;
+}
+}  // namespace
+
+void InputGuard::watch(const std::string& topic, const std::string& type, bool latched)
+{
+  std::lock_guard<std::mutex> lock(inputs_mutex_);
+  WatchedInput& input = inputs_[topic];
+  input.type = type;
+  input.latched = latched;
+  input.last_message = ros::WallTime::now();
+}
+
+void InputGuard::received(const std::string& topic)
+{
+  std::lock_guard<std::mutex> lock(inputs_mutex_);
+  const auto input = inputs_.find(topic);
+  if (input == inputs_.end())
+    return;
+  ++input->second.messages;
+  input->second.last_message = ros::WallTime::now();
+}
+
+std::vector<diagnostic_msgs::DiagnosticStatus> InputGuard::checkInputs()
+{
+  std::vector<diagnostic_msgs::DiagnosticStatus> statuses;
+  const ros::WallTime now = ros::WallTime::now();
+  std::lock_guard<std::mutex> lock(inputs_mutex_);
+  for (auto& [topic, input] : inputs_)
+  {
+    diagnostic_msgs::DiagnosticStatus status;
+    status.name = "rgbd_people_tracking: " + stage_ + " input " + topic;
+    status.hardware_id = topic;  // the stage's own statuses carry its name
+    const double silent = (now - input.last_message).toSec();
+    const std::string silence = "no data on " + topic + " for " + std::to_string(static_cast<int>(silent)) + " s";
+    if (silent <= input_timeout_ || (input.latched && input.messages > 0))
+    {
+      status.level = diagnostic_msgs::DiagnosticStatus::OK;
+      status.message = input.messages > 0 ? "receiving data on " + topic : "waiting for data on " + topic;
+    }
+    else
+    {
+      status.level = input.messages == 0 ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::STALE;
+      status.message = silence + (input.messages == 0 ? "" : " (it had " + std::to_string(input.messages) + " messages)");
+      if (input.last_warning.isZero() || (now - input.last_warning).toSec() >= kSilentInputWarningPeriod)
+      {
+        input.last_warning = now;
+        ROS_WARN("%s: %s%s; published topics of type %s: %s", stage_.c_str(), silence.c_str(),
+                 input.messages == 0 ? " since it started listening" : ", after it had data",
+                 input.type.c_str(), publishedTopicsOfType(input.type, stage_).c_str());
+      }
+    }
+    diagnostic_msgs::KeyValue messages;
+    messages.key = "messages";
+    messages.value = std::to_string(input.messages);
+    status.values.push_back(messages);
+    statuses.push_back(status);
+  }
+  return statuses;
 }
 
 bool InputGuard::accept(const sensor_msgs::PointCloud2& cloud, const std::string& topic, const std::string& sender)
@@ -90,7 +169,8 @@ bool InputGuard::acceptUnless(const InputCheck& problem, const std::string& topi
 std::shared_ptr<InputGuard> loadInputGuard(const ros::NodeHandle& private_nh)
 {
   const ParamReader params(private_nh);
-  return std::make_shared<InputGuard>(private_nh.getNamespace(), loadMaxCloudPoints(params), loadMaxImagePixels(params));
+  return std::make_shared<InputGuard>(private_nh.getNamespace(), loadMaxCloudPoints(params), loadMaxImagePixels(params),
+                                      loadInputTimeout(params));
 }
 
 void InputGuard::refuse(const std::string& topic, const std::string& sender, const InputProblem& problem)
@@ -130,6 +210,8 @@ void InputGuard::publishDiagnostics(ros::NodeHandle nh)
     diagnostic_msgs::DiagnosticArray array;
     array.header.stamp = ros::Time::now();
     array.status.push_back(diagnostics());
+    for (diagnostic_msgs::DiagnosticStatus& input : checkInputs())
+      array.status.push_back(std::move(input));
     diagnostics_pub_.publish(array);
   });
 }

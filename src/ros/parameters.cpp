@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "rgbd_people_tracking/detection/input_validation.h"
+#include "rgbd_people_tracking/ros/input_guard.h"
 
 namespace rgbd_people_tracking
 {
@@ -122,6 +123,11 @@ uint64_t loadMaxImagePixels(const ParamReader& params)
 {
   return static_cast<uint64_t>(params.getInt("max_image_pixels", static_cast<int>(kDefaultMaxImagePixels), 1,
                                              std::numeric_limits<int>::max()));
+}
+
+double loadInputTimeout(const ParamReader& params)
+{
+  return params.getDouble("input_timeout", kDefaultInputTimeout, 0.1, 3600.0);
 }
 
 GroundGuardParams loadGroundGuardParams(const ParamReader& params)

@@ -75,8 +75,13 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
   input_guard_->publishDiagnostics(nh_);
   image_sub_ = nh_.subscribe("rgb/image_color", 5, &PeopleDetectorRos::imageCallback, this);
   info_sub_ = nh_.subscribe("rgb/camera_info", 1, &PeopleDetectorRos::cameraInfoCallback, this);
+  input_guard_->watch(image_sub_.getTopic(), "sensor_msgs/Image");
+  input_guard_->watch(info_sub_.getTopic(), "sensor_msgs/CameraInfo");
   if (ground_source_ == "topic")
+  {
     ground_sub_ = nh_.subscribe("ground_initialization/output", 1, &PeopleDetectorRos::groundCallback, this);
+    input_guard_->watch(ground_sub_.getTopic(), "rgbd_people_tracking/GroundPlaneStamped", true);
+  }
 
   tf_filter_ = std::make_unique<tf2_ros::MessageFilter<Cloud>>(tf_buffer_, fixed_frame_, 5, nh_);
   tf_filter_->registerCallback(boost::bind(&PeopleDetectorRos::cloudCallback, this, boost::placeholders::_1));
@@ -85,8 +90,14 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
                            "%.3f; dropping the cloud", cloud->header.frame_id.c_str(), fixed_frame_.c_str(),
                       pcl_conversions::fromPCL(cloud->header.stamp).toSec());
   });
+  const std::string cloud_topic = nh_.resolveName("voxel_grid/output");
+  input_guard_->watch(cloud_topic, "sensor_msgs/PointCloud2");
   cloud_sub_ = subscribeCheckedCloud(
-      nh_, "voxel_grid/output", 2, [this](const ros::MessageEvent<const Cloud>& event) { tf_filter_->add(event); },
+      nh_, cloud_topic, 2,
+      [this, cloud_topic](const ros::MessageEvent<const Cloud>& event) {
+        input_guard_->received(cloud_topic);
+        tf_filter_->add(event);
+      },
       input_guard_);
 }
 
@@ -115,6 +126,7 @@ void PeopleDetectorRos::reconfigure(PeopleDetectorConfig& config, uint32_t)
 void PeopleDetectorRos::imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event)
 {
   const sensor_msgs::ImageConstPtr& image = event.getConstMessage();
+  input_guard_->received(image_sub_.getTopic());
   if (!input_guard_->accept(*image, image_sub_.getTopic(), event.getPublisherName()))
     return;
   RosCloudConstPtr pending;
@@ -135,6 +147,7 @@ void PeopleDetectorRos::imageCallback(const ros::MessageEvent<const sensor_msgs:
 
 void PeopleDetectorRos::cameraInfoCallback(const ros::MessageEvent<const sensor_msgs::CameraInfo>& event)
 {
+  input_guard_->received(info_sub_.getTopic());
   if (!input_guard_->accept(*event.getConstMessage(), info_sub_.getTopic(), event.getPublisherName()))
     return;
   std::lock_guard<std::mutex> lock(mutex_);
@@ -176,6 +189,7 @@ bool PeopleDetectorRos::acceptGround(const GroundPlane& plane, const std::string
 void PeopleDetectorRos::groundCallback(const ros::MessageEvent<const rgbd_people_tracking::GroundPlaneStamped>& event)
 {
   const rgbd_people_tracking::GroundPlaneStampedConstPtr& plane = event.getConstMessage();
+  input_guard_->received(ground_sub_.getTopic());
   const GroundPlane g = groundPlaneFromMsg(*plane);
   if (!acceptGround(g, plane->header.frame_id, ground_sub_.getTopic(), event.getPublisherName()))
     return;

@@ -73,7 +73,8 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   : nh_(nh)
   , private_nh_(private_nh)
   , tf_listener_(tf_buffer_)
-  , input_guard_(private_nh.getNamespace(), kDefaultMaxCloudPoints, loadMaxImagePixels(ParamReader(private_nh)))
+  , input_guard_(private_nh.getNamespace(), kDefaultMaxCloudPoints, loadMaxImagePixels(ParamReader(private_nh)),
+                 loadInputTimeout(ParamReader(private_nh)))
   , tracker_(loadTrackerParams(ParamReader(private_nh)))
 {
   const ParamReader params(private_nh_);
@@ -110,8 +111,12 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/tracker/markers", 10);
   image_pub_ = nh_.advertise<sensor_msgs::Image>("/tracker/image", 2);
   if (!image_topic.empty())
+  {
     image_sub_ = nh_.subscribe(image_topic, 5, &TrackerRos::imageCallback, this);
+    input_guard_.watch(image_sub_.getTopic(), "sensor_msgs/Image");
+  }
   detections_sub_ = nh_.subscribe("/detector/output", 20, &TrackerRos::detectionsCallback, this);
+  input_guard_.watch(detections_sub_.getTopic(), "rgbd_people_tracking/DetectionArray");
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &TrackerRos::publishDiagnostics, this);
 }
@@ -254,6 +259,8 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
     array.status.push_back(s);
   }
   array.status.push_back(input_guard_.diagnostics());
+  for (diagnostic_msgs::DiagnosticStatus& input : input_guard_.checkInputs())
+    array.status.push_back(std::move(input));
   lock.unlock();
   diagnostics_pub_.publish(array);
   saveRestartState(next_track_id, &live_tracks, nullptr);  // the count of tracks a crash would lose, once a second
@@ -278,6 +285,7 @@ void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
 
 void TrackerRos::imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event)
 {
+  input_guard_.received(image_sub_.getTopic());
   if (!input_guard_.accept(*event.getConstMessage(), image_sub_.getTopic(), event.getPublisherName()))
     return;
   std::lock_guard<std::mutex> lock(mutex_);
@@ -290,6 +298,7 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
 {
   ROS_DEBUG_NAMED("zero_copy", "tracker: receive detections %p stamp %lu", static_cast<const void*>(detections.get()),
                   static_cast<unsigned long>(detections->header.stamp.toNSec()));
+  input_guard_.received(detections_sub_.getTopic());
   if (detections->header.frame_id != fixed_frame_)
   {
     ROS_WARN_THROTTLE(5.0, "tracker: detections from '%s' are in frame '%s', not the fixed frame '%s'; ignoring them",

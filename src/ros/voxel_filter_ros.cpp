@@ -16,6 +16,7 @@ VoxelFilterRos::VoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh) :
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);  // the missing-field case is reported above
   output_pub_ = private_nh_.advertise<Cloud>("output", 1);
   cloud_sub_ = private_nh_.subscribe("input", 1, &VoxelFilterRos::cloudCallback, this);
+  input_guard_->watch(cloud_sub_.getTopic(), "sensor_msgs/PointCloud2");
 }
 
 void VoxelFilterRos::cloudCallback(const ros::MessageEvent<const sensor_msgs::PointCloud2>& event)
@@ -23,6 +24,7 @@ void VoxelFilterRos::cloudCallback(const ros::MessageEvent<const sensor_msgs::Po
   // The input arrives serialized (driver, bag, depth_image_proc), so checking its layout before
   // the conversion costs nothing; the output goes on as a shared pointer.
   const sensor_msgs::PointCloud2ConstPtr& message = event.getConstMessage();
+  input_guard_->received(cloud_sub_.getTopic());
   if (!input_guard_->accept(*message, cloud_sub_.getTopic(), event.getPublisherName()))
     return;
   bool has_rgb = false;

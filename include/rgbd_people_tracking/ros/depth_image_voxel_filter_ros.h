@@ -43,6 +43,9 @@ private:
   using CameraInfoEvent = ros::MessageEvent<const sensor_msgs::CameraInfo>;
   // Events, not bare messages, so a refusal can name the sender.
   void imagesCallback(const ImageEvent& depth, const CameraInfoEvent& info, const ImageEvent& rgb);
+  // Reports `subscriber`'s input (of ROS type `type`) when it stays silent.
+  template <typename Message>
+  void watchInput(message_filters::Subscriber<Message>& subscriber, const std::string& type);
 
   ros::NodeHandle nh_, private_nh_;
   message_filters::Subscriber<sensor_msgs::Image> depth_sub_, rgb_sub_;

@@ -20,6 +20,9 @@ double loadPredictedBoxTimeout(const ParamReader& params);
 uint64_t loadMaxCloudPoints(const ParamReader& params);
 uint64_t loadMaxImagePixels(const ParamReader& params);
 
+// `input_timeout`: s an input may stay silent before the stage reports it (InputGuard::watch).
+double loadInputTimeout(const ParamReader& params);
+
 // Which ground planes (from the topic, tf or the parameter) the detector accepts.
 struct GroundGuardParams
 {
