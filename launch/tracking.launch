@@ -6,6 +6,8 @@
   <arg name="bag" default="" doc="play this bag (with its clock) instead of live topics; empty: live sensor topics"/>
   <arg name="bag_rate" default="1.0" doc="rosbag play --rate"/>
   <arg name="bag_delay" default="2.0" doc="s before playing the bag, so that the graph is up"/>
+  <arg name="loop" default="false" doc="true: play the bag again and again (rosbag play --loop; the tracker resets when time jumps back)"/>
+  <arg name="bag_required" default="true" doc="true: the whole launch ends when the bag ends; false: the graph (and rviz) stay up after it"/>
   <arg name="use_sim_time" default="$(eval bag != '')" doc="true when a bag (played here or elsewhere) gives /clock; default: true when bag is set"/>
   <arg name="use_nodelets" default="true" doc="true: voxel filter, detector and tracker in one nodelet manager (zero copy); false: each in its own process"/>
   <arg name="manager" default="rgbd_people_tracking_manager" doc="name of the nodelet manager (global; one per host)"/>
@@ -29,8 +31,9 @@
   <arg name="frames_file" default="$(eval bag[:-4] + '.frames.txt' if bag.endswith('.bag') else '')" doc="frame list for tracks_file (a scenario's NAME.frames.txt); default: beside the bag"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
-  <node if="$(eval bag != '')" pkg="rosbag" type="play" name="player" output="$(arg output)" required="true"
-        args="--clock --quiet --delay=$(arg bag_delay) --rate=$(arg bag_rate) $(arg bag)"/>
+  <node if="$(eval bag != '')" pkg="rosbag" type="play" name="player" output="$(arg output)"
+        required="$(arg bag_required)"
+        args="$(eval '--clock --quiet --delay=%s --rate=%s %s%s' % (arg('bag_delay'), arg('bag_rate'), '--loop ' if loop else '', bag))"/>
 
   <node if="$(arg use_nodelets)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
         output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">

@@ -26,7 +26,8 @@ def test_every_argument_is_documented(launch_file):
 
 
 @pytest.mark.parametrize('argument', ['bag', 'use_nodelets', 'ground', 'sensor_height', 'depth_images', 'svm_file',
-                                      'respawn', 'tracks_file', 'follower', 'target_id', 'rviz'])
+                                      'respawn', 'tracks_file', 'follower', 'target_id', 'rviz', 'loop',
+                                      'bag_required'])
 def test_the_arguments_the_readme_uses_exist(argument):
     listing = ros_args(REPO / 'launch' / 'tracking.launch')
     assert any(line.strip().startswith(argument + ':') or line.strip().startswith(argument + ' (')
