@@ -16,6 +16,7 @@
   <arg name="ground_file" default="" doc="yaml ground plane to load (ground:=file)"/>
   <arg name="ground_output_file" default="" doc="yaml file to save the ground plane to"/>
   <arg name="sensor_height" default="-1" doc="ground:=estimate: the sensor's height over the floor (m); planes more than 0.5 m off are refused; -1: from tf, else unknown"/>
+  <arg name="up_axis" default="" doc="ground:=estimate: the sensor's up axis in its optical frame (-y landscape, x or -x portrait); given with sensor_height, a level mount whose prior plane is used when no floor is in view; empty: -y, and no such prior"/>
   <arg name="portrait" default="false" doc="sensor mounted vertically (images turned upright)"/>
   <arg name="svm_file" default="" doc="PCL-format HOG SVM (yaml) instead of OpenCV's default people detector"/>
   <arg name="confidence_threshold" default="" doc="HOG score a cluster needs to be a detection; empty: config/people_detector.yaml's"/>
@@ -50,6 +51,7 @@
       <param name="input_file" value="$(arg ground_file)"/>
       <param name="output_file" value="$(arg ground_output_file)"/>
       <param name="sensor_height" value="$(arg sensor_height)"/>
+      <param if="$(eval up_axis != '')" name="up_axis" value="$(arg up_axis)"/>
       <param name="base_frame" value="$(arg base_frame)"/>
       <param name="keep_alive" value="$(arg respawn)"/>
     </node>

@@ -16,6 +16,7 @@
   <arg name="ground" default="tf" doc="where the floor comes from: tf (base_frame z = 0), estimate (RANSAC on a cloud), click (three points), file (ground_file), auto"/>
   <arg name="ground_file" default="" doc="yaml ground plane to load (ground:=file)"/>
   <arg name="sensor_height" default="-1" doc="ground:=estimate: the sensor's height over the floor (m); planes more than 0.5 m off are refused; -1: from tf, else unknown"/>
+  <arg name="up_axis" default="" doc="ground:=estimate: the sensor's up axis in its optical frame (-y landscape, x or -x portrait); given with sensor_height, a level mount whose prior plane is used when no floor is in view; empty: -y, and no such prior"/>
   <arg name="portrait" default="false" doc="sensor mounted vertically (images turned upright)"/>
   <arg name="svm_file" default="" doc="PCL-format HOG SVM (yaml) instead of OpenCV's default people detector"/>
   <arg name="confidence_threshold" default="" doc="HOG score a cluster needs to be a detection; empty: config/people_detector.yaml's"/>
@@ -49,6 +50,7 @@
     <arg name="ground" value="$(arg ground)"/>
     <arg name="ground_file" value="$(arg ground_file)"/>
     <arg name="sensor_height" value="$(arg sensor_height)"/>
+    <arg name="up_axis" value="$(arg up_axis)"/>
     <arg name="portrait" value="$(arg portrait)"/>
     <arg name="svm_file" value="$(arg svm_file)"/>
     <arg name="confidence_threshold" value="$(arg confidence_threshold)"/>

@@ -21,6 +21,7 @@ from nav_msgs.msg import Odometry
 from .diff_drive import DiffDriveParams, DiffDriveSimulator
 from .geometry import quaternion_from_yaw
 from .params import params_from_mapping
+from ..node_help import exit_if_help
 
 # Small, fixed odometry covariance: the simulated pose is exact, but consumers divide by it.
 _POSE_VARIANCE = 1e-4
@@ -106,6 +107,7 @@ class DiffDriveSimNode:
 
 
 def main(argv=None):
+    exit_if_help(__doc__, argv)
     rospy.init_node("diff_drive_sim", argv=argv)
     try:
         node = DiffDriveSimNode()

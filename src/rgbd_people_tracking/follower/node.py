@@ -25,6 +25,7 @@ from .geometry import pose_from_transform
 from .params import FollowerParams
 from .person_follower import PersonFollower
 from .tracks import people_from_track_array
+from ..node_help import exit_if_help
 
 
 class _WallClockThrottle:
@@ -154,6 +155,7 @@ def _describe_request(target_id):
 
 
 def main(argv=None):
+    exit_if_help(__doc__, argv)
     rospy.init_node("person_follower", argv=argv)
     try:
         node = FollowerNode()

@@ -63,6 +63,7 @@ from . import frame_messages
 from .lockstep import STAMP_RESOLUTION_NS, LockstepClock, people_states
 from .renderer import ScenarioRenderer
 from .scenario import ScenarioError, load_scenario
+from ..node_help import exit_if_help
 
 WARMUP_STEP_NS = 10_000_000  # simulated time per /clock message while waiting for the graph (10 ms)
 WARMUP_WALL_PERIOD = 0.02  # wall s between them (half real time)
@@ -315,6 +316,7 @@ class SyntheticSensorNode:
 
 
 def main(argv=None):
+    exit_if_help(__doc__, argv)
     rospy.init_node('synthetic_sensor', argv=argv)
     summary_pub = rospy.Publisher('~summary', String, queue_size=1, latch=True)
     try:

@@ -22,6 +22,7 @@ import threading
 import time
 
 from . import evaluate, mot_files
+from ..node_help import exit_if_help
 
 
 class TracksRecorder:
@@ -47,6 +48,7 @@ class TracksRecorder:
 
 
 def main(argv=None):
+    exit_if_help(__doc__, argv)
     import rospy
     from rgbd_people_tracking.msg import TrackArray
 
