@@ -189,7 +189,7 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   };
 
   if (!ground.valid()) return fail(DetectionStatus::kInvalidGround, "the ground plane has a zero or non-finite normal");
-  const float sensor_height = std::fabs(ground.coefficients[3]) / ground.coefficients.head<3>().norm();
+  const float sensor_height = ground.sensorHeight();
   if (sensor_height < kMinSensorHeight)
     return fail(DetectionStatus::kInvalidGround, "the ground plane passes through the sensor");
   if (!(intrinsics.fx > 0 && intrinsics.fy > 0 && std::isfinite(intrinsics.cx) && std::isfinite(intrinsics.cy) &&

@@ -271,7 +271,7 @@ GroundInitialization::FloorPrior GroundInitialization::floorPrior(const std::str
   {
     const GroundPlane from_tf =
         groundPlaneFromTransform(tf2::transformToEigen(tf_buffer_.lookupTransform(camera_frame, base_frame_, stamp)));
-    const float height = std::fabs(from_tf.coefficients[3]) / from_tf.coefficients.head<3>().norm();
+    const float height = from_tf.sensorHeight();
     if (prior.height < 0.0f)
     {
       prior.height = height;

@@ -313,9 +313,9 @@ int main(int argc, char** argv)
   }
   VoxelFilter voxel_filter(voxel_params);
   Tracker tracker(tracker_params);
-  tracker.setWarningHandler([quiet](const std::string& w) {
+  tracker.setWarningHandler([quiet](TrackerWarning kind, const std::string& w) {
     if (!quiet)
-      std::cerr << "track_bag: tracker: " << w << "\n";
+      std::cerr << "track_bag: tracker (" << trackerWarningName(kind) << "): " << w << "\n";
   });
 
   std::ostringstream out;  // written in one go at the end (writeFileAtomically)

@@ -791,16 +791,6 @@ void Tracker::setWarningHandler(WarningHandler handler)
     impl_->warn = [](TrackerWarning, const std::string&) {};
 }
 
-void Tracker::setWarningHandler(std::function<void(const std::string&)> handler)
-{
-  if (handler)
-    impl_->warn = [handler = std::move(handler)](TrackerWarning, const std::string& message) { handler(message); };
-  else
-    setWarningHandler(nullptr);
-}
-
-void Tracker::setWarningHandler(std::nullptr_t) { setWarningHandler(WarningHandler()); }
-
 void Tracker::processFrame(double stamp, const std::string& sensor_frame,
                            const std::vector<TrackerDetection>& detections, double receive_time)
 {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <vector>
@@ -52,6 +53,9 @@ struct GroundPlane
     const float sign = coefficients[3] > 0.0f ? 1.0f : -1.0f;  // value at the sensor origin is d
     return sign * (coefficients.head<3>().dot(p) + coefficients[3]) / n;
   }
+
+  // Height of the sensor (the origin) above the floor.
+  float sensorHeight() const { return std::fabs(coefficients[3]) / coefficients.head<3>().norm(); }
 
   // Unit normal pointing up (from the floor towards the sensor).
   Eigen::Vector3f upNormal() const

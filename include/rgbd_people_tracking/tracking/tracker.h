@@ -175,11 +175,9 @@ public:
 
   // Warnings (dropped late detections, time going backwards, absurd values) go here, unthrottled,
   // with their kind; the ROS wrapper throttles each kind. By default they are printed on stderr;
-  // an empty handler (or nullptr) silences them. The second form drops the kind.
+  // an empty handler (or nullptr) silences them.
   using WarningHandler = std::function<void(TrackerWarning kind, const std::string& message)>;
   void setWarningHandler(WarningHandler handler);
-  void setWarningHandler(std::function<void(const std::string&)> handler);
-  void setWarningHandler(std::nullptr_t);
 
   // One frame of one sensor (possibly no detections). Frames may arrive out of order across
   // sensors; a frame off the timeline is held until confirmed or refused (see "Time" above).
