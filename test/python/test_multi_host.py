@@ -16,6 +16,11 @@ from rgbd_people_tracking.architecture.virtual_hosts import HUB, VirtualHosts, n
 from rgbd_people_tracking.harness import mot_files
 
 MAX_MOTA_GAP = 0.05
+# Registered depth images in (depth_image_voxel_filter), as a robot with three VGA sensors would run:
+# XYZRGB clouds are 9.8 MB per frame, 880 MB/s for three sensors, and pushing them through the virtual
+# network on a 2-core machine made the first second drop 10 % of a camera's frames, on one host as on
+# three. What is compared here is where the modules run, not how much the machine can copy.
+GRAPH_ARGS = {'depth_images': 'true'}
 
 
 def publisher_addresses(ros, topic):
@@ -40,11 +45,11 @@ def test_modules_on_three_hosts_track_like_one_host(tmp_path):
     with VirtualHosts(CAMERAS, tmp_path / 'net') as hosts:
         for host in CAMERAS:
             assert hosts.reachable(host, HUB), f'{host} cannot reach the hub'
-        spread = run_scenario(scenario, tmp_path / 'three_hosts', CAMERAS, hosts=hosts,
+        spread = run_scenario(scenario, tmp_path / 'three_hosts', CAMERAS, hosts=hosts, extra_args=GRAPH_ARGS,
                               during_play=ask_where_modules_run)
         seen = {h: hosts.address(h) for h in CAMERAS}
     # The same graph, everything on this one host (loopback).
-    single = run_scenario(scenario, tmp_path / 'one_host', CAMERAS)
+    single = run_scenario(scenario, tmp_path / 'one_host', CAMERAS, extra_args=GRAPH_ARGS)
 
     assert spread.notes['publishers'] == sorted(seen.values()), \
         f'/detector/output publishers {spread.notes["publishers"]} are not the sensor hosts {seen}'
