@@ -6,7 +6,12 @@ evaluator, then prints markdown tables and writes them, with pictures, into
 $RGBD_PT_ARTIFACTS/bench/accuracy (default ./artifacts/bench/accuracy).
 
     benchmark_accuracy [--scenarios simple complex obstacles three_sensors crossing side_by_side]
-                       [--frames N] [--no-ablation]
+                       [--frames N] [--no-ablation] [--generated evaluation|tuning|both|none]
+
+Generated scenes (harness/scenario_generator.py): one scenario per seed, nobody tuned on. The
+evaluation seeds are only ever scored; the tuning seeds are the ones to look at while changing the
+detector or the tracker. Their table gives mean and worst MOTA per seed set, their picture one bar
+per seed (generated_seeds.png).
 
 Ablation (paper: "motion only, motion + detector confidence, all three terms"): the tracker's
 association weights are switched off through `track_bag --set tracker.KEY=VALUE`. `crossing` and
@@ -39,10 +44,12 @@ def run_track_bag(bag, out, settings):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog='benchmark_accuracy', description=__doc__.split('\n')[0])
-    parser.add_argument('--scenarios', nargs='+',
+    parser.add_argument('--scenarios', nargs='*',
                         default=['simple', 'complex', 'obstacles', 'three_sensors', *ABLATION_CASES])
     parser.add_argument('--frames', type=int, help='only the first N frames of each scenario')
     parser.add_argument('--no-ablation', action='store_true')
+    parser.add_argument('--generated', choices=('evaluation', 'tuning', 'both', 'none'), default='evaluation',
+                        help='generated scenes to score as well (default: the evaluation seeds)')
     args = parser.parse_args(argv)
 
     from .harness import clear_mot, evaluate, mot_files, plots
@@ -77,24 +84,73 @@ def main(argv=None):
                                           title=f'{name}: who is where, motion only vs all three terms')
             print(f'    wrote {picture}', file=sys.stderr, flush=True)
 
-    lines = ['## Table 3 / Table 6: CLEAR MOT of the full tracker (offline `track_bag`, deterministic)', '',
+    lines = [] if not results else [
+             '## Table 3 / Table 6: CLEAR MOT of the full tracker (offline `track_bag`, deterministic)', '',
              evaluate.format_table(results), '',
              '| sequence | paper MOTP % | paper MOTA % | paper FP % | paper FN % | paper ID sw |',
              '|---|---:|---:|---:|---:|---:|']
     for r in results:
         if r.name in PAPER_TABLE3:
             lines.append(f'| {r.name} | ' + ' | '.join(str(v) for v in PAPER_TABLE3[r.name]) + ' |')
-    if not args.no_ablation:
+    if ablation and not args.no_ablation:
         lines += ['', '## Ablation: association terms (MOTA % / ID switches)', '',
                   '| sequence | ' + ' | '.join(ABLATIONS) + ' |', '|---|' + '---:|' * len(ABLATIONS)]
         for name, by_label in ablation.items():
             cells = [f'{100 * by_label[label].mota:.1f} / {by_label[label].num_switches}' for label in ABLATIONS]
             lines.append(f'| {name} | ' + ' | '.join(cells) + ' |')
+    if args.generated != 'none':
+        lines += ['', *generated_scenes_report(args.generated, args.frames, out)]
     report = '\n'.join(lines) + '\n'
     (out / 'accuracy.md').write_text(report)
     print(report)
     print(f'written to {out}', file=sys.stderr)
     return 0
+
+
+def generated_scenes_report(which, frames, out):
+    """Score the generated scenes of the chosen seed set(s); markdown lines and a picture."""
+    from .harness import clear_mot, mot_files, plots
+    from .harness.scenario_cache import rendered_scenario
+    from .harness.scenario_generator import EVALUATION_SEEDS, TUNING_SEEDS, generated_scenario_file
+
+    sets = [(label, seeds) for label, seeds in (('tuning', TUNING_SEEDS), ('evaluation', EVALUATION_SEEDS))
+            if which in (label, 'both')]
+    total = sum(len(seeds) for _, seeds in sets)
+    scored_sets, done = [], 0
+    for label, seeds in sets:
+        scored = []
+        for seed in seeds:
+            done += 1
+            print(f'[generated {done}/{total}] {label} seed {seed}: rendering (cached when unchanged), tracking',
+                  file=sys.stderr, flush=True)
+            scenario = rendered_scenario(str(generated_scenario_file(seed)), frames=frames, progress=False)
+            tracks_path = out / f'generated_{seed}.tracks.txt'
+            run_track_bag(scenario.bag, tracks_path, [])
+            scored.append((seed, clear_mot.evaluate_sequence(
+                mot_files.read_ground_truth(scenario.ground_truth), mot_files.read_tracks(tracks_path),
+                name=f'generated_{seed}', frames=[f.frame for f in mot_files.read_frames_file(scenario.frames)])))
+        scored_sets.append((label, scored))
+    picture = out / 'generated_seeds.png'
+    plots.save_seed_scores(picture, scored_sets, title='MOTA per generated scene (offline track_bag, defaults)')
+    print(f'    wrote {picture}', file=sys.stderr, flush=True)
+    lines = ['## Generated scenes (seeds never tuned on: `evaluation`; looked at while tuning: `tuning`)', '',
+             '| seeds | scenes | mean MOTA % | worst MOTA % (seed) | mean MOTP % | FP % | FN % | ID sw |',
+             '|---|---:|---:|---:|---:|---:|---:|---:|']
+    for label, scored in scored_sets:
+        results = [r for _, r in scored]
+        worst_seed, worst = min(scored, key=lambda item: item[1].mota)
+        total_result = clear_mot.sum_results(results)
+        lines.append(f'| {label} {scored[0][0]}-{scored[-1][0]} | {len(scored)} | '
+                     f'{100 * sum(r.mota for r in results) / len(results):.1f} | {100 * worst.mota:.1f} ({worst_seed}) | '
+                     f'{100 * sum(r.motp for r in results) / len(results):.1f} | '
+                     f'{100 * total_result.false_positive_rate:.1f} | {100 * total_result.miss_rate:.1f} | '
+                     f'{total_result.num_switches} |')
+    lines += ['', '| seed | set | people | MOTA % | FP % | FN % | ID sw |', '|---|---|---:|---:|---:|---:|---:|']
+    for label, scored in scored_sets:
+        for seed, r in scored:
+            lines.append(f'| {seed} | {label} | {r.num_gt_tracks} | {100 * r.mota:.1f} | '
+                         f'{100 * r.false_positive_rate:.1f} | {100 * r.miss_rate:.1f} | {r.num_switches} |')
+    return lines
 
 
 if __name__ == '__main__':

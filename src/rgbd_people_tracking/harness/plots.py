@@ -256,3 +256,34 @@ def save_contact_sheet(path, frames, images, ground_truth, tracks, result, min_v
                 (6, 17), cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
     if not cv2.imwrite(str(path), np.vstack([sheet, legend])):
         raise OSError(f'cannot write {path}')
+
+
+def save_seed_scores(path, scored_sets, title=''):
+    """MOTA per generated scenario: one bar per seed, a group per seed set (tuning, evaluation), the
+    set's mean as a dashed line. scored_sets: [(label, [(seed, ClearMotResult)])]."""
+    figure = Figure(figsize=(12, 4))
+    axes = figure.add_subplot(1, 1, 1)
+    position, ticks, labels = 0, [], []
+    for colour, (label, scored) in zip(('tab:grey', 'tab:blue'), scored_sets):
+        start = position
+        for seed, result in scored:
+            axes.bar(position, 100 * result.mota, color=colour)
+            ticks.append(position)
+            labels.append(str(seed))
+            position += 1
+        if scored:
+            mean = 100 * sum(r.mota for _, r in scored) / len(scored)
+            axes.hlines(mean, start - 0.4, position - 0.6, colors=colour, linestyles='--',
+                        label=f'{label}: mean {mean:.1f} %, worst {100 * min(r.mota for _, r in scored):.1f} %')
+        position += 1
+    axes.set_xticks(ticks)
+    axes.set_xticklabels(labels, rotation=90, fontsize=8)
+    axes.set_xlabel('seed')
+    axes.set_ylabel('MOTA %')
+    axes.set_ylim(min([0.0] + [100 * r.mota for _, scored in scored_sets for _, r in scored]), 100)
+    axes.grid(True, axis='y', linewidth=0.3)
+    if axes.get_legend_handles_labels()[0]:
+        axes.legend(loc='lower right', fontsize=8)
+    figure.suptitle(title)
+    figure.tight_layout()
+    _save(figure, path)

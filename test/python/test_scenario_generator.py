@@ -1,0 +1,81 @@
+"""Generated scenes (harness/scenario_generator.py): reproducible from their seed, valid scenarios,
+tuning and evaluation seeds kept apart, the cases the built-in scenarios lack (people entering and
+leaving through the image border, furniture near paths) present, and the pipeline tracks people in
+them (a tuning seed, never an evaluation one)."""
+import math
+import subprocess
+
+from ros_graph_support import require_ros_graph
+
+from rgbd_people_tracking.harness import clear_mot, mot_files
+from rgbd_people_tracking.harness.scenario import load_scenario, parse_scenario
+from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+from rgbd_people_tracking.harness.scenario_generator import (EVALUATION_SEEDS, HALF_FOV, TUNING_SEEDS,
+                                                             generate_scenario, generated_scenario_file)
+
+ALL_SEEDS = TUNING_SEEDS + EVALUATION_SEEDS
+
+
+def outside_view(point):
+    x, y = point
+    return abs(y) > x * math.tan(HALF_FOV)
+
+
+def waypoints(person):
+    return [p['at'] if isinstance(p, dict) else p for p in person['path']]
+
+
+def test_a_seed_always_gives_the_same_scene_and_seeds_differ():
+    assert generate_scenario(2003) == generate_scenario(2003)
+    scenes = [generate_scenario(seed) for seed in ALL_SEEDS]
+    assert len({repr(scene['people']) for scene in scenes}) == len(ALL_SEEDS)
+
+
+def test_tuning_and_evaluation_seeds_are_disjoint_and_ten_each():
+    assert not set(TUNING_SEEDS) & set(EVALUATION_SEEDS)
+    assert len(TUNING_SEEDS) >= 10 and len(EVALUATION_SEEDS) >= 10
+
+
+def test_every_generated_scene_is_a_valid_scenario(tmp_path):
+    for seed in ALL_SEEDS:
+        scenario = parse_scenario(generate_scenario(seed), source=f'seed {seed}')
+        assert 2 <= len(scenario.people) <= 5, seed
+        assert scenario.frames >= 300, seed
+        # The file written for the cache reads back as the same scene.
+        assert load_scenario(str(generated_scenario_file(seed, tmp_path))) == \
+            parse_scenario(generate_scenario(seed), source=str(tmp_path / f'generated_{seed}.yaml'))
+
+
+def test_the_evaluation_scenes_have_people_crossing_the_image_border_and_furniture():
+    people = [p for seed in EVALUATION_SEEDS for p in generate_scenario(seed)['people']]
+    through_border = [p for p in people if any(outside_view(w) for w in waypoints(p))]
+    assert len(through_border) >= len(people) / 4, f'{len(through_border)} of {len(people)} cross the border'
+    assert sum(len(generate_scenario(seed)['obstacles']) for seed in EVALUATION_SEEDS) >= 10
+
+
+def test_furniture_stands_clear_of_every_path():
+    for seed in ALL_SEEDS:
+        scene = generate_scenario(seed)
+        for obstacle in scene['obstacles']:
+            for person in scene['people']:
+                points = waypoints(person)
+                for a, b in zip(points, points[1:] or points):
+                    (ax, ay), (bx, by), (px, py) = a, b, obstacle['at']
+                    length2 = (bx - ax) ** 2 + (by - ay) ** 2
+                    t = 0.0 if not length2 else max(0.0, min(1.0, ((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / length2))
+                    gap = math.hypot(px - ax - t * (bx - ax), py - ay - t * (by - ay))
+                    assert gap >= 0.85, f'seed {seed}: {obstacle["type"]} {gap:.2f} m from person {person["id"]}'
+
+
+def test_people_in_a_generated_tuning_scene_are_tracked(tmp_path):
+    require_ros_graph()
+    scenario = rendered_scenario(str(generated_scenario_file(TUNING_SEEDS[0], tmp_path)), frames=150)
+    tracks_file = tmp_path / 'tracks.txt'
+    subprocess.run(['rosrun', 'rgbd_people_tracking', 'track_bag', str(scenario.bag), '--out', str(tracks_file),
+                    '--quiet'], check=True, stdout=subprocess.DEVNULL, timeout=300)
+    result = clear_mot.evaluate_sequence(mot_files.read_ground_truth(scenario.ground_truth),
+                                         mot_files.read_tracks(tracks_file), name='generated',
+                                         frames=[f.frame for f in mot_files.read_frames_file(scenario.frames)])
+    assert result.num_gt_tracks >= 2
+    assert result.mota >= 0.8, result
+    assert result.num_switches <= 1, result
