@@ -101,6 +101,28 @@ std::vector<AreaTap> areaTaps(int offset, int length, int out_length, int limit)
   return taps;
 }
 
+// A person cut by the left or right image border, whose centre line is still in view: the window's
+// columns beyond the border are filled with the visible side mirrored about that line (a standing
+// person is close to left-right symmetric), so HOG sees a whole person rather than a padded edge.
+// Furniture cut by the border stays furniture when mirrored. `window` is in `source`'s pixels
+// (upright); on return `source` covers the window's columns and `window` is relative to it.
+void completeBySymmetry(cv::Mat& source, cv::Rect& window)
+{
+  // Column x mirrors to 2 * axis - 1 - x: the window's first column to its last.
+  const int axis = window.x + window.width / 2;
+  const bool cut = window.x < 0 || window.x + window.width > source.cols;
+  if (!cut || axis < 0 || axis >= source.cols) return;
+  const int first = std::min(window.x, 0), last = std::max(window.x + window.width, source.cols);
+  cv::Mat completed(source.rows, last - first, source.type());
+  for (int x = first; x < last; ++x)
+  {
+    const int from = (x >= 0 && x < source.cols) ? x : std::clamp(2 * axis - 1 - x, 0, source.cols - 1);
+    source.col(from).copyTo(completed.col(x - first));
+  }
+  source = completed;
+  window.x -= first;
+}
+
 // The window `box` of `source` (edge-replicated outside it) averaged down (or spread up) to
 // width x height: what cv::resize's INTER_AREA computes, without copying the padded crop and
 // several times faster on these non-integer ratios. Rows first, over contiguous memory.
@@ -303,6 +325,7 @@ cv::Mat HogClassifier::prepareWindow(const cv::Mat& bgr, const ImageBox& box, Im
     window = rotateRect(window, rotation, source.cols, source.rows);
     source = turned;
   }
+  completeBySymmetry(source, window);
   // Area averaging for OpenCV's detector: the crops are mostly 2-5 times the window, and
   // bilinear sampling at that ratio aliases the gradients HOG measures.
   return usesPclSvm() ? pclResize(source, window, window_width_, window_height_)

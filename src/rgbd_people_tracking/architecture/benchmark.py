@@ -13,7 +13,10 @@
 - Table 1: bytes per second of every topic of the graph (a raw-bytes subscriber on each, in runs of
   their own because subscribing makes the nodelets serialize).
 - Table 5: one stream vs three streams on one host vs three streams on three virtual hosts (network
-  namespaces; needs root): detector and tracker rates, on the three_sensors scenario.
+  namespaces; needs root): detector and tracker rates, on the three_sensors scenario (QVGA depth), and
+  three VGA streams into one manager (registered depth images in), with the manager's CPU use.
+- Soak (--soak-minutes N): five people at VGA, the bag looped for N minutes into one manager; the
+  manager's resident memory sampled every 5 s, its growth reported in MB/min (after a 1-minute warm-up).
 
 Prints markdown tables, writes them to DIR/architecture_benchmark.md with metrics.json and plots
 (table1_bandwidth.png, table2_detector_rate.png, table5_streams.png). DIR defaults to
@@ -22,6 +25,7 @@ All runs share the machine with whatever else runs on it: the load average is pr
 """
 import argparse
 import json
+import math
 import os
 import re
 import sys
@@ -34,6 +38,7 @@ import numpy as np
 
 from .graph_runs import run_scenario
 from .latency_probe import latencies_ms
+from .process_usage import ProcessSampler
 from .topic_bandwidth import TrafficCounter
 from .virtual_hosts import VirtualHosts, network_namespaces_available
 
@@ -70,6 +75,7 @@ class RateResult:
     error: str = ''
     runs: int = 1
     run_fps: list = field(default_factory=list)      # detector fps of each run when combined
+    manager_cpu_seconds: float = float('nan')         # CPU time the nodelet manager used during the run
 
     @property
     def input_seconds(self):
@@ -82,6 +88,10 @@ class RateResult:
 
     def latency(self, percentile):
         return float(np.percentile(self.latency_ms, percentile)) if self.latency_ms else float('nan')
+
+    def manager_cpu_percent(self):
+        """The manager's CPU time per second of input, in % of one core (200 % = both cores here)."""
+        return 100.0 * self.manager_cpu_seconds / self.input_seconds if self.input_seconds else float('nan')
 
     def fps_text(self):
         """Detector fps, with the spread over repeated runs."""
@@ -102,7 +112,8 @@ class RateResult:
                               per_sensor={k: sum(r.per_sensor.get(k, 0) for r in ok) for k in ok[0].per_sensor},
                               latency_ms=[x for r in ok for x in r.latency_ms],
                               wall_seconds=sum(r.wall_seconds for r in ok), runs=len(ok),
-                              run_fps=[r.fps(r.detector_frames) for r in ok])
+                              run_fps=[r.fps(r.detector_frames) for r in ok],
+                              manager_cpu_seconds=sum(r.manager_cpu_seconds for r in ok))
         failed = [r.error for r in results if r.error]
         if failed:
             combined.label += f' ({len(failed)} of {len(results)} runs failed: {failed[0]})'
@@ -210,15 +221,26 @@ def measure_table1(out_dir, frames, log):
     return traffic
 
 
+MANAGER_NODE = '/rgbd_people_tracking_manager'   # multi_sensor.launch's default manager name
+
+
+def sample_manager(ros, notes):
+    """run_scenario(during_play=...): sample the (one-host) nodelet manager while the bag plays."""
+    notes['manager'] = ProcessSampler(ros.node_pid(MANAGER_NODE), interval=0.5).start()
+
+
 def measure_table5(out_dir, frames, repeats, log):
     from ..harness.scenario_cache import rendered_scenario
-    scenario = rendered_scenario('three_sensors', frames=frames)
+    scenarios = {'qvga': rendered_scenario('three_sensors', frames=frames),
+                 'vga': rendered_scenario('three_sensors', frames=frames, resolution='vga')}
     cameras = ['cam1', 'cam2', 'cam3']
-    setups = [('one stream', ['cam1'], False), ('three streams, one host', cameras, False),
-              ('three streams, three hosts', cameras, True)]
+    setups = [('one stream', ['cam1'], False, 'qvga'), ('three streams, one host', cameras, False, 'qvga'),
+              ('three streams, three hosts', cameras, True, 'qvga'),
+              ('three VGA streams, one host', cameras, False, 'vga')]
     runs = {}
     for repeat in range(repeats):
-        for label, streams, distributed in setups:
+        for label, streams, distributed, resolution in setups:
+            scenario = scenarios[resolution]
             work = out_dir / 'runs' / ('table5_' + label.replace(', ', '_').replace(' ', '_') + f'_run{repeat + 1}')
             log(f'Table 5: {label}, run {repeat + 1} of {repeats}')
             try:
@@ -232,13 +254,59 @@ def measure_table5(out_dir, frames, repeats, log):
                         run = run_scenario(scenario, work, streams, hosts=hosts, extra_args={'depth_images': 'true'},
                                            probes=[probe])
                 else:
-                    run = run_scenario(scenario, work, streams, extra_args={'depth_images': 'true'}, probes=[probe])
+                    run = run_scenario(scenario, work, streams, extra_args={'depth_images': 'true'}, probes=[probe],
+                                       during_play=sample_manager)
                 result = rate_result(label, scenario, streams, run, arrivals)
+                if 'manager' in run.notes:
+                    sampler = run.notes['manager']
+                    sampler.stop()
+                    result.manager_cpu_seconds = sampler.samples[-1][1] - sampler.samples[0][1]
             except Exception as err:
                 result = RateResult(label, 0, error=_short_error(err))
                 log(traceback.format_exc())
             runs.setdefault(label, []).append(result)
     return {label: RateResult.combine(results) for label, results in runs.items()}
+
+
+SOAK_SAMPLE_SECONDS = 5.0
+SOAK_WARM_UP_SECONDS = 60.0
+
+
+def measure_soak(out_dir, minutes, log):
+    """Five people at VGA (depth images in), the bag looped for `minutes` into one manager; returns
+    the manager's RSS samples and growth. Each loop jumps the clock back, as a looped bag does."""
+    from ..harness.scenario_cache import rendered_scenario
+    from .graph_runs import input_topics, launch_graph, subscribed_when_ready
+    from .ros_session import RosSession
+    scenario = rendered_scenario(BENCHMARK_SCENARIO, frames=150, resolution='vga')
+    work = out_dir / 'runs' / 'soak'
+    work.mkdir(parents=True, exist_ok=True)
+    with RosSession(work) as ros:
+        launches = launch_graph(ros, ['camera'], extra_args={'depth_images': 'true', 'output': 'log'})
+        ros.wait_for_subscriptions(subscribed_when_ready(['camera'], depth_images=True), watch=launches)
+        sampler = ProcessSampler(ros.node_pid(MANAGER_NODE), interval=SOAK_SAMPLE_SECONDS).start()
+        player = ros.start('player', ['rosbag', 'play', '--clock', '--quiet', '--loop', str(scenario.bag),
+                                      '--topics', *input_topics(['camera'], depth_images=True), '__name:=player'])
+        for minute in range(int(math.ceil(minutes))):
+            time.sleep(min(60.0, 60.0 * (minutes - minute)))
+            low, high = sampler.rss_range()
+            log(f'soak: {minute + 1} of {math.ceil(minutes)} min, manager RSS {low:.0f}-{high:.0f} MB')
+            for process in launches + [player]:
+                if not process.running():
+                    raise RuntimeError(f'{process.name} exited during the soak; log {process.log_path}')
+        player.stop(timeout=10.0)
+        sampler.stop()
+    low, high = sampler.rss_range()
+    return {'minutes': minutes, 'rss_mb_min': low, 'rss_mb_max': high,
+            'rss_mb_per_minute': sampler.rss_mb_per_minute(skip_seconds=SOAK_WARM_UP_SECONDS),
+            'cpu_percent': sampler.cpu_percent(), 'samples': sampler.samples}
+
+
+def soak_markdown(soak):
+    return ('| looped run | manager RSS (MB) min / max | RSS growth after 1 min (MB/min) | manager CPU % of a core |\n'
+            '|---|---:|---:|---:|\n'
+            f'| five people, VGA depth images, {soak["minutes"]:g} min | {soak["rss_mb_min"]:.0f} / '
+            f'{soak["rss_mb_max"]:.0f} | {soak["rss_mb_per_minute"]:+.3f} | {soak["cpu_percent"]:.0f} |')
 
 
 def _short_error(err):
@@ -328,16 +396,19 @@ def table1_markdown(traffic):
 
 
 def table5_markdown(results):
-    lines = ['| configuration | detector fps, all sensors (spread over runs) | per sensor | tracker fps | '
-             'latency median / p95 (ms) | paper detector / tracker fps |', '|---|---:|---|---:|---:|---:|']
+    lines = ['| configuration | detector fps, all sensors (spread over runs) | per sensor | dropped | tracker fps | '
+             'latency median / p95 (ms) | manager CPU % of a core | paper detector / tracker fps |',
+             '|---|---:|---|---:|---:|---:|---:|---:|']
     for label, r in results.items():
-        paper = '{} / {}'.format(*PAPER_TABLE5[label])
+        paper = '{} / {}'.format(*PAPER_TABLE5[label]) if label in PAPER_TABLE5 else '-'
         if r.error:
-            lines.append(f'| {label} | {r.error} | | | | {paper} |')
+            lines.append(f'| {label} | {r.error} | | | | | | {paper} |')
             continue
         per_sensor = ', '.join(f'{c} {r.fps(n):.1f}' for c, n in r.per_sensor.items())
-        lines.append(f'| {r.label} | {r.fps_text()} | {per_sensor} | {r.fps(r.tracker_frames):.1f} | '
-                     f'{_number(r.latency(50), 0)} / {_number(r.latency(95), 0)} | {paper} |')
+        dropped = 100.0 * (1.0 - r.detector_frames / r.input_frames) if r.input_frames else float('nan')
+        lines.append(f'| {r.label} | {r.fps_text()} | {per_sensor} | {_number(dropped)} % | '
+                     f'{r.fps(r.tracker_frames):.1f} | {_number(r.latency(50), 0)} / {_number(r.latency(95), 0)} | '
+                     f'{_number(r.manager_cpu_percent(), 0)} | {paper} |')
     return '\n'.join(lines)
 
 
@@ -398,8 +469,10 @@ def write_plots(out_dir, table2, traffic, table5):
         x = np.arange(len(usable))
         axis.bar(x - 0.2, [v.fps(v.detector_frames) for v in usable.values()], 0.4, label='detector')
         axis.bar(x + 0.2, [v.fps(v.tracker_frames) for v in usable.values()], 0.4, label='tracker')
-        axis.scatter(np.concatenate([x - 0.2, x + 0.2]),
-                     [PAPER_TABLE5[k][0] for k in usable] + [PAPER_TABLE5[k][1] for k in usable],
+        with_paper = [i for i, k in enumerate(usable) if k in PAPER_TABLE5]
+        axis.scatter(np.concatenate([x[with_paper] - 0.2, x[with_paper] + 0.2]),
+                     [PAPER_TABLE5[k][0] for k in usable if k in PAPER_TABLE5] +
+                     [PAPER_TABLE5[k][1] for k in usable if k in PAPER_TABLE5],
                      marker='_', s=400, color='black', zorder=3, label='paper')
         axis.set_xticks(x, list(usable), fontsize=8)
         axis.set_ylabel('frames per second')
@@ -428,6 +501,8 @@ def main(argv=None):
     parser.add_argument('--tables', default='2,1,5', help='which tables, comma separated (default 2,1,5)')
     parser.add_argument('--frames', type=int, default=90, help='frames per sensor played per run (default 90)')
     parser.add_argument('--repeats', type=int, default=3, help='runs per configuration of Tables 2 and 5 (default 3)')
+    parser.add_argument('--soak-minutes', type=float, default=0.0,
+                        help='also loop five people at VGA for this long and report the manager\'s memory growth')
     args = parser.parse_args(argv)
     tables = {t.strip() for t in args.tables.split(',') if t.strip()}
     if not tables <= {'1', '2', '5'}:
@@ -436,6 +511,8 @@ def main(argv=None):
         parser.error('--frames must be at least 10')
     if args.repeats < 1:
         parser.error('--repeats must be at least 1')
+    if args.soak_minutes and args.soak_minutes < 2:
+        parser.error('--soak-minutes must be at least 2 (the first minute is warm-up)')
     out_dir = args.out or default_out_dir()
     out_dir.mkdir(parents=True, exist_ok=True)
 
@@ -459,6 +536,10 @@ def main(argv=None):
         table5 = measure_table5(out_dir, args.frames, args.repeats, log)
         report += ['## Table 5: one stream vs three streams on one host vs three hosts (three_sensors)\n',
                    table5_markdown(table5), '']
+    soak = {}
+    if args.soak_minutes:
+        soak = measure_soak(out_dir, args.soak_minutes, log)
+        report += ['## Soak: memory of the manager over a looped run\n', soak_markdown(soak), '']
     plots = write_plots(out_dir, table2, traffic, table5)
     report.append(f'Machine at the end: {machine_line()}. Benchmark wall time {time.monotonic() - started:.0f} s.')
     report.append('Plots: ' + ', '.join(p.name for p in plots))
@@ -469,7 +550,7 @@ def main(argv=None):
                'zero_copy': {f'{m} {r}': h for (m, r), h in zero_copy.items()},
                'table1': {r: ({k: vars(v) for k, v in t.items()} if isinstance(t, dict) else t)
                           for r, t in traffic.items()},
-               'table5': {k: vars(v) for k, v in table5.items()}}
+               'table5': {k: vars(v) for k, v in table5.items()}, 'soak': soak}
     (out_dir / 'metrics.json').write_text(json.dumps(metrics, indent=1, default=str))
     log(f'wrote {out_dir / "architecture_benchmark.md"}, metrics.json and {len(plots)} plots')
     failed = [r for r in list(table2.values()) + list(table5.values()) if r.error and not r.error.startswith(

@@ -185,7 +185,7 @@ TEST(HogClassifier, RotatedImageGivesTheSameWindowAndScore)
   }
 }
 
-TEST(HogClassifier, OpenCvWindowIsAreaAveragedAndEdgeReplicated)
+TEST(HogClassifier, OpenCvWindowIsAreaAveragedAndCompletedAtTheBorder)
 {
   const cv::Mat image = testImage();
   const HogClassifier classifier;
@@ -200,11 +200,19 @@ TEST(HogClassifier, OpenCvWindowIsAreaAveragedAndEdgeReplicated)
   cv::Mat expected;
   cv::resize(image(cv::Rect(100, 20, 150, 300)), expected, cv::Size(64, 128), 0, 0, cv::INTER_AREA);
   EXPECT_LE(cv::norm(classifier.prepareWindow(image, inside, ImageRotation::kNone), expected, cv::NORM_INF), 1.0);
-  // Half outside on the left: the padding repeats the image's first column.
+  // Cut by the left border, its centre line in view: the missing columns mirror the visible ones
+  // about that line (completeBySymmetry).
   ImageBox left = inside;
-  left.x = -75;
+  left.x = -50;  // 150 wide: centre line between x = 24 and 25
+  cv::Mat mirrored, completed;
+  cv::flip(image(cv::Rect(50, 20, 50, 300)), mirrored, 1);  // x = -50 .. -1 take columns 99 .. 50
+  cv::hconcat(mirrored, image(cv::Rect(0, 20, 100, 300)), completed);
+  cv::resize(completed, expected, cv::Size(64, 128), 0, 0, cv::INTER_AREA);
+  EXPECT_LE(cv::norm(classifier.prepareWindow(image, left, ImageRotation::kNone), expected, cv::NORM_INF), 1.0);
+  // More than half outside (the centre line out of view): the padding repeats the first column.
+  left.x = -100;
   cv::Mat padded;
-  cv::copyMakeBorder(image(cv::Rect(0, 20, 75, 300)), padded, 0, 0, 75, 0, cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(image(cv::Rect(0, 20, 50, 300)), padded, 0, 0, 100, 0, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
   cv::resize(padded, expected, cv::Size(64, 128), 0, 0, cv::INTER_AREA);
   EXPECT_LE(cv::norm(classifier.prepareWindow(image, left, ImageRotation::kNone), expected, cv::NORM_INF), 1.0);
   // Entirely outside: black, and scored without a crash.
@@ -239,9 +247,11 @@ TEST(HogClassifier, PclSvmScoresEqualPclPersonClassifier)
   pcl::people::PersonClassifier<pcl::RGB> pcl_classifier;
   ASSERT_TRUE(pcl_classifier.loadSVMFromFile(kSvmFile));
   const HogClassifier ours(kSvmFile);
-  // Windows around the five people (centre u, v and pixel height), one cut by the image border.
-  const float windows[][3] = {{96, 272, 400}, {190, 283, 340}, {413, 280, 320}, {342, 271, 300}, {528, 300, 450},
-                              {372, 243, 180}, {20, 250, 200}};
+  // Windows around the five people (centre u, v and pixel height) inside the image, one reaching
+  // past the top and bottom (PCL's black padding there), one cut by the left border with its centre
+  // out of view (black padding too).
+  const float windows[][3] = {{96, 272, 280}, {190, 283, 340}, {413, 280, 320}, {342, 271, 300}, {528, 300, 330},
+                              {372, 243, 180}, {300, 240, 560}, {-10, 250, 200}};
   for (const auto& w : windows)
   {
     Eigen::Vector3f centre(w[0], w[1], 1), top(w[0], w[1] - w[2] / 2, 1), bottom(w[0], w[1] + w[2] / 2, 1);
@@ -249,6 +259,82 @@ TEST(HogClassifier, PclSvmScoresEqualPclPersonClassifier)
     const double score = ours.score(image, top.head<2>(), bottom.head<2>(), centre.head<2>(), ImageRotation::kNone);
     EXPECT_NEAR(score, reference, 1e-5) << "window at " << w[0] << ", " << w[1];
   }
+  // Cut by the left border with its centre in view: PCL's evaluate on the image widened by the
+  // mirrored columns (what completeBySymmetry feeds the SVM instead of black).
+  const float cut[3] = {20, 250, 200};
+  Eigen::Vector3f centre(cut[0], cut[1], 1), top(cut[0], cut[1] - cut[2] / 2, 1), bottom(cut[0], cut[1] + cut[2] / 2, 1);
+  ImageBox window;
+  const double score = ours.score(image, top.head<2>(), bottom.head<2>(), centre.head<2>(), ImageRotation::kNone, &window);
+  ASSERT_LT(window.x, 0);
+  const int missing = -window.x, axis = window.x + window.width / 2;
+  ASSERT_GT(axis, 0);
+  cv::Mat mirrored, widened;
+  cv::flip(image(cv::Rect(2 * axis, 0, missing, image.rows)), mirrored, 1);  // x = -missing .. -1
+  cv::hconcat(mirrored, image, widened);
+  pcl::PointCloud<pcl::RGB>::Ptr widened_rgb(new pcl::PointCloud<pcl::RGB>);
+  for (int row = 0; row < widened.rows; ++row)
+    for (int col = 0; col < widened.cols; ++col)
+    {
+      const cv::Vec3b& bgr = widened.at<cv::Vec3b>(row, col);
+      pcl::RGB c;
+      c.b = bgr[0];
+      c.g = bgr[1];
+      c.r = bgr[2];
+      widened_rgb->push_back(c);
+    }
+  widened_rgb->width = widened.cols;
+  widened_rgb->height = widened.rows;
+  const Eigen::Vector3f shift(float(missing), 0, 0);
+  Eigen::Vector3f bottom_w = bottom + shift, top_w = top + shift, centre_w = centre + shift;
+  EXPECT_NEAR(score, pcl_classifier.evaluate(widened_rgb, bottom_w, top_w, centre_w, false), 1e-5);
+}
+
+// Real people (five_people.pcd) cut by the image border (20 and 35 % of the window, left and right):
+// with the missing side mirrored about the person's centre line HOG's score stays nearer their
+// uncut score than with the border column repeated, and no fewer of them stay above the threshold.
+TEST(HogClassifier, RealPeopleCutByTheBorderKeepTheirScore)
+{
+  REQUIRE_FILE(kCloudFile);
+  const cv::Mat image = imageFromOrganizedCloud(*loadPcdFile(kCloudFile));
+  const HogClassifier classifier;
+  const float people[][3] = {{96, 272, 400}, {190, 283, 340}, {413, 280, 320}, {342, 271, 300}, {528, 300, 450}};
+  double deviation_mirrored = 0.0, deviation_padded = 0.0;
+  int above_mirrored = 0, above_padded = 0;
+  for (const auto& p : people)
+  {
+    const float width = p[2] / 2;  // the 64x128 window
+    const Eigen::Vector2f top(p[0], p[1] - p[2] / 2), bottom(p[0], p[1] + p[2] / 2), centre(p[0], p[1]);
+    const double uncut = classifier.score(image, top, bottom, centre, ImageRotation::kNone);
+    for (const float cut_fraction : {0.2f, 0.35f})
+      for (const bool left : {true, false})
+      {
+        // Crop the image so that `cut_fraction` of the window lies beyond its left (right) border.
+        const int first = left ? int(p[0] - width / 2 + cut_fraction * width) : 0;
+        const int last = left ? image.cols : int(p[0] + width / 2 - cut_fraction * width);
+        const cv::Mat cropped = image(cv::Range::all(), cv::Range(std::max(first, 0), std::min(last, image.cols)));
+        const Eigen::Vector2f offset(float(std::max(first, 0)), 0.0f);
+        ImageBox window;
+        const double mirrored = classifier.score(cropped, top - offset, bottom - offset, centre - offset,
+                                                 ImageRotation::kNone, &window);
+        // The same window with the border column repeated instead (what a plain pad gives).
+        const cv::Rect inside = cv::Rect(window.x, window.y, window.width, window.height) &
+                                cv::Rect(0, 0, cropped.cols, cropped.rows);
+        cv::Mat padded, resized;
+        cv::copyMakeBorder(cropped(inside), padded, inside.y - window.y, window.y + window.height - inside.br().y,
+                           inside.x - window.x, window.x + window.width - inside.br().x,
+                           cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+        cv::resize(padded, resized, cv::Size(64, 128), 0, 0, cv::INTER_AREA);
+        const double padded_score = classifier.scoreWindow(resized);
+        deviation_mirrored += std::abs(mirrored - uncut);
+        deviation_padded += std::abs(padded_score - uncut);
+        above_mirrored += mirrored > kDefaultOpenCvHogThreshold;
+        above_padded += padded_score > kDefaultOpenCvHogThreshold;
+        std::printf("person at u=%.0f cut %.0f %% on the %s: uncut %.2f, mirrored %.2f, padded %.2f\n", p[0],
+                    100 * cut_fraction, left ? "left" : "right", uncut, mirrored, padded_score);
+      }
+  }
+  EXPECT_LT(deviation_mirrored, deviation_padded);
+  EXPECT_GE(above_mirrored, above_padded) << "cut people above the threshold (of 20 cuts)";
 }
 }  // namespace
 
