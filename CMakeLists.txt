@@ -43,10 +43,10 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${OpenCV_
 add_definitions(${PCL_DEFINITIONS})
 
 # One library per layer. Each globs its own folder, so adding a source file needs no edit here.
-# Layer 1: ROS-free core (PCL, OpenCV, Eigen only).
+# Layer 1: ROS-free core (PCL, OpenCV, Eigen, yaml-cpp only).
 file(GLOB DETECTION_SOURCES CONFIGURE_DEPENDS src/detection/*.cpp)
 add_library(rgbd_people_tracking_detection ${DETECTION_SOURCES})
-target_link_libraries(rgbd_people_tracking_detection ${PCL_LIBRARIES} ${OpenCV_LIBS})
+target_link_libraries(rgbd_people_tracking_detection ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp)
 
 file(GLOB TRACKING_SOURCES CONFIGURE_DEPENDS src/tracking/*.cpp)
 add_library(rgbd_people_tracking_tracking ${TRACKING_SOURCES})

@@ -39,6 +39,7 @@
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <depend>opencv</depend>
+  <depend>yaml-cpp</depend>
 
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>

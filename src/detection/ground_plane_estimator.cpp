@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "rgbd_people_tracking/common/atomic_file.h"
-#include "rgbd_people_tracking/detection/flat_yaml.h"
+#include "rgbd_people_tracking/detection/yaml_file.h"
 
 namespace rgbd_people_tracking
 {
@@ -181,10 +181,10 @@ bool loadGroundPlaneYaml(const std::string& path, GroundPlane& plane, std::strin
 {
   try
   {
-    const FlatYaml yaml = FlatYaml::read(path);
+    const YamlFile yaml = YamlFile::read(path);
     const std::vector<double> values = yaml.numbers("ground_plane");
     if (values.size() != 4)
-      return setError(error, path + " line " + std::to_string(yaml.value("ground_plane").line) +
+      return setError(error, path + " line " + std::to_string(yaml.line("ground_plane")) +
                                  ": ground_plane needs 4 numbers [a, b, c, d], got " + std::to_string(values.size()));
     const GroundPlane loaded{Eigen::Vector4f(float(values[0]), float(values[1]), float(values[2]), float(values[3]))};
     if (!loaded.valid())

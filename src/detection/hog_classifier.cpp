@@ -7,7 +7,7 @@
 #include <pcl/people/hog.h>
 #include <stdexcept>
 
-#include "rgbd_people_tracking/detection/flat_yaml.h"
+#include "rgbd_people_tracking/detection/yaml_file.h"
 
 namespace rgbd_people_tracking
 {
@@ -169,13 +169,13 @@ PclSvmModel loadPclSvmYaml(const std::string& path)
 {
   try
   {
-    const FlatYaml yaml = FlatYaml::read(path);
+    const YamlFile yaml = YamlFile::read(path);
     PclSvmModel model;
     model.window_height = yaml.integer("window_height");
     model.window_width = yaml.integer("window_width");
     model.bias = static_cast<float>(yaml.number("b"));
     const std::vector<double> weights = yaml.numbers("weights");
-    const int line = yaml.value("window_width").line;
+    const int line = yaml.line("window_width");
     if (model.window_width < 3 * kPclHogCell || model.window_height < 3 * kPclHogCell ||
         model.window_width % kPclHogCell || model.window_height % kPclHogCell)
       throw std::runtime_error(path + " line " + std::to_string(line) + ": the window must be a multiple of " +
@@ -184,7 +184,7 @@ PclSvmModel loadPclSvmYaml(const std::string& path)
                                std::to_string(model.window_width) + "x" + std::to_string(model.window_height));
     const int expected = pclHogDescriptorSize(model.window_width, model.window_height);
     if (int(weights.size()) != expected)
-      throw std::runtime_error(path + " line " + std::to_string(yaml.value("weights").line) + ": `weights` has " +
+      throw std::runtime_error(path + " line " + std::to_string(yaml.line("weights")) + ": `weights` has " +
                                std::to_string(weights.size()) + " values, PCL's HOG of a " +
                                std::to_string(model.window_width) + "x" + std::to_string(model.window_height) +
                                " window has " + std::to_string(expected));
