@@ -1,5 +1,6 @@
 # people_detector nodelet (rgbd_people_tracking/people_detector): ~parameters with their defaults.
-# Marked (live) ones are also in dynamic_reconfigure.
+# Marked (live) ones are also in dynamic_reconfigure. The table in src/ros/parameters.cpp
+# (docs/parameters.md) is the reference: test/python/test_stage_params.py checks this file against it.
 fixed_frame: odom            # detections are published in this frame (tf at the cloud's stamp)
 base_frame: base_link        # z = 0 on the floor; used when ground_source is tf
 ground_source: topic         # topic: ground_initialization/output; tf: floor of base_frame; parameter: ground_plane
@@ -10,7 +11,8 @@ ground_tf_max_height_difference: 0.5  # m
 max_points: 1400000          # larger voxel clouds are refused
 max_image_pixels: 10000000   # larger images and camera_info sizes are refused
 max_image_delay: 0.02        # s: how far the RGB image's stamp may be from the cloud's
-voxel_size: 0.06             # of the incoming voxel cloud (m)
+voxel_filter: voxel_grid     # the voxel size is this voxel filter's voxel_size (pcl/VoxelGrid: leaf_size),
+                             # followed when it is reconfigured; the detector has none of its own
 ground_threshold: 0.12       # points within this of the floor are removed (m): two voxels, as PCL
 refine_ground: true          # refit the plane to each frame's floor points (as PCL does) ...
 max_ground_change_deg: 10.0  # ... refusing a refit farther than this from the given plane

@@ -1,5 +1,6 @@
 # tracker nodelet (rgbd_people_tracking/tracker): ~parameters with their defaults.
-# Marked (live) ones are also in dynamic_reconfigure.
+# Marked (live) ones are also in dynamic_reconfigure. The table in src/ros/parameters.cpp
+# (docs/parameters.md) is the reference: test/python/test_stage_params.py checks this file against it.
 fixed_frame: odom                # detections must come in this frame
 image_topic: /camera/rgb/image_color  # the image /tracker/image draws on ("" for none)
 max_image_pixels: 10000000   # larger images on image_topic are refused

@@ -59,7 +59,7 @@
     <node pkg="$(arg loader_pkg)" type="$(arg loader_type)" name="voxel_grid" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
           args="$(arg nodelet_mode) $(arg voxel_plugin) $(arg nodelet_manager)">
       <rosparam file="$(find rgbd_people_tracking)/config/voxel_filter.yaml" command="load"/>
-      <!-- pcl/VoxelGrid's own names for the same settings -->
+      <!-- pcl/VoxelGrid's own names for the same settings (test_stage_params.py checks they are voxel_filter.yaml's) -->
       <param name="leaf_size" value="0.06"/>
       <param name="filter_field_name" value="z"/>
       <param name="filter_limit_min" value="0.5"/>

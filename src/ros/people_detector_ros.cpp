@@ -1,5 +1,6 @@
 #include "rgbd_people_tracking/ros/people_detector_ros.h"
 
+#include <cmath>
 #include <cv_bridge/cv_bridge.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <pcl_ros/point_cloud.h>
@@ -20,24 +21,19 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
   : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_)
 {
   const ParamReader params(private_nh_);
-  fixed_frame_ = params.getString("fixed_frame", "odom");
-  base_frame_ = params.getString("base_frame", "base_link");
-  ground_source_ = params.getString("ground_source", "topic");
-  if (ground_source_ != "topic" && ground_source_ != "tf" && ground_source_ != "parameter")
-  {
-    ROS_ERROR("people_detector: ground_source '%s' is not one of topic, tf, parameter; using topic",
-              ground_source_.c_str());
-    ground_source_ = "topic";
-  }
-  max_image_delay_ = params.getDouble("max_image_delay", 0.02, 0.0, 1.0);
-  ground_guard_ = loadGroundGuardParams(params);
+  params_ = loadPeopleDetectorNodeParams(params, VoxelFilterParams().voxel_size);
+  params_.voxel_size = initialVoxelSize();
+  private_nh_.setParam("voxel_size_in_use", params_.voxel_size);
+  fixed_frame_ = params_.fixed_frame;
+  base_frame_ = params_.base_frame;
+  ground_source_ = params_.ground_source;
+  max_image_delay_ = params_.max_image_delay;
+  ground_guard_ = params_;
   input_guard_ = loadInputGuard(private_nh_);
 
-  params_ = loadPeopleDetectorParams(params);
-  const PeopleDetectorParams& p = params_;
   try
   {
-    detector_ = std::make_unique<PeopleDetector>(p);
+    detector_ = std::make_unique<PeopleDetector>(params_);
     detector_ready_ = true;
   }
   catch (const std::exception& e)
@@ -49,7 +45,7 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
 
   if (ground_source_ == "parameter")
   {
-    const std::vector<double> c = params.getDoubleList("ground_plane", 4);
+    const std::vector<double>& c = params_.ground_plane;
     GroundPlane plane(Eigen::Vector4f(c.size() == 4 ? c[0] : 0, c.size() == 4 ? c[1] : 0, c.size() == 4 ? c[2] : 0,
                                       c.size() == 4 ? c[3] : 0));
     if (c.size() != 4)
@@ -58,18 +54,14 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
       ground_ = plane;
   }
 
-  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<PeopleDetectorConfig>>(reconfigure_mutex_, private_nh_);
-  PeopleDetectorConfig initial;
-  initial.min_height = p.min_height;
-  initial.max_height = p.max_height;
-  initial.min_width = p.min_width;
-  initial.max_width = p.max_width;
-  initial.cluster_tolerance = p.cluster_tolerance;
-  initial.heads_minimum_distance = p.heads_minimum_distance;
-  initial.confidence_threshold = p.confidence_threshold;
-  reconfigure_server_->updateConfig(initial);
-  reconfigure_server_->setCallback(boost::bind(&PeopleDetectorRos::reconfigure, this, boost::placeholders::_1,
-                                               boost::placeholders::_2));
+  reconfigure_ = std::make_unique<ReconfigureForwarder<PeopleDetectorConfig, PeopleDetectorNodeParams>>(
+      private_nh_, peopleDetectorParamTable(), params_,
+      [this](const PeopleDetectorNodeParams& requested, const PeopleDetectorNodeParams& previous) {
+        return reconfigure(requested, previous);
+      },
+      "people_detector");
+  voxel_filter_sub_ = nh_.subscribe(params_.voxel_filter + "/parameter_updates", 1,
+                                    &PeopleDetectorRos::voxelFilterCallback, this);
 
   detections_pub_ = nh_.advertise<DetectionArray>("/detector/output", 5);
   input_guard_->publishDiagnostics(nh_);
@@ -101,26 +93,72 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
       input_guard_);
 }
 
-void PeopleDetectorRos::reconfigure(PeopleDetectorConfig& config, uint32_t)
+PeopleDetectorNodeParams PeopleDetectorRos::reconfigure(const PeopleDetectorNodeParams& requested,
+                                                        const PeopleDetectorNodeParams& previous)
 {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (config.max_height <= config.min_height || config.max_width <= config.min_width)
+  const std::string problem = peopleDetectorProblem(requested);
+  if (!problem.empty())
   {
-    ROS_ERROR("people_detector: a maximum must exceed its minimum; keeping the previous limits");
-    config.min_height = params_.min_height;
-    config.max_height = params_.max_height;
-    config.min_width = params_.min_width;
-    config.max_width = params_.max_width;
+    ROS_ERROR("people_detector: %s; keeping the previous values", problem.c_str());
+    return previous;
   }
-  params_.min_height = config.min_height;
-  params_.max_height = config.max_height;
-  params_.min_width = config.min_width;
-  params_.max_width = config.max_width;
-  params_.cluster_tolerance = config.cluster_tolerance;
-  params_.heads_minimum_distance = config.heads_minimum_distance;
-  params_.confidence_threshold = config.confidence_threshold;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const float voxel_size = params_.voxel_size;  // follows the voxel filter, not this server
+  params_ = requested;
+  params_.voxel_size = voxel_size;
   if (detector_ready_)
     detector_->setParams(params_);
+  return params_;
+}
+
+float PeopleDetectorRos::initialVoxelSize() const
+{
+  // Before the voxel filter's server has published its config: what its parameters say.
+  const std::string filter = nh_.resolveName(params_.voxel_filter);
+  double size = 0.0;
+  if (!nh_.getParam(params_.voxel_filter + "/voxel_size", size) && !nh_.getParam(params_.voxel_filter + "/leaf_size", size))
+  {
+    ROS_INFO("people_detector: %s has no voxel_size (nor leaf_size) parameter yet; starting with %.3f m until its "
+             "dynamic_reconfigure server tells", filter.c_str(), params_.voxel_size);
+    return params_.voxel_size;
+  }
+  if (!(size > 0.0) || !std::isfinite(size))
+  {
+    ROS_ERROR("people_detector: %s/voxel_size = %g is not a positive size; using %.3f m", filter.c_str(), size,
+              params_.voxel_size);
+    return params_.voxel_size;
+  }
+  return static_cast<float>(size);
+}
+
+void PeopleDetectorRos::voxelFilterCallback(const dynamic_reconfigure::Config& config)
+{
+  double size = 0.0;
+  bool found = false;
+  for (const auto& value : config.doubles)
+    if (value.name == "voxel_size" || value.name == "leaf_size")
+    {
+      size = value.value;
+      found = true;
+    }
+  if (!found)
+    return;
+  if (!(size > 0.0) || !std::isfinite(size))
+  {
+    ROS_ERROR_THROTTLE(5.0, "people_detector: the voxel filter %s reports a voxel size of %g; keeping %.3f m",
+                       voxel_filter_sub_.getTopic().c_str(), size, params_.voxel_size);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (static_cast<float>(size) == params_.voxel_size)
+      return;
+    params_.voxel_size = static_cast<float>(size);
+    if (detector_ready_)
+      detector_->setParams(params_);
+  }
+  ROS_INFO("people_detector: voxel size %.3f m, following %s", size, voxel_filter_sub_.getTopic().c_str());
+  private_nh_.setParam("voxel_size_in_use", size);
 }
 
 void PeopleDetectorRos::imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event)

@@ -75,33 +75,24 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   , tf_listener_(tf_buffer_)
   , input_guard_(private_nh.getNamespace(), kDefaultMaxCloudPoints, loadMaxImagePixels(ParamReader(private_nh)),
                  loadInputTimeout(ParamReader(private_nh)))
-  , tracker_(loadTrackerParams(ParamReader(private_nh)))
+  , tracker_(TrackerParams())
 {
-  const ParamReader params(private_nh_);
-  fixed_frame_ = params.getString("fixed_frame", "odom");
-  trails_ = TrackTrails(static_cast<size_t>(params.getInt("trail_length", 60, 2, 100000)));
-  const std::string image_topic = params.getString("image_topic", "/camera/rgb/image_color");
-  sensor_timeout_ = params.getDouble("sensor_timeout", sensor_timeout_, 0.05, 3600.0);
-  predicted_box_timeout_ = loadPredictedBoxTimeout(params);
+  const TrackerNodeParams loaded = loadTrackerNodeParams(ParamReader(private_nh_));
+  tracker_.setParams(loaded);
+  fixed_frame_ = loaded.fixed_frame;
+  trails_ = TrackTrails(static_cast<size_t>(loaded.trail_length));
+  const std::string image_topic = loaded.image_topic;
+  sensor_timeout_ = loaded.sensor_timeout;
+  predicted_box_timeout_ = loaded.predicted_box_timeout;
 
   tracker_.setWarningHandler(throttledWarnings());
 
-  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<TrackerConfig>>(reconfigure_mutex_, private_nh_);
-  const TrackerParams& p = tracker_.params();
-  TrackerConfig initial;
-  initial.gate_distance = p.gate_distance;
-  initial.max_association_distance = p.max_association_distance;
-  initial.min_distance_new_track = p.min_distance_new_track;
-  initial.min_evidence_new_track = p.min_evidence_new_track;
-  initial.min_mean_evidence_to_confirm = p.min_mean_evidence_to_confirm;
-  initial.min_evidence_update = p.min_evidence_update;
-  initial.motion_weight = p.motion_weight;
-  initial.appearance_weight = p.appearance_weight;
-  initial.detector_weight = p.detector_weight;
-  initial.delete_after = p.delete_after;
-  reconfigure_server_->updateConfig(initial);
-  reconfigure_server_->setCallback(boost::bind(&TrackerRos::reconfigure, this, boost::placeholders::_1,
-                                               boost::placeholders::_2));
+  reconfigure_ = std::make_unique<ReconfigureForwarder<TrackerConfig, TrackerNodeParams>>(
+      private_nh_, trackerParamTable(), loaded,
+      [this](const TrackerNodeParams& requested, const TrackerNodeParams& previous) {
+        return reconfigure(requested, previous);
+      },
+      "tracker");
 
   started_ = ros::WallTime::now();
   restoreAfterRestart();
@@ -266,21 +257,17 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
   saveRestartState(next_track_id, &live_tracks, nullptr);  // the count of tracks a crash would lose, once a second
 }
 
-void TrackerRos::reconfigure(TrackerConfig& config, uint32_t)
+TrackerNodeParams TrackerRos::reconfigure(const TrackerNodeParams& requested, const TrackerNodeParams& previous)
 {
+  const std::string problem = trackerProblem(requested);
+  if (!problem.empty())
+  {
+    ROS_ERROR("tracker: %s; keeping the previous values", problem.c_str());
+    return previous;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
-  TrackerParams p = tracker_.params();
-  p.gate_distance = config.gate_distance;
-  p.max_association_distance = config.max_association_distance;
-  p.min_distance_new_track = config.min_distance_new_track;
-  p.min_evidence_new_track = config.min_evidence_new_track;
-  p.min_mean_evidence_to_confirm = config.min_mean_evidence_to_confirm;
-  p.min_evidence_update = config.min_evidence_update;
-  p.motion_weight = config.motion_weight;
-  p.appearance_weight = config.appearance_weight;
-  p.detector_weight = config.detector_weight;
-  p.delete_after = config.delete_after;
-  tracker_.setParams(p);
+  tracker_.setParams(requested);
+  return requested;
 }
 
 void TrackerRos::imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event)

@@ -234,9 +234,11 @@ int main(int argc, char** argv)
     const OverriddenYamlSource detector_source(config_dir + "/people_detector.yaml", overrides["people_detector"]);
     const OverriddenYamlSource tracker_source(config_dir + "/tracker.yaml", overrides["tracker"]);
     voxel_params = loadVoxelFilterParams(ParamReader(voxel_source, complain));
-    detector_params = loadPeopleDetectorParams(ParamReader(detector_source, complain));
-    tracker_params = loadTrackerParams(ParamReader(tracker_source, complain));
-    predicted_box_timeout = loadPredictedBoxTimeout(ParamReader(tracker_source, complain));
+    // One voxel size for the module: the detector takes the voxel filter's, as in the live graph.
+    detector_params = loadPeopleDetectorParams(ParamReader(detector_source, complain), voxel_params.voxel_size);
+    const TrackerNodeParams tracker_node_params = loadTrackerNodeParams(ParamReader(tracker_source, complain));
+    tracker_params = tracker_node_params;
+    predicted_box_timeout = tracker_node_params.predicted_box_timeout;
     const std::pair<const char*, const OverriddenYamlSource*> stages[] = {
         {"voxel_filter", &voxel_source}, {"people_detector", &detector_source}, {"tracker", &tracker_source}};
     for (const auto& [stage, source] : stages)

@@ -82,6 +82,7 @@ public:
   // Exactly `size` finite numbers, else `default_value` (empty when unset).
   std::vector<double> getDoubleList(const std::string& name, size_t size,
                                     const std::vector<double>& default_value = {}) const;
+  bool has(const std::string& name) const { return source_.has(name); }
   void complain(const std::string& message) const { report_(message); }
 
 private:

@@ -3,8 +3,7 @@
 #pragma once
 
 #include <deque>
-#include <boost/thread/recursive_mutex.hpp>
-#include <dynamic_reconfigure/server.h>
+#include <dynamic_reconfigure/Config.h>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -21,6 +20,7 @@
 #include "rgbd_people_tracking/ros/cloud_types.h"
 #include "rgbd_people_tracking/ros/input_guard.h"
 #include "rgbd_people_tracking/ros/parameters.h"
+#include "rgbd_people_tracking/ros/reconfigure_forwarder.h"
 
 namespace rgbd_people_tracking
 {
@@ -40,7 +40,12 @@ private:
   // outside sensor_height_range or disagrees with the base frame's floor in tf (when tf has it).
   bool acceptGround(const GroundPlane& plane, const std::string& plane_frame, const std::string& input,
                     const std::string& sender);
-  void reconfigure(PeopleDetectorConfig& config, uint32_t level);
+  // Live parameters from dynamic_reconfigure: those in use afterwards.
+  PeopleDetectorNodeParams reconfigure(const PeopleDetectorNodeParams& requested,
+                                       const PeopleDetectorNodeParams& previous);
+  // The voxel filter's voxel size (~voxel_filter, in the sensor namespace), which the detector follows.
+  float initialVoxelSize() const;
+  void voxelFilterCallback(const dynamic_reconfigure::Config& config);
   // Runs the detector when the cloud's image is there; false when it is not (yet).
   bool tryProcess(const RosCloudConstPtr& cloud);
   std::optional<GroundPlane> currentGround(const std::string& sensor_frame, const ros::Time& stamp);
@@ -58,12 +63,12 @@ private:
   std::unique_ptr<tf2_ros::MessageFilter<Cloud>> tf_filter_;
   ros::Subscriber cloud_sub_, image_sub_, info_sub_, ground_sub_;
   ros::Publisher detections_pub_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<PeopleDetectorConfig>> reconfigure_server_;
+  std::unique_ptr<ReconfigureForwarder<PeopleDetectorConfig, PeopleDetectorNodeParams>> reconfigure_;
+  ros::Subscriber voxel_filter_sub_;  // the voxel filter's dynamic_reconfigure updates
 
   std::mutex mutex_;
   std::unique_ptr<PeopleDetector> detector_;
-  PeopleDetectorParams params_;
+  PeopleDetectorNodeParams params_;
   std::deque<sensor_msgs::ImageConstPtr> recent_images_;
   sensor_msgs::CameraInfoConstPtr camera_info_;
   std::optional<GroundPlane> ground_;

@@ -4,9 +4,7 @@
 
 #include <deque>
 #include <map>
-#include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_msgs/DiagnosticStatus.h>
-#include <dynamic_reconfigure/server.h>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -19,6 +17,8 @@
 #include "rgbd_people_tracking/DetectionArray.h"
 #include "rgbd_people_tracking/TrackerConfig.h"
 #include "rgbd_people_tracking/ros/input_guard.h"
+#include "rgbd_people_tracking/ros/parameters.h"
+#include "rgbd_people_tracking/ros/reconfigure_forwarder.h"
 #include "rgbd_people_tracking/ros/track_visualization.h"
 #include "rgbd_people_tracking/tracking/tracker.h"
 
@@ -32,7 +32,8 @@ public:
 private:
   void detectionsCallback(const DetectionArray::ConstPtr& detections);
   void imageCallback(const ros::MessageEvent<const sensor_msgs::Image>& event);
-  void reconfigure(TrackerConfig& config, uint32_t level);
+  // Live parameters from dynamic_reconfigure: those in use afterwards.
+  TrackerNodeParams reconfigure(const TrackerNodeParams& requested, const TrackerNodeParams& previous);
   void publishImage(const TrackArray& tracks, const DetectionArray& detections);
   // /diagnostics: one status per sensor seen, stale when it stops sending detections, and one for
   // the tracker itself (WARN for a while after a restart, saying when and what was lost).
@@ -56,8 +57,7 @@ private:
   InputGuard input_guard_;  // checks the images; its refusal counts join the diagnostics
   double predicted_box_timeout_ = 0.0;
   double sensor_timeout_ = 1.0;  // wall-clock s without detections before a sensor is reported stale
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<TrackerConfig>> reconfigure_server_;
+  std::unique_ptr<ReconfigureForwarder<TrackerConfig, TrackerNodeParams>> reconfigure_;
 
   std::mutex mutex_;
   Tracker tracker_;

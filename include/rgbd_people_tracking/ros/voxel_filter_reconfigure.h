@@ -2,8 +2,6 @@
 // and live from dynamic_reconfigure afterwards, applied to the filter under the caller's mutex.
 #pragma once
 
-#include <boost/thread/recursive_mutex.hpp>
-#include <dynamic_reconfigure/server.h>
 #include <memory>
 #include <mutex>
 #include <ros/ros.h>
@@ -11,6 +9,7 @@
 
 #include "rgbd_people_tracking/VoxelFilterConfig.h"
 #include "rgbd_people_tracking/detection/voxel_filter.h"
+#include "rgbd_people_tracking/ros/reconfigure_forwarder.h"
 
 namespace rgbd_people_tracking
 {
@@ -21,12 +20,6 @@ public:
   VoxelFilterReconfigure(ros::NodeHandle private_nh, VoxelFilter& filter, std::mutex& mutex, std::string log_name);
 
 private:
-  void reconfigure(VoxelFilterConfig& config, uint32_t level);
-
-  VoxelFilter& filter_;
-  std::mutex& mutex_;
-  std::string log_name_;
-  boost::recursive_mutex server_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<VoxelFilterConfig>> server_;
+  std::unique_ptr<ReconfigureForwarder<VoxelFilterConfig, VoxelFilterParams>> forwarder_;
 };
 }  // namespace rgbd_people_tracking
