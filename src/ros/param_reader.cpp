@@ -175,17 +175,22 @@ std::string ParamReader::getString(const std::string& name, const std::string& d
 }
 
 std::vector<double> ParamReader::getDoubleList(const std::string& name, size_t size,
-                                               const std::vector<double>& default_value) const
+                                               const std::vector<double>& default_value, double min_item,
+                                               double max_item) const
 {
   std::vector<double> values;
   if (!source_.has(name))
     return default_value;
   bool ok = source_.getDoubleList(name, values) && values.size() == size;
   for (double v : values)
-    ok = ok && std::isfinite(v);
+    ok = ok && std::isfinite(v) && v >= min_item && v <= max_item;
   if (!ok)
   {
-    complain(describe(source_, name) + " must be a list of " + std::to_string(size) + " numbers; ignoring it");
+    std::ostringstream m;
+    m << describe(source_, name) << " must be a list of " << size << " numbers";
+    if (std::isfinite(min_item) || std::isfinite(max_item))
+      m << " in [" << min_item << ", " << max_item << "]";
+    complain(m.str() + "; ignoring it");
     return default_value;
   }
   return values;

@@ -14,18 +14,8 @@ ParamValue readParam(const ParamReader& reader, const ParamSpec& entry, const Pa
     return reader.getBool(entry.name, *b);
   if (const std::string* s = std::get_if<std::string>(&default_value))
     return reader.getString(entry.name, *s);
-  const auto& default_list = std::get<std::vector<double>>(default_value);
-  const std::vector<double> list = reader.getDoubleList(entry.name, entry.list_size, default_list);
-  for (double item : list)
-    if (item < entry.min_value || item > entry.max_value)
-    {
-      std::ostringstream m;
-      m << "Parameter " << entry.name << ": " << item << " is outside [" << entry.min_value << ", "
-        << entry.max_value << "]; using the default " << formatParamValue(default_list);
-      reader.complain(m.str());
-      return default_list;
-    }
-  return list;
+  return reader.getDoubleList(entry.name, entry.list_size, std::get<std::vector<double>>(default_value),
+                              entry.min_value, entry.max_value);
 }
 
 namespace

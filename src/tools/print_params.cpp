@@ -124,7 +124,7 @@ void printMarkdown(const std::vector<Stage>& all)
       if (isNumber(p.default_value))
       {
         std::ostringstream text;
-        text << "[" << p.spec.min_value << ", " << p.spec.max_value << "]";
+        text << std::setprecision(10) << "[" << p.spec.min_value << ", " << p.spec.max_value << "]";
         range = text.str();
       }
       const std::string shown = p.spec.optional && p.default_value.index() == 4 ? "unset"

@@ -4,6 +4,7 @@
 // range) and replaced by the default, so a typo in a yaml file never takes a node down.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <ros/node_handle.h>
@@ -79,9 +80,9 @@ public:
   int getInt(const std::string& name, int default_value, int min_value, int max_value) const;
   bool getBool(const std::string& name, bool default_value) const;
   std::string getString(const std::string& name, const std::string& default_value) const;
-  // Exactly `size` finite numbers, else `default_value` (empty when unset).
-  std::vector<double> getDoubleList(const std::string& name, size_t size,
-                                    const std::vector<double>& default_value = {}) const;
+  // Exactly `size` finite numbers in [min_item, max_item], else `default_value` (empty when unset).
+  std::vector<double> getDoubleList(const std::string& name, size_t size, const std::vector<double>& default_value = {},
+                                    double min_item = -HUGE_VAL, double max_item = HUGE_VAL) const;
   bool has(const std::string& name) const { return source_.has(name); }
   void complain(const std::string& message) const { report_(message); }
 
