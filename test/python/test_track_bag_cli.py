@@ -25,6 +25,8 @@ def track_bag(tmp_path, setting):
     ('tracker.delete_after=1e9', 'tracker.delete_after=1e9 was refused'),
     ('people_detector.confidence_threshold=[1,2]', 'people_detector.confidence_threshold=[1,2]: not a valid value'),
     ('trackr.delete_after=1', 'trackr.delete_after: no such stage'),
+    # one voxel size for the detection module: the detector takes voxel_filter.voxel_size
+    ('people_detector.voxel_size=0.08', 'people_detector.voxel_size: no such parameter'),
 ])
 def test_bad_setting_exits_2_naming_it(tmp_path, setting, named):
     result = track_bag(tmp_path, setting)
@@ -33,9 +35,10 @@ def test_bad_setting_exits_2_naming_it(tmp_path, setting, named):
     assert not (tmp_path / 'out.tracks.txt').exists()
 
 
-def test_good_setting_gets_past_the_checks(tmp_path):
+@pytest.mark.parametrize('setting', ['tracker.delete_after=6', 'voxel_filter.voxel_size=0.08'])
+def test_good_setting_gets_past_the_checks(tmp_path, setting):
     # A valid setting is accepted: the run goes on to open the bag, which is not one (exit 1).
-    result = track_bag(tmp_path, 'tracker.delete_after=6')
+    result = track_bag(tmp_path, setting)
     assert result.returncode == 1, result.stderr
     assert 'cannot open bag' in result.stderr
     assert '--set' not in result.stderr
