@@ -9,9 +9,9 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp rospy nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs
-  pcl_conversions pcl_ros tf2 tf2_ros tf2_eigen tf2_sensor_msgs tf2_geometry_msgs
-  cv_bridge image_transport message_filters dynamic_reconfigure rosbag message_generation)
+  roscpp rospy nodelet pluginlib bondcpp std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs
+  diagnostic_msgs tf2_msgs pcl_conversions pcl_ros tf2 tf2_ros tf2_eigen
+  cv_bridge message_filters dynamic_reconfigure rosbag message_generation)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters search segmentation sample_consensus features people)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect highgui)
 find_package(Eigen3 REQUIRED)
@@ -36,7 +36,8 @@ catkin_add_env_hooks(50.debian_pluginlib SHELLS sh DIRECTORY ${PROJECT_SOURCE_DI
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES rgbd_people_tracking_detection rgbd_people_tracking_tracking rgbd_people_tracking_ros
-  CATKIN_DEPENDS roscpp nodelet std_msgs sensor_msgs geometry_msgs visualization_msgs message_runtime
+  CATKIN_DEPENDS roscpp nodelet std_msgs std_srvs sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs
+    pcl_conversions pcl_ros tf2_ros cv_bridge message_filters dynamic_reconfigure message_runtime
   DEPENDS PCL OpenCV)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
@@ -64,30 +65,66 @@ file(GLOB NODELET_SOURCES CONFIGURE_DEPENDS src/nodelets/*.cpp)
 add_library(rgbd_people_tracking_nodelets ${NODELET_SOURCES})
 target_link_libraries(rgbd_people_tracking_nodelets rgbd_people_tracking_ros ${catkin_LIBRARIES})
 
-# ROS nodes (src/nodes/NAME.cpp) and command-line tools (src/tools/NAME.cpp) each become
-# `rosrun rgbd_people_tracking NAME`.
+# ROS nodes (src/nodes/NAME.cpp: ground_initialization, nodelet_loader) and the user's command-line
+# tools (src/tools/NAME.cpp: track_bag, pcd_to_bag, detect_cloud) each become
+# `rosrun rgbd_people_tracking NAME`, in the devel and the install space.
 file(GLOB TOOL_SOURCES CONFIGURE_DEPENDS src/nodes/*.cpp src/tools/*.cpp)
+set(PRODUCT_EXECUTABLES)
 foreach(tool_source ${TOOL_SOURCES})
   get_filename_component(tool ${tool_source} NAME_WE)
   add_executable(${tool} ${tool_source})
   add_dependencies(${tool} ${PROJECT_NAME}_generate_messages_cpp)
   target_link_libraries(${tool} rgbd_people_tracking_ros rgbd_people_tracking_detection
     rgbd_people_tracking_tracking ${catkin_LIBRARIES} ${PCL_LIBRARIES} ${OpenCV_LIBS})
+  list(APPEND PRODUCT_EXECUTABLES ${tool})
 endforeach()
 
-file(GLOB PYTHON_SCRIPTS CONFIGURE_DEPENDS scripts/*)
-if(PYTHON_SCRIPTS)
-  catkin_install_python(PROGRAMS ${PYTHON_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+# rospy nodes (scripts/NAME: two-line shims over src/rgbd_people_tracking).
+catkin_install_python(PROGRAMS scripts/person_follower DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS rgbd_people_tracking_detection rgbd_people_tracking_tracking rgbd_people_tracking_ros
   rgbd_people_tracking_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS ${PRODUCT_EXECUTABLES} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# Test, measurement and demo tooling (test/tooling): the Python package rgbd_people_tracking_tooling
+# (renderer, scenarios, evaluator, multi-host runs, the follower's simulation), its rospy nodes and
+# command-line tools (test/tooling/scripts) and the C++ benchmarks (test/tooling/benchmarks). All of
+# it runs from the devel space (`rosrun rgbd_people_tracking render_scenario`, `make demo`,
+# `make bench`); none of it is installed unless the package is built with -DINSTALL_TOOLING=ON.
+option(INSTALL_TOOLING "also install the test and measurement tooling of test/tooling" OFF)
+set(TOOLING_DIR ${PROJECT_SOURCE_DIR}/test/tooling)
+file(GLOB TOOLING_BENCHMARK_SOURCES CONFIGURE_DEPENDS test/tooling/benchmarks/*.cpp)
+set(TOOLING_EXECUTABLES)
+foreach(benchmark_source ${TOOLING_BENCHMARK_SOURCES})
+  get_filename_component(benchmark ${benchmark_source} NAME_WE)
+  add_executable(${benchmark} ${benchmark_source})
+  target_link_libraries(${benchmark} rgbd_people_tracking_detection rgbd_people_tracking_tracking
+    ${PCL_LIBRARIES} ${OpenCV_LIBS})
+  list(APPEND TOOLING_EXECUTABLES ${benchmark})
+endforeach()
+file(GLOB TOOLING_SCRIPTS CONFIGURE_DEPENDS test/tooling/scripts/*)
+catkin_add_env_hooks(60.rgbd_people_tracking_tooling SHELLS sh DIRECTORY ${PROJECT_SOURCE_DIR}/cmake SKIP_INSTALL)
+if(INSTALL_TOOLING)
+  catkin_install_python(PROGRAMS ${TOOLING_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS ${TOOLING_EXECUTABLES} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(DIRECTORY ${TOOLING_DIR}/rgbd_people_tracking_tooling DESTINATION ${CATKIN_GLOBAL_PYTHON_DESTINATION}
+    PATTERN __pycache__ EXCLUDE)
+  install(DIRECTORY ${TOOLING_DIR}/scenarios DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/tooling)
+else()
+  # The devel-space relays catkin_install_python would write, without its install rule.
+  foreach(script ${TOOLING_SCRIPTS})
+    get_filename_component(script_name ${script} NAME)
+    set(PYTHON_SCRIPT ${script})
+    atomic_configure_file(${catkin_EXTRAS_DIR}/templates/script.py.in
+      ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/${script_name} @ONLY)
+  endforeach()
+endif()
 
 if(CATKIN_ENABLE_TESTING)
   # The workspace links to the source tree; ../shared is beside the real checkout.
@@ -111,5 +148,12 @@ if(CATKIN_ENABLE_TESTING)
   file(GLOB ROSTESTS CONFIGURE_DEPENDS test/rostest/*.test)
   foreach(rostest_file ${ROSTESTS})
     add_rostest(${rostest_file})
+  endforeach()
+
+  # Every launch file parses and names only packages and nodes that exist (roslaunch-check).
+  find_package(roslaunch REQUIRED)
+  file(GLOB LAUNCH_FILES CONFIGURE_DEPENDS launch/*.launch)
+  foreach(launch_file ${LAUNCH_FILES})
+    roslaunch_add_file_check(${launch_file})
   endforeach()
 endif()

@@ -8,20 +8,24 @@ SHELL := /bin/bash
 SRC := $(CURDIR)
 WS ?= $(HOME)/.cache/rgbd_people_tracking/ws-$(shell echo '$(SRC)' | md5sum | cut -c1-8)
 VENV := $(WS)/venv
-ARTIFACTS ?= $(SRC)/artifacts
+# Logs, pictures, rendered scenarios and benchmark tables: beside the workspace, never in the checkout.
+ARTIFACTS ?= $(WS)/artifacts
 JOBS ?= 2
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 # ROS needs Debian's /usr/bin/python3: the venv is made from it (with its site packages), and the
 # rospy scripts catkin generates run with the venv's python3 so they also see rosbags etc.
 ROS_ENV = export PATH="$(VENV)/bin:/usr/bin:$$PATH"; source "$(WS)/devel/setup.bash"; \
-          export RGBD_PT_ARTIFACTS="$(ARTIFACTS)"; export RGBD_PT_SHARED_DATA="$(SRC)/../shared/data"
+          export RGBD_PT_ARTIFACTS="$(ARTIFACTS)"; export RGBD_PT_SHARED_DATA="$(SRC)/../shared/data"; \
+          export RGBD_PT_WORKSPACE="$(WS)"; export PYTHONDONTWRITEBYTECODE=1
 
-.PHONY: all deps build test demo bench clean help
+.PHONY: all deps build test lint unit demo bench clean help
 all: build
 
 help:
 	@echo "make demo   install what is missing, build, run the tracking pipeline on a built-in scenario"
-	@echo "make test   build and run every test (gtest, rostest, pytest); one summary at the end"
+	@echo "make test   build and run every test (gtest, rostest, pytest, flake8); one summary at the end"
+	@echo "make unit   the fast ROS-free Python unit tests alone (pytest -m unit), in seconds"
+	@echo "make lint   flake8 on every Python file (setup.cfg)"
 	@echo "make bench  detector / tracker / architecture benchmarks (markdown tables)"
 	@echo "make clean  remove the workspace $(WS)"
 
@@ -38,9 +42,9 @@ $(WS)/.apt-done: dependencies/apt.txt
 	fi
 	touch "$@"
 
-$(VENV)/.requirements-done: dependencies/requirements.txt $(WS)/.apt-done
+$(VENV)/.requirements-done: dependencies/requirements-tooling.txt $(WS)/.apt-done
 	@[ -x "$(VENV)/bin/python" ] || /usr/bin/python3 -m venv --system-site-packages "$(VENV)"
-	"$(VENV)/bin/pip" install -q --disable-pip-version-check -r dependencies/requirements.txt
+	"$(VENV)/bin/pip" install -q --disable-pip-version-check -r dependencies/requirements-tooling.txt
 	touch "$@"
 
 build: deps
@@ -63,7 +67,21 @@ test: build
 	echo "pytest"
 	mkdir -p "$(WS)/build/test_results/rgbd_people_tracking"
 	python -m pytest -q test/python --junitxml="$(WS)/build/test_results/rgbd_people_tracking/pytest.xml" -p no:cacheprovider || true
-	python test/summarize_results.py "$(WS)/build/test_results"
+	lint=0; $(MAKE) --no-print-directory lint-only || lint=1
+	python test/summarize_results.py "$(WS)/build/test_results" && exit $$lint
+
+# Python style (setup.cfg [flake8]); `make test` runs it too and fails when it reports anything.
+lint: deps
+	@$(MAKE) --no-print-directory lint-only
+
+.PHONY: lint-only
+lint-only:
+	@echo "flake8 (setup.cfg)"
+	"$(VENV)/bin/python" -m flake8 && echo "flake8: no problems"
+
+unit: deps
+	@export PATH="$(VENV)/bin:/usr/bin:$$PATH" PYTHONDONTWRITEBYTECODE=1
+	python -m pytest -q -m unit -p no:cacheprovider test/python
 
 demo: build
 	@$(ROS_ENV)
@@ -88,7 +106,7 @@ bench-tracker: build
 bench-render: build
 	@$(ROS_ENV)
 	mkdir -p "$(ARTIFACTS)/bench"
-	python -m rgbd_people_tracking.harness.benchmark | tee "$(ARTIFACTS)/bench/render.md"
+	python -m rgbd_people_tracking_tooling.harness.benchmark | tee "$(ARTIFACTS)/bench/render.md"
 
 bench-accuracy: build
 	@$(ROS_ENV)

@@ -25,11 +25,12 @@ def require_ros_graph():
     if not any((Path(p) / 'lib' / 'librgbd_people_tracking_nodelets.so').is_file() for p in prefixes):
         pytest.skip('librgbd_people_tracking_nodelets.so is in no CMAKE_PREFIX_PATH lib/: build the workspace')
 
+
 def three_sensors():
     """The three_sensors scenario, shortened. Its portrait sensors' images are rendered upright
     (480x640, harness/geometry.py) while the detector's `portrait` option rotates images delivered
     sideways, so the graph runs with portrait:=false (the multi_sensor.launch default) on it."""
-    from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+    from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
     return rendered_scenario('three_sensors', frames=THREE_SENSORS_FRAMES)
 
 

@@ -1,6 +1,7 @@
 """A listener for test_supervision.py, run as its own ROS process: one JSON line per /tracker/results
 message (wall arrival time, ids) and per /diagnostics message (wall time, [hardware_id, level,
-message] per status), each with the ROS (sim) time then, flushed at once so the test can follow the run while it happens.
+message] per status), each with the ROS (sim) time then, flushed at once so the test can follow the run
+while it happens.
 
     python supervision_probe.py OUT.jsonl
 """

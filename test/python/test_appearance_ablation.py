@@ -9,8 +9,8 @@ import pytest
 
 from ros_graph_support import require_ros_graph
 
-from rgbd_people_tracking.harness import clear_mot, mot_files
-from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+from rgbd_people_tracking_tooling.harness import clear_mot, mot_files
+from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
 
 
 def switches_and_mota(scenario, tracks_file, settings):

@@ -2,9 +2,10 @@
 debug log, bandwidth arithmetic, the tables it prints, and the screenshot colour check."""
 import numpy as np
 
-from rgbd_people_tracking.architecture.benchmark import RateResult, table1_markdown, table2_markdown, zero_copy_hops
-from rgbd_people_tracking.architecture.screenshots import colour_for_id, colour_pixels
-from rgbd_people_tracking.architecture.topic_bandwidth import TrafficCounter
+from rgbd_people_tracking_tooling.architecture.benchmark import (RateResult, table1_markdown, table2_markdown,
+                                                                 zero_copy_hops)
+from rgbd_people_tracking_tooling.architecture.screenshots import colour_for_id, colour_pixels
+from rgbd_people_tracking_tooling.architecture.topic_bandwidth import TrafficCounter
 
 LOG = """\
 [DEBUG] [1797195333.1, 1600000000.03]: voxel_filter: publish cloud 0x55d0aa00 stamp 1600000000033333

@@ -11,11 +11,11 @@ import pytest
 import yaml
 from rosbags.rosbag1 import Reader
 
-from rgbd_people_tracking.harness.bag_writer import make_typestore, package_msg_dir
-from rgbd_people_tracking.harness.geometry import R_LINK_OPTICAL, quaternion_from_matrix
-from rgbd_people_tracking.harness.mot_files import read_frames_file, read_ground_truth
-from rgbd_people_tracking.harness.render import main, render_scenario
-from rgbd_people_tracking.harness.scenario import load_scenario
+from rgbd_people_tracking_tooling.harness.bag_writer import make_typestore, package_msg_dir
+from rgbd_people_tracking_tooling.harness.geometry import R_LINK_OPTICAL, quaternion_from_matrix
+from rgbd_people_tracking_tooling.harness.mot_files import read_frames_file, read_ground_truth
+from rgbd_people_tracking_tooling.harness.render import main, render_scenario
+from rgbd_people_tracking_tooling.harness.scenario import load_scenario
 
 FRAMES = 4
 ROSBAG = '/usr/bin/rosbag'
@@ -208,7 +208,7 @@ def test_command_line_renders_and_reports(tmp_path, capsys):
 
 
 def test_script_is_executable_with_a_python_shebang():
-    script = Path(__file__).resolve().parents[2] / 'scripts' / 'render_scenario'
+    script = Path(__file__).resolve().parents[2] / 'test' / 'tooling' / 'scripts' / 'render_scenario'
     assert os.access(script, os.X_OK)
     assert script.read_text().startswith('#!/usr/bin/env python3')
     assert shutil.which('python3')

@@ -34,7 +34,7 @@ def bag_duration(path):
 
 
 def start_graph(ros, scenario, **args):
-    from rgbd_people_tracking.architecture.processes import wait_until
+    from rgbd_people_tracking_tooling.architecture.processes import wait_until
     graph = ros.launch('graph', 'tracking.launch', {'bag': str(scenario.bag), 'bag_delay': '1.0', 'output': 'screen',
                                                     **args})
     pid = wait_until(lambda: player_pid(ros) or not graph.running(), 90.0, what='rosbag play registered')
@@ -45,9 +45,9 @@ def start_graph(ros, scenario, **args):
 @pytest.mark.parametrize('bag_required', ['false', 'true'])
 def test_bag_required_decides_whether_the_graph_outlives_the_bag(tmp_path, bag_required):
     require_ros_graph()
-    from rgbd_people_tracking.architecture.processes import wait_until
-    from rgbd_people_tracking.architecture.ros_session import RosSession
-    from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+    from rgbd_people_tracking_tooling.architecture.processes import wait_until
+    from rgbd_people_tracking_tooling.architecture.ros_session import RosSession
+    from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
     scenario = rendered_scenario('ci_short')
     with RosSession(tmp_path) as ros:
         graph, pid = start_graph(ros, scenario, bag_required=bag_required)
@@ -62,9 +62,8 @@ def test_bag_required_decides_whether_the_graph_outlives_the_bag(tmp_path, bag_r
 
 def test_loop_plays_the_bag_again(tmp_path):
     require_ros_graph()
-    from rgbd_people_tracking.architecture.processes import wait_until
-    from rgbd_people_tracking.architecture.ros_session import RosSession
-    from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+    from rgbd_people_tracking_tooling.architecture.ros_session import RosSession
+    from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
     scenario = rendered_scenario('ci_short')
     with RosSession(tmp_path) as ros:
         graph, pid = start_graph(ros, scenario, loop='true')

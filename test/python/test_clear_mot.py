@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from rgbd_people_tracking.harness.clear_mot import (
+from rgbd_people_tracking_tooling.harness.clear_mot import (
     box_iou, evaluate_sequence, max_matching_min_cost, sum_results)
-from rgbd_people_tracking.harness.mot_files import MotRow
+from rgbd_people_tracking_tooling.harness.mot_files import MotRow
 
 mm = pytest.importorskip('motmetrics')
 
@@ -224,7 +224,6 @@ def test_dont_care_rows_equal_motmetrics_without_them():
     kept_gt = [r for r in gt if r.visibility >= 0.5]
     ignored = set()
     for frame in {r.frame for r in tracks}:
-        gts = [r for r in kept_gt if r.frame == frame]
         hidden = sorted((r for r in gt if r.frame == frame and r.visibility < 0.5), key=lambda r: r.id)
         trks = sorted((r for r in tracks if r.frame == frame), key=lambda r: r.id)
         matched = {m.track_id for m in result.matches if m.frame == frame}

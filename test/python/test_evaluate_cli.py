@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rgbd_people_tracking.harness import clear_mot, evaluate, mot_files, plots
-from rgbd_people_tracking.harness.mot_files import FrameStamp, MotRow
+from rgbd_people_tracking_tooling.harness import clear_mot, evaluate, mot_files, plots
+from rgbd_people_tracking_tooling.harness.mot_files import FrameStamp, MotRow
 
 pytest.importorskip('rosbags')
 cv2 = pytest.importorskip('cv2')
@@ -105,7 +105,8 @@ def test_missing_file_is_an_error_not_a_traceback(tmp_path, capsys):
 def test_script_runs_as_a_command(tmp_path):
     gt_path, tracks_path = write_scenario(tmp_path, 'shim')
     environment = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO / 'src'), os.environ.get('PYTHONPATH', '')]))
-    completed = subprocess.run([sys.executable, str(REPO / 'scripts' / 'evaluate_tracks'), str(gt_path),
+    evaluate_tracks = REPO / 'test' / 'tooling' / 'scripts' / 'evaluate_tracks'
+    completed = subprocess.run([sys.executable, str(evaluate_tracks), str(gt_path),
                                 str(tracks_path), '--name', 'renamed'], capture_output=True, text=True,
                                env=environment, timeout=60, check=False)
     assert completed.returncode == 0, completed.stderr

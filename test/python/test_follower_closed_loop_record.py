@@ -2,8 +2,8 @@
 the followed track stayed on the target person (a swap keeps the id but changes the person)."""
 import pytest
 
-from rgbd_people_tracking.follower.closed_loop_record import ClosedLoopRecording, PositionsAt, StatusSample
-from rgbd_people_tracking.follower.follow_metrics import evaluate_following
+from rgbd_people_tracking_tooling.simulation.closed_loop_record import ClosedLoopRecording, PositionsAt, StatusSample
+from rgbd_people_tracking_tooling.simulation.follow_metrics import evaluate_following
 
 RATE = 10.0
 

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from rgbd_people_tracking.follower.diff_drive import DiffDriveParams, DiffDriveSimulator, integrate_arc
+from rgbd_people_tracking_tooling.simulation.diff_drive import DiffDriveParams, DiffDriveSimulator, integrate_arc
 from rgbd_people_tracking.follower.geometry import Pose2D, wrap_angle
 
 

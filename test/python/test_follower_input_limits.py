@@ -34,7 +34,7 @@ def track_array(*tracks):
 def test_an_absurd_track_is_ignored_with_its_field_named(track, field):
     people, problems = people_from_track_array(track_array(track, fake_track(2, 2.0, 0.5)))
     assert [p.track_id for p in people] == [2]
-    assert len(problems) == 1 and f"track 1: " in problems[0] and field in problems[0], problems
+    assert len(problems) == 1 and "track 1: " in problems[0] and field in problems[0], problems
 
 
 def follow(message, robot_pose=Pose2D()):

@@ -11,10 +11,10 @@ import pathlib
 
 import pytest
 
-from rgbd_people_tracking.follower.follow_metrics import evaluate_following, plot_top_view
-from rgbd_people_tracking.follower.kinematic_loop import run_kinematic_loop
+from rgbd_people_tracking_tooling.simulation.follow_metrics import evaluate_following, plot_top_view
+from rgbd_people_tracking_tooling.simulation.kinematic_loop import run_kinematic_loop
 from rgbd_people_tracking.follower.params import FollowerParams
-from rgbd_people_tracking.follower.scripted_people import (
+from rgbd_people_tracking_tooling.simulation.scripted_people import (
     GroundTruthTracker, WalkingPerson, corridor_scene, hidden_behind)
 
 

@@ -1,9 +1,9 @@
 """The closed-loop pass criteria computed from a run, and the idealised tracker behind the kinematic loop."""
 import pytest
 
-from rgbd_people_tracking.follower.follow_metrics import FollowSample, evaluate_following
+from rgbd_people_tracking_tooling.simulation.follow_metrics import FollowSample, evaluate_following
 from rgbd_people_tracking.follower.geometry import Pose2D
-from rgbd_people_tracking.follower.scripted_people import GroundTruthTracker, WalkingPerson
+from rgbd_people_tracking_tooling.simulation.scripted_people import GroundTruthTracker, WalkingPerson
 from rgbd_people_tracking.follower.tracks import TrackState
 
 

@@ -93,15 +93,16 @@ def ros_graph(tmp_path):
 
 
 def test_follower_node_drives_the_simulated_base_after_the_scripted_person(ros_graph):
-    from rgbd_people_tracking.follower.follow_metrics import evaluate_following
-    from rgbd_people_tracking.follower.scripted_scene_node import load_recording
+    from rgbd_people_tracking_tooling.simulation.follow_metrics import evaluate_following
+    from rgbd_people_tracking_tooling.simulation.scripted_scene_node import load_recording
 
     start, logs, tmp_path = ros_graph
     recording = tmp_path / "run.json"
-    start("diff_drive_sim", [sys.executable, REPO / "scripts" / "diff_drive_sim"])
+    start("diff_drive_sim", [sys.executable, REPO / "test" / "tooling" / "scripts" / "diff_drive_sim"])
     # Starts idle; the scene asks for track 1 at 0.5 s through ~target_id.
     start("person_follower", [sys.executable, REPO / "scripts" / "person_follower", "_initial_target_id:=-2"])
-    scene = start("scripted_scene", [sys.executable, "-m", "rgbd_people_tracking.follower.scripted_scene_node",
+    scene_module = "rgbd_people_tracking_tooling.simulation.scripted_scene_node"
+    scene = start("scripted_scene", [sys.executable, "-m", scene_module,
                                      "_scene:=straight", f"_speed:={SPEED}", f"_output:={recording}",
                                      "_target_requests:=[[0.5, 1]]"])
     try:

@@ -261,7 +261,6 @@ def test_changed_flag_marks_a_new_reason_only():
     assert follower.step(1.1, Pose2D()).changed
 
 
-
 def test_robot_slows_down_while_unexplained_misses_last():
     params = FollowerParams(initial_target_id=1, vanish_timeout=0.25)
     follower, now = moving_follower(vanish_timeout=0.25)

@@ -13,7 +13,7 @@ import pytest
 
 from ros_graph_support import require_ros_graph
 
-SENSOR_HEIGHT = 1.15  # config/scenarios/ci_short.yaml: mount z
+SENSOR_HEIGHT = 1.15  # test/tooling/scenarios/ci_short.yaml: mount z
 NODE = ['rosrun', 'rgbd_people_tracking', 'ground_initialization', '__ns:=/camera', '_mode:=estimate']
 
 
@@ -27,8 +27,8 @@ def plane_offset(text):
 @pytest.fixture
 def session(tmp_path):
     require_ros_graph()
-    from rgbd_people_tracking.architecture.ros_session import RosSession
-    from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+    from rgbd_people_tracking_tooling.architecture.ros_session import RosSession
+    from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
     scenario = rendered_scenario('ci_short')
     with RosSession(tmp_path / 'session') as ros:
         ros.start('player', ['rosbag', 'play', '--loop', '--quiet', str(scenario.bag),

@@ -1,4 +1,4 @@
-"""The floor not in the depth: the shiny_floor scenario (config/scenarios/shiny_floor.yaml) renders a
+"""The floor not in the depth: the shiny_floor scenario (test/tooling/scenarios/shiny_floor.yaml) renders a
 floor that returns no depth, so the only level planes in the clouds are table tops and a sideboard
 0.25-0.43 m below the sensor (mounted 1.15 m over the floor, tilted 5 degrees down).
 
@@ -29,13 +29,13 @@ MIN_VISIBILITY = 0.5            # ground truth people less visible than this are
 @pytest.fixture(scope='module')
 def scenario():
     require_ros_graph()
-    from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+    from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
     return rendered_scenario('shiny_floor')
 
 
 def run_node(tmp_path, scenario, name, parameters, topics):
     """ground_initialization with `parameters` while the bag's `topics` play in a loop; its log."""
-    from rgbd_people_tracking.architecture.ros_session import RosSession
+    from rgbd_people_tracking_tooling.architecture.ros_session import RosSession
     with RosSession(tmp_path / name) as ros:
         ros.start('player', ['rosbag', 'play', '--loop', '--quiet', str(scenario.bag), '--topics', *topics,
                              '__name:=player'])
@@ -76,8 +76,8 @@ def test_with_a_prior_plane_the_prior_is_published_never_a_table(tmp_path, scena
 
 def floor_points_by_stamp(bag_path):
     """{stamp ns: [(x, y) of each detection's floor point in the fixed frame]} from /detector/output."""
-    from rgbd_people_tracking.architecture.recorded_output import DETECTIONS_TOPIC
-    from rgbd_people_tracking.harness.evaluate import make_typestore, open_bag
+    from rgbd_people_tracking_tooling.architecture.recorded_output import DETECTIONS_TOPIC
+    from rgbd_people_tracking_tooling.harness.evaluate import make_typestore, open_bag
     store = make_typestore()
     points = {}
     with open_bag(bag_path) as reader:
@@ -102,8 +102,8 @@ def frame_stamps(frames_file):
 
 
 def test_detection_in_estimate_mode_with_tf_finds_the_people_on_the_shiny_floor(tmp_path, scenario):
-    from rgbd_people_tracking.architecture.graph_runs import run_scenario
-    from rgbd_people_tracking.harness.mot_files import read_ground_truth
+    from rgbd_people_tracking_tooling.architecture.graph_runs import run_scenario
+    from rgbd_people_tracking_tooling.harness.mot_files import read_ground_truth
     result = run_scenario(scenario, tmp_path / 'graph', ['camera'], use_nodelets=False,
                           extra_args={'ground': 'estimate'})
     log = (result.log_dir / 'graph.log').read_text(errors='replace')
@@ -152,8 +152,8 @@ def wait_for_plane(ros, node, source, timeout):
 
 
 def test_with_keep_alive_the_prior_gives_way_to_the_floor_once_it_is_in_view(tmp_path, scenario):
-    from rgbd_people_tracking.architecture.ros_session import RosSession
-    from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+    from rgbd_people_tracking_tooling.architecture.ros_session import RosSession
+    from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
     matte = rendered_scenario('ci_short')  # the same mount, a floor that returns depth
     with RosSession(tmp_path / 'kept') as ros:
         shiny = ros.start('shiny', ['rosbag', 'play', '--loop', '--quiet', str(scenario.bag), '--topics',

@@ -1,7 +1,7 @@
 """NAME.gt.txt / NAME.tracks.txt / NAME.frames.txt reading and writing."""
 import pytest
 
-from rgbd_people_tracking.harness.mot_files import (
+from rgbd_people_tracking_tooling.harness.mot_files import (
     FrameStamp, MotFileError, MotRow, read_frames_file, read_ground_truth, read_tracks, write_frames_file,
     write_mot_file)
 

@@ -10,10 +10,10 @@ import pytest
 
 from ros_graph_support import CAMERAS, require_ros_graph, three_sensors
 
-from rgbd_people_tracking.architecture.graph_runs import run_scenario
-from rgbd_people_tracking.architecture.recorded_output import evaluate_tracking
-from rgbd_people_tracking.architecture.virtual_hosts import HUB, VirtualHosts, network_namespaces_available
-from rgbd_people_tracking.harness import mot_files
+from rgbd_people_tracking_tooling.architecture.graph_runs import run_scenario
+from rgbd_people_tracking_tooling.architecture.recorded_output import evaluate_tracking
+from rgbd_people_tracking_tooling.architecture.virtual_hosts import HUB, VirtualHosts, network_namespaces_available
+from rgbd_people_tracking_tooling.harness import mot_files
 
 MAX_MOTA_GAP = 0.05
 

@@ -4,11 +4,11 @@ import math
 import numpy as np
 import pytest
 
-from rgbd_people_tracking.harness import kinect
-from rgbd_people_tracking.harness.geometry import kinect_rgb_camera, rot_x, rot_z
-from rgbd_people_tracking.harness.primitives import Box, Capsule, Cylinder, Ellipsoid
-from rgbd_people_tracking.harness.renderer import ScenarioRenderer, _Buffers, _Grid, draw_primitive
-from rgbd_people_tracking.harness.scenario import load_scenario, parse_scenario
+from rgbd_people_tracking_tooling.harness import kinect
+from rgbd_people_tracking_tooling.harness.geometry import kinect_rgb_camera, rot_x, rot_z
+from rgbd_people_tracking_tooling.harness.primitives import Box, Capsule, Cylinder, Ellipsoid
+from rgbd_people_tracking_tooling.harness.renderer import ScenarioRenderer, _Buffers, _Grid, draw_primitive
+from rgbd_people_tracking_tooling.harness.scenario import load_scenario, parse_scenario
 
 GREY = (128.0, 128.0, 128.0)
 
@@ -187,7 +187,9 @@ def test_base_pose_moves_the_view():
     nearer = renderer.render(0.0, base_pose=(2.0, 0.0, 0.0)).people[0]
     turned = renderer.render(0.0, base_pose=(0.0, 0.0, math.radians(15))).people[0]
     assert nearer.box[3] > 1.4 * straight.box[3]
-    centre = lambda p: p.box[0] + p.box[2] / 2
+
+    def centre(person):
+        return person.box[0] + person.box[2] / 2
     assert centre(turned) > centre(straight) + 100     # turning left moves the person right
 
 
@@ -288,7 +290,7 @@ def test_same_seed_renders_identical_frames_and_another_seed_other_noise():
 
 def _ci_short_data():
     import yaml
-    from rgbd_people_tracking.harness.scenario import scenario_dir
+    from rgbd_people_tracking_tooling.harness.scenario import scenario_dir
     return yaml.safe_load((scenario_dir() / 'ci_short.yaml').read_text())
 
 

@@ -6,9 +6,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from rgbd_people_tracking.harness.hog_check import hog_score, munaro_window, person_window
-from rgbd_people_tracking.harness.renderer import ScenarioRenderer
-from rgbd_people_tracking.harness.scenario import load_scenario
+from rgbd_people_tracking_tooling.harness.hog_check import hog_score, munaro_window, person_window
+from rgbd_people_tracking_tooling.harness.renderer import ScenarioRenderer
+from rgbd_people_tracking_tooling.harness.scenario import load_scenario
 
 FRAMES = [('ci_short', (0.0, 0.6, 1.2)), ('obstacles', (0.0, 5.0, 10.0, 15.0))]
 

@@ -11,10 +11,10 @@ import pytest
 
 from ros_graph_support import REPO, artifacts_dir, require_ros_graph
 
-from rgbd_people_tracking.architecture.recorded_output import TRACKS_TOPIC
-from rgbd_people_tracking.architecture.ros_session import RosSession
-from rgbd_people_tracking.architecture.screenshots import VirtualDisplay, colour_for_id, colour_pixels, read_rgb
-from rgbd_people_tracking.harness.evaluate import make_typestore, open_bag
+from rgbd_people_tracking_tooling.architecture.recorded_output import TRACKS_TOPIC
+from rgbd_people_tracking_tooling.architecture.ros_session import RosSession
+from rgbd_people_tracking_tooling.architecture.screenshots import VirtualDisplay, colour_for_id, colour_pixels, read_rgb
+from rgbd_people_tracking_tooling.harness.evaluate import make_typestore, open_bag
 
 MIN_PIXELS_PER_TRACK = 30
 RVIZ_TOPICS = ['/camera/depth_registered/points', '/camera/voxel_grid/output', '/tracker/markers', '/tracker/image']
@@ -35,7 +35,7 @@ def test_rviz_shows_the_tracks_in_their_colours(tmp_path):
     for tool in ('Xvfb', 'rviz', '/usr/bin/import'):
         if shutil.which(tool) is None:
             pytest.skip(f'{tool} is not installed (xvfb, rviz, imagemagick)')
-    from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+    from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
     scenario = rendered_scenario('ci_short')
     before, after = tmp_path / 'rviz_before.png', tmp_path / 'rviz_tracking.png'
     with RosSession(tmp_path) as ros:

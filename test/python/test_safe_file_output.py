@@ -10,9 +10,9 @@ import re
 
 import pytest
 
-from rgbd_people_tracking import atomic_files
-from rgbd_people_tracking.harness import mot_files
-from rgbd_people_tracking.harness.tracks_recorder_node import TracksRecorder
+from rgbd_people_tracking_tooling import atomic_files
+from rgbd_people_tracking_tooling.harness import mot_files
+from rgbd_people_tracking_tooling.harness.tracks_recorder_node import TracksRecorder
 
 ROW = mot_files.MotRow(frame=1, id=4, bb_left=10.0, bb_top=20.0, bb_width=30.0, bb_height=90.0,
                        visibility=1.5, x=2.0, y=0.5, z=0.0)
@@ -95,7 +95,7 @@ def ros_ready():
 def test_ground_initialization_refuses_a_link_at_its_output_file(tmp_path, victim):
     """The node itself: a plane from a file, saved to ~output_file, which is a planted link."""
     ros_ready()
-    from rgbd_people_tracking.architecture.ros_session import RosSession
+    from rgbd_people_tracking_tooling.architecture.ros_session import RosSession
     source = tmp_path / 'floor.yaml'
     source.write_text('ground_plane: [0, -1, 0, 1.2]\nframe_id: camera_rgb_optical_frame\n')
     output = tmp_path / 'saved.yaml'

@@ -3,9 +3,9 @@ import math
 
 import pytest
 
-from rgbd_people_tracking.harness.scenario import (ScenarioError, builtin_scenarios, load_scenario,
-                                                   parse_scenario)
-from rgbd_people_tracking.harness.scenario_checks import scenario_facts
+from rgbd_people_tracking_tooling.harness.scenario import (ScenarioError, builtin_scenarios, load_scenario,
+                                                           parse_scenario)
+from rgbd_people_tracking_tooling.harness.scenario_checks import scenario_facts
 
 MINIMAL = {'people': [{'id': 1, 'path': [[3.0, 0.0]]}]}
 

@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 
-from rgbd_people_tracking.harness.scenario import parse_scenario
-from rgbd_people_tracking.harness.scene import Scene
-from rgbd_people_tracking.harness.trajectory import GAIT_RAMP_SECONDS, TimedPath, Waypoint
+from rgbd_people_tracking_tooling.harness.scenario import parse_scenario
+from rgbd_people_tracking_tooling.harness.scene import Scene
+from rgbd_people_tracking_tooling.harness.trajectory import GAIT_RAMP_SECONDS, TimedPath, Waypoint
 
 
 def test_straight_leg_at_constant_speed_then_standing_at_the_end():

@@ -11,7 +11,7 @@ import time
 
 from ros_graph_support import CAMERAS, require_ros_graph, three_sensors
 
-from rgbd_people_tracking.architecture.graph_runs import run_scenario
+from rgbd_people_tracking_tooling.architecture.graph_runs import run_scenario
 
 RATE = 0.25            # the 3 s scenario lasts 12 s: time for the outage and the recovery
 KILL_AFTER = 3.5       # wall s after the player starts (it waits 1 s before playing)

@@ -49,8 +49,8 @@ def wait_for(path, condition, timeout, what, logs):
 
 def run_with_kill(tmp_path, use_nodelets):
     require_ros_graph()
-    from rgbd_people_tracking.architecture.ros_session import RosSession
-    from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+    from rgbd_people_tracking_tooling.architecture.ros_session import RosSession
+    from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
     scenario = rendered_scenario('ci_short')
     records = tmp_path / 'probe.jsonl'
     with RosSession(tmp_path) as ros:
@@ -106,7 +106,8 @@ def test_killed_pipeline_tracks_again_within_5_s_with_new_ids(tmp_path, use_node
         restarted[0][3]
     # The sensor is listed again at once ("waiting for detections" until its first frame, if the first
     # report comes before it) and ends OK (run_with_kill waited for that).
-    camera = [(level, message) for wall, h, level, message in statuses if wall > killed_at and h == 'camera_rgb_optical_frame']
+    camera = [(level, message) for wall, h, level, message in statuses
+              if wall > killed_at and h == 'camera_rgb_optical_frame']
     assert camera and camera[-1][0] == OK and all(level in (OK, WARN) for level, _ in camera), camera
     # The tracker's own reports (the voxel filter and detector publish theirs on /diagnostics too, and in
     # nodes mode the voxel filter's process lives on).
@@ -121,7 +122,7 @@ def test_a_restarted_roscore_is_reported_not_silent(tmp_path):
     the master's /run_id change and says so on /diagnostics (ERROR, to the subscribers connected
     before) and in its log."""
     require_ros_graph()
-    from rgbd_people_tracking.architecture.ros_session import RosSession
+    from rgbd_people_tracking_tooling.architecture.ros_session import RosSession
     records = tmp_path / 'probe.jsonl'
     with RosSession(tmp_path) as ros:
         graph = ros.launch('graph', 'tracker.launch', {'use_nodelets': 'false', 'output': 'screen'})

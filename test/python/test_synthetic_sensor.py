@@ -5,8 +5,8 @@ from dataclasses import replace
 
 import pytest
 
-from rgbd_people_tracking.harness.lockstep import STAMP_RESOLUTION_NS, LockstepClock, people_states
-from rgbd_people_tracking.harness.scenario import load_scenario, parse_scenario
+from rgbd_people_tracking_tooling.harness.lockstep import STAMP_RESOLUTION_NS, LockstepClock, people_states
+from rgbd_people_tracking_tooling.harness.scenario import load_scenario, parse_scenario
 
 
 def test_frame_stamps_are_whole_microseconds_at_the_frame_rate():
@@ -38,7 +38,7 @@ def test_bad_rate_or_step_is_refused_with_its_name():
 
 
 def test_people_states_list_everyone_in_the_scene_with_what_the_camera_saw():
-    from rgbd_people_tracking.harness.renderer import ScenarioRenderer
+    from rgbd_people_tracking_tooling.harness.renderer import ScenarioRenderer
     scenario = parse_scenario({
         'depth_resolution': 'qqvga', 'room': {'x': [-4, 8], 'y': [-3, 3]},
         'people': [{'id': 1, 'path': [[3.0, 0.0]]},                      # in front of the camera
@@ -66,9 +66,9 @@ def test_messages_are_byte_identical_to_the_bag_writers(tmp_path):
     genpy = pytest.importorskip('genpy', reason='Debian package python3-genpy')
     from rosbags.rosbag1 import Reader
 
-    from rgbd_people_tracking.harness import frame_messages
-    from rgbd_people_tracking.harness.bag_writer import ScenarioBagWriter
-    from rgbd_people_tracking.harness.renderer import ScenarioRenderer
+    from rgbd_people_tracking_tooling.harness import frame_messages
+    from rgbd_people_tracking_tooling.harness.bag_writer import ScenarioBagWriter
+    from rgbd_people_tracking_tooling.harness.renderer import ScenarioRenderer
 
     scenario = replace(load_scenario('ci_short'), depth_resolution='qvga')
     renderer = ScenarioRenderer(scenario)

@@ -19,9 +19,9 @@ import pytest
 
 from ros_graph_support import require_ros_graph
 
-from rgbd_people_tracking.harness import clear_mot, mot_files
-from rgbd_people_tracking.harness.scenario import load_scenario
-from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+from rgbd_people_tracking_tooling.harness import clear_mot, mot_files
+from rgbd_people_tracking_tooling.harness.scenario import load_scenario
+from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
 
 SHARED = Path(os.environ.get('RGBD_PT_SHARED_DATA', Path(__file__).resolve().parents[3] / 'shared' / 'data'))
 FIVE_PEOPLE = SHARED / 'five_people.pcd'
@@ -102,7 +102,8 @@ def test_a_furnished_room_without_people_gives_no_track(classifier, tmp_path):
     scenario = rendered_scenario('empty_room')
     assert len(mot_files.read_frames_file(scenario.frames)) == 300
     tracks = track_bag(scenario.bag, tmp_path / 'empty_room.tracks.txt', options)
-    assert not tracks, f'{classifier}: {len(tracks)} track boxes in a room without people, ids {sorted({t.id for t in tracks})}'
+    ids = sorted({t.id for t in tracks})
+    assert not tracks, f'{classifier}: {len(tracks)} track boxes in a room without people, ids {ids}'
 
 
 @pytest.mark.parametrize('classifier, detector_settings', [
@@ -113,7 +114,7 @@ def test_a_furnished_room_without_people_gives_no_track(classifier, tmp_path):
     ('opencv_hog', ['--set', 'people_detector.confidence_threshold=-2.0']),
 ])
 def test_people_walking_past_furniture_leave_no_track_on_it_and_keep_their_ids(classifier, detector_settings,
-                                                                                tmp_path):
+                                                                               tmp_path):
     require_ros_graph()
     options = classifier_options(classifier) + detector_settings
     scenario = rendered_scenario('furniture')

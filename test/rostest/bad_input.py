@@ -16,7 +16,7 @@ import rostest
 from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import PointCloud2, PointField
 
-from rgbd_people_tracking.harness import frame_messages
+from rgbd_people_tracking_tooling.harness import frame_messages
 from rgbd_people_tracking.msg import Detection, DetectionArray, TrackArray
 
 from graph_ready import rendered_sensor_with_tf, wait_for_graph

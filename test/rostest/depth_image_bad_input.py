@@ -14,7 +14,7 @@ import rospy
 import rostest
 from rosgraph_msgs.msg import Log
 
-from rgbd_people_tracking.harness import frame_messages
+from rgbd_people_tracking_tooling.harness import frame_messages
 from rgbd_people_tracking.msg import DetectionArray
 
 from graph_ready import rendered_sensor_with_tf, wait_for_graph

@@ -27,8 +27,8 @@ import rostest
 from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
-from rgbd_people_tracking.follower.closed_loop_record import ClosedLoopRecording, PositionsAt, StatusSample
-from rgbd_people_tracking.follower.follow_metrics import evaluate_following, plot_top_view
+from rgbd_people_tracking_tooling.simulation.closed_loop_record import ClosedLoopRecording, PositionsAt, StatusSample
+from rgbd_people_tracking_tooling.simulation.follow_metrics import evaluate_following, plot_top_view
 from rgbd_people_tracking.follower.geometry import yaw_from_quaternion
 from rgbd_people_tracking.msg import TrackArray
 

@@ -33,9 +33,9 @@ def rendered_sensor_with_tf(scenario='ci_short'):
     import numpy as np
     import rospy
     import tf2_ros
-    from rgbd_people_tracking.harness import frame_messages
-    from rgbd_people_tracking.harness.renderer import ScenarioRenderer
-    from rgbd_people_tracking.harness.scenario import load_scenario
+    from rgbd_people_tracking_tooling.harness import frame_messages
+    from rgbd_people_tracking_tooling.harness.renderer import ScenarioRenderer
+    from rgbd_people_tracking_tooling.harness.scenario import load_scenario
 
     renderer = ScenarioRenderer(load_scenario(scenario))
     broadcaster = tf2_ros.StaticTransformBroadcaster()

@@ -231,9 +231,11 @@ class MalformedInput(unittest.TestCase):
                 CLOUD_TOPIC, with_field(c, 'y', offset=40)), ['[cloud field outside point]', "'y'"], None),
             ('cloud x as FLOAT64', lambda: self.bad_cloud(CLOUD_TOPIC, with_field(c, 'x', datatype=PointField.FLOAT64)),
              ['[cloud xyz datatype]', "'x' is 1 x FLOAT64"], None),
-            ('cloud rgb as UINT16', lambda: self.bad_cloud(CLOUD_TOPIC, with_field(c, 'rgb', datatype=PointField.UINT16)),
+            ('cloud rgb as UINT16',
+             lambda: self.bad_cloud(CLOUD_TOPIC, with_field(c, 'rgb', datatype=PointField.UINT16)),
              ['[cloud rgb datatype]', CLOUD_TOPIC], None),
-            ('cloud field of unknown datatype 42', lambda: self.bad_cloud(CLOUD_TOPIC, with_field(c, 'rgb', datatype=42)),
+            ('cloud field of unknown datatype 42',
+             lambda: self.bad_cloud(CLOUD_TOPIC, with_field(c, 'rgb', datatype=42)),
              ['[cloud field datatype]', 'unknown datatype 42'], None),
             ('cloud big-endian', lambda: self.bad_cloud(CLOUD_TOPIC, changed(c, is_bigendian=True)),
              ['[cloud byte order]', CLOUD_TOPIC], None),
@@ -254,7 +256,8 @@ class MalformedInput(unittest.TestCase):
             ('voxel cloud field count overflowing point_step', lambda: self.bad_cloud(
                 VOXEL_TOPIC, with_field(c, 'rgb', count=0xFFFFFFFF)), ['[cloud field outside point]', VOXEL_TOPIC],
              None),
-            ('voxel cloud z as UINT8', lambda: self.bad_cloud(VOXEL_TOPIC, with_field(c, 'z', datatype=PointField.UINT8)),
+            ('voxel cloud z as UINT8',
+             lambda: self.bad_cloud(VOXEL_TOPIC, with_field(c, 'z', datatype=PointField.UINT8)),
              ['[cloud xyz datatype]', VOXEL_TOPIC], None),
             ('voxel cloud width * height overflowing 32 bits', lambda: self.bad_cloud(
                 VOXEL_TOPIC, changed(c, width=0x10000, height=0x10001, row_step=0, data=b'')),

@@ -19,9 +19,9 @@ import unittest
 
 import rospy
 import rostest
-from rgbd_people_tracking.harness import clear_mot, mot_files
-from rgbd_people_tracking.harness.evaluate import tracks_from_messages
-from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
+from rgbd_people_tracking_tooling.harness import clear_mot, mot_files
+from rgbd_people_tracking_tooling.harness.evaluate import tracks_from_messages
+from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
 from rgbd_people_tracking.msg import DetectionArray, TrackArray
 
 from graph_ready import wait_for_graph

@@ -2,8 +2,9 @@
 """rostest: three people walk in front of one sensor (DetectionArrays straight to the tracker
 nodelet, stamped with the wall clock); one frame stamped 1 s late and one stamped 11 days ahead
 come in between. Neither may reset the tracker: the ids on /tracker/results stay the same, no new
-track starts, no result is stamped with an outlier's stamp, and /rosout names each outlier once. A clock that really jumps back (twice, the
-second right after another warning) resets the tracker each time, and each reset is logged.
+track starts, no result is stamped with an outlier's stamp, and /rosout names each outlier once. A clock
+that really jumps back (twice, the second right after another warning) resets the tracker each time, and each
+reset is logged.
 /tracker/poses carries, with every result, the confirmed tracks' positions in their order, headed
 along their velocity.
 """

@@ -7,10 +7,7 @@ ROS-free (import without rospy or a master):
   stop_conditions    StopReason and the checks behind it
   params             FollowerParams: every node parameter with its default (config/follower.yaml)
   tracks, geometry   the tracker's output and planar frames, without message types
-  diff_drive         DiffDriveSimulator: the simulated base of the closed-loop tests
-  scripted_people    scripted walkers, an idealised tracker, built-in scenes
-  kinematic_loop     follower + base + idealised tracker in one loop, no ROS
-  follow_metrics     the closed-loop pass criteria and the top-view plot
-rospy nodes (the only modules importing rospy): node (person_follower), diff_drive_node
-(diff_drive_sim), scripted_scene_node (scripted scene with simulated clock, for tests).
+rospy node (the only module importing rospy): node (person_follower).
+The simulated base and scripted people of the closed-loop tests are in
+rgbd_people_tracking_tooling.simulation.
 """
