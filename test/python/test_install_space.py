@@ -73,9 +73,11 @@ def install_space(tmp_path_factory):
     started = time.monotonic()
     # Without the devel space in the environment, so that a re-configuration on the way does not
     # record it as an underlay of the install space.
+    # Nor the flags of a calling make (`make -n test` would make the install a dry run).
+    install_env = {name: value for name, value in without_workspace(os.environ, ws).items()
+                   if name not in ('MAKEFLAGS', 'MFLAGS', 'MAKELEVEL', 'MAKEOVERRIDES')}
     installed = subprocess.run(['cmake', '--build', str(build), '--target', 'install', '--', '-j2'],
-                               env=dict(without_workspace(os.environ, ws), DESTDIR=str(destdir)),
-                               capture_output=True, text=True)
+                               env=dict(install_env, DESTDIR=str(destdir)), capture_output=True, text=True)
     assert installed.returncode == 0, f'install failed:\n{installed.stdout[-3000:]}\n{installed.stderr[-3000:]}'
     print(f'install target: {time.monotonic() - started:.1f} s')
     prefix = destdir / configured_prefix.relative_to('/')

@@ -67,7 +67,7 @@ class RosSession:
     def master_tool(self, name, args, timeout=10.0):
         """master_client (its command line) run on the master's host, whose addresses this process may
         not reach; returns (exit code, output)."""
-        code = self.run(name, [sys.executable, '-m', f'{PACKAGE}.architecture.master_client', self.master_uri] + args,
+        code = self.run(name, [sys.executable, '-m', f'{__package__}.master_client', self.master_uri] + args,
                         host=self.master_host, timeout=timeout + 10)
         output = self.processes.log_dir / f'{name}.log'
         text = output.read_text(errors='replace') if output.is_file() else ''
