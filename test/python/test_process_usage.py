@@ -5,7 +5,7 @@ import subprocess
 import sys
 import time
 
-from rgbd_people_tracking.architecture.process_usage import ProcessSampler
+from rgbd_people_tracking_tooling.architecture.process_usage import ProcessSampler
 
 BURN_THEN_GROW = '''
 import time

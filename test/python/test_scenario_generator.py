@@ -7,11 +7,11 @@ import subprocess
 
 from ros_graph_support import require_ros_graph
 
-from rgbd_people_tracking.harness import clear_mot, mot_files
-from rgbd_people_tracking.harness.scenario import load_scenario, parse_scenario
-from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
-from rgbd_people_tracking.harness.scenario_generator import (EVALUATION_SEEDS, HALF_FOV, TUNING_SEEDS,
-                                                             generate_scenario, generated_scenario_file)
+from rgbd_people_tracking_tooling.harness import clear_mot, mot_files
+from rgbd_people_tracking_tooling.harness.scenario import load_scenario, parse_scenario
+from rgbd_people_tracking_tooling.harness.scenario_cache import rendered_scenario
+from rgbd_people_tracking_tooling.harness.scenario_generator import (
+    EVALUATION_SEEDS, HALF_FOV, TUNING_SEEDS, generate_scenario, generated_scenario_file)
 
 ALL_SEEDS = TUNING_SEEDS + EVALUATION_SEEDS
 
@@ -62,7 +62,8 @@ def test_furniture_stands_clear_of_every_path():
                 for a, b in zip(points, points[1:] or points):
                     (ax, ay), (bx, by), (px, py) = a, b, obstacle['at']
                     length2 = (bx - ax) ** 2 + (by - ay) ** 2
-                    t = 0.0 if not length2 else max(0.0, min(1.0, ((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / length2))
+                    along = (px - ax) * (bx - ax) + (py - ay) * (by - ay)
+                    t = 0.0 if not length2 else max(0.0, min(1.0, along / length2))
                     gap = math.hypot(px - ax - t * (bx - ax), py - ay - t * (by - ay))
                     assert gap >= 0.85, f'seed {seed}: {obstacle["type"]} {gap:.2f} m from person {person["id"]}'
 

@@ -78,7 +78,8 @@ def same(a, b):
 def test_cfg_serves_the_live_parameters_with_the_table_defaults_and_ranges(tables, stage):
     live = {p['name']: p for p in tables[stage] if p['live']}
     served = {p['name']: p for p in cfg_entries(stage)}
-    assert sorted(served) == sorted(live), f'cfg/{STAGES[stage]}.cfg and the {stage} table list different live parameters'
+    assert sorted(served) == sorted(live), \
+        f'cfg/{STAGES[stage]}.cfg and the {stage} table list different live parameters'
     for name, entry in served.items():
         for field in ('default', 'min', 'max'):
             assert same(entry[field], live[name][field]), \
@@ -103,7 +104,8 @@ def test_yaml_lists_every_parameter_with_the_table_default(tables, stage):
         assert name in documented, f'{path.name} lacks {name} (default {entry["default"]})'
     for name, value in documented.items():
         entry = table.get(name) or limits[name]
-        assert same(value, entry['default']), f'{path.name}: {name} is {value!r}, the table default {entry["default"]!r}'
+        assert same(value, entry['default']), \
+            f'{path.name}: {name} is {value!r}, the table default {entry["default"]!r}'
 
 
 @pytest.mark.parametrize('stage', STAGES)
@@ -125,7 +127,8 @@ def test_every_default_is_inside_its_range(tables):
                 continue
             values = p['default'] if isinstance(p['default'], list) else [p['default']]
             for value in values:
-                assert p['min'] <= value <= p['max'], f'{stage}.{p["name"]}: default {value} outside [{p["min"]}, {p["max"]}]'
+                assert p['min'] <= value <= p['max'], \
+                    f'{stage}.{p["name"]}: default {value} outside [{p["min"]}, {p["max"]}]'
 
 
 def test_docs_are_printed_from_the_tables():

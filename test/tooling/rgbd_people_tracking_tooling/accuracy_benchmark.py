@@ -1,0 +1,158 @@
+"""`benchmark_accuracy`: the paper's Table 3 and Table 6 on the built-in scenarios, and an ablation.
+
+For each scenario (rendered once through the scenario cache) runs the deterministic offline
+pipeline (`track_bag`: the same detector and tracker code as the nodelets) and the CLEAR MOT
+evaluator, then prints markdown tables and writes them, with pictures, into
+$RGBD_PT_ARTIFACTS/bench/accuracy (default ./artifacts/bench/accuracy).
+
+    benchmark_accuracy [--scenarios simple complex obstacles three_sensors crossing side_by_side]
+                       [--frames N] [--no-ablation] [--generated evaluation|tuning|both|none]
+
+Generated scenes (harness/scenario_generator.py): one scenario per seed, nobody tuned on. The
+evaluation seeds are only ever scored; the tuning seeds are the ones to look at while changing the
+detector or the tracker. Their table gives mean and worst MOTA per seed set, their picture one bar
+per seed (generated_seeds.png).
+
+Ablation (paper: "motion only, motion + detector confidence, all three terms"): the tracker's
+association weights are switched off through `track_bag --set tracker.KEY=VALUE`. `crossing` and
+`side_by_side` are the cases built for it: two people hidden together behind a cabinet, who turn
+back or swap lanes there, so that motion alone predicts each one where the other comes out.
+"""
+import argparse
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+PKG = 'rgbd_people_tracking'
+PAPER_TABLE3 = {'simple': (82.2, 95.8, 2.5, 1.6, 3), 'complex': (83.5, 90.9, 4.7, 4.4, 1),
+                'obstacles': (83.3, 94.3, 4.7, 0.9, 3), 'three_sensors': (73.7, 71.8, 7.7, 20.0, 19)}
+ABLATIONS = {
+    'motion only': ['tracker.appearance_weight=0', 'tracker.detector_weight=0'],
+    'motion + detector': ['tracker.appearance_weight=0'],
+    'motion + detector + appearance': [],
+}
+ABLATION_CASES = ('crossing', 'side_by_side')  # built for it: pictures of who is where in each variant
+
+
+def run_track_bag(bag, out, settings):
+    command = ['rosrun', PKG, 'track_bag', str(bag), '--out', str(out), '--quiet']
+    for setting in settings:
+        command += ['--set', setting]
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog='benchmark_accuracy', description=__doc__.split('\n')[0])
+    parser.add_argument('--scenarios', nargs='*',
+                        default=['simple', 'complex', 'obstacles', 'three_sensors', *ABLATION_CASES])
+    parser.add_argument('--frames', type=int, help='only the first N frames of each scenario')
+    parser.add_argument('--no-ablation', action='store_true')
+    parser.add_argument('--generated', choices=('evaluation', 'tuning', 'both', 'none'), default='evaluation',
+                        help='generated scenes to score as well (default: the evaluation seeds)')
+    args = parser.parse_args(argv)
+
+    from .harness import clear_mot, evaluate, mot_files, plots
+    from .harness.scenario_cache import rendered_scenario
+
+    out = Path(os.environ.get('RGBD_PT_ARTIFACTS', 'artifacts')) / 'bench' / 'accuracy'
+    out.mkdir(parents=True, exist_ok=True)
+    results, ablation = [], {}
+    for index, name in enumerate(args.scenarios, start=1):
+        print(f'[{index}/{len(args.scenarios)}] {name}: rendering (cached when unchanged)', file=sys.stderr, flush=True)
+        scenario = rendered_scenario(name, frames=args.frames, progress=True)
+        ground_truth = mot_files.read_ground_truth(scenario.ground_truth)
+        frames = [f.frame for f in mot_files.read_frames_file(scenario.frames)]
+        variants = ABLATIONS if not args.no_ablation else {'motion + detector + appearance': []}
+        variant_tracks = {}
+        for label, settings in variants.items():
+            print(f'    tracking: {label}', file=sys.stderr, flush=True)
+            tracks_path = out / f'{name}_{label.replace(" + ", "_").replace(" ", "_")}.tracks.txt'
+            run_track_bag(scenario.bag, tracks_path, settings)
+            variant_tracks[label] = mot_files.read_tracks(tracks_path)
+            result = clear_mot.evaluate_sequence(ground_truth, variant_tracks[label], name=name, frames=frames)
+            ablation.setdefault(name, {})[label] = result
+            if not settings:
+                results.append(result)
+                evaluate.main([str(scenario.ground_truth), str(tracks_path), '--name', name, '--frames',
+                               str(scenario.frames), '--out', str(out / name)])
+        if name in ABLATION_CASES and not args.no_ablation:
+            picture = out / name / f'{name}_ablation.png'
+            shown = ('motion only', 'motion + detector + appearance')
+            plots.save_identity_timelines(picture, ground_truth,
+                                          [(label, variant_tracks[label], ablation[name][label]) for label in shown],
+                                          title=f'{name}: who is where, motion only vs all three terms')
+            print(f'    wrote {picture}', file=sys.stderr, flush=True)
+
+    lines = [] if not results else [
+             '## Table 3 / Table 6: CLEAR MOT of the full tracker (offline `track_bag`, deterministic)', '',
+             evaluate.format_table(results), '',
+             '| sequence | paper MOTP % | paper MOTA % | paper FP % | paper FN % | paper ID sw |',
+             '|---|---:|---:|---:|---:|---:|']
+    for r in results:
+        if r.name in PAPER_TABLE3:
+            lines.append(f'| {r.name} | ' + ' | '.join(str(v) for v in PAPER_TABLE3[r.name]) + ' |')
+    if ablation and not args.no_ablation:
+        lines += ['', '## Ablation: association terms (MOTA % / ID switches)', '',
+                  '| sequence | ' + ' | '.join(ABLATIONS) + ' |', '|---|' + '---:|' * len(ABLATIONS)]
+        for name, by_label in ablation.items():
+            cells = [f'{100 * by_label[label].mota:.1f} / {by_label[label].num_switches}' for label in ABLATIONS]
+            lines.append(f'| {name} | ' + ' | '.join(cells) + ' |')
+    if args.generated != 'none':
+        lines += ['', *generated_scenes_report(args.generated, args.frames, out)]
+    report = '\n'.join(lines) + '\n'
+    (out / 'accuracy.md').write_text(report)
+    print(report)
+    print(f'written to {out}', file=sys.stderr)
+    return 0
+
+
+def generated_scenes_report(which, frames, out):
+    """Score the generated scenes of the chosen seed set(s); markdown lines and a picture."""
+    from .harness import clear_mot, mot_files, plots
+    from .harness.scenario_cache import rendered_scenario
+    from .harness.scenario_generator import EVALUATION_SEEDS, TUNING_SEEDS, generated_scenario_file
+
+    sets = [(label, seeds) for label, seeds in (('tuning', TUNING_SEEDS), ('evaluation', EVALUATION_SEEDS))
+            if which in (label, 'both')]
+    total = sum(len(seeds) for _, seeds in sets)
+    scored_sets, done = [], 0
+    for label, seeds in sets:
+        scored = []
+        for seed in seeds:
+            done += 1
+            print(f'[generated {done}/{total}] {label} seed {seed}: rendering (cached when unchanged), tracking',
+                  file=sys.stderr, flush=True)
+            scenario = rendered_scenario(str(generated_scenario_file(seed)), frames=frames, progress=False)
+            tracks_path = out / f'generated_{seed}.tracks.txt'
+            run_track_bag(scenario.bag, tracks_path, [])
+            scored.append((seed, clear_mot.evaluate_sequence(
+                mot_files.read_ground_truth(scenario.ground_truth), mot_files.read_tracks(tracks_path),
+                name=f'generated_{seed}', frames=[f.frame for f in mot_files.read_frames_file(scenario.frames)])))
+        scored_sets.append((label, scored))
+    picture = out / 'generated_seeds.png'
+    plots.save_seed_scores(picture, scored_sets, title='MOTA per generated scene (offline track_bag, defaults)')
+    print(f'    wrote {picture}', file=sys.stderr, flush=True)
+    lines = ['## Generated scenes (seeds never tuned on: `evaluation`; looked at while tuning: `tuning`)', '',
+             '| seeds | scenes | mean MOTA % | worst MOTA % (seed) | mean MOTP % | FP % | FN % | ID sw |',
+             '|---|---:|---:|---:|---:|---:|---:|---:|']
+    for label, scored in scored_sets:
+        results = [r for _, r in scored]
+        worst_seed, worst = min(scored, key=lambda item: item[1].mota)
+        total_result = clear_mot.sum_results(results)
+        mean_mota = 100 * sum(r.mota for r in results) / len(results)
+        lines.append(f'| {label} {scored[0][0]}-{scored[-1][0]} | {len(scored)} | '
+                     f'{mean_mota:.1f} | {100 * worst.mota:.1f} ({worst_seed}) | '
+                     f'{100 * sum(r.motp for r in results) / len(results):.1f} | '
+                     f'{100 * total_result.false_positive_rate:.1f} | {100 * total_result.miss_rate:.1f} | '
+                     f'{total_result.num_switches} |')
+    lines += ['', '| seed | set | people | MOTA % | FP % | FN % | ID sw |', '|---|---|---:|---:|---:|---:|---:|']
+    for label, scored in scored_sets:
+        for seed, r in scored:
+            lines.append(f'| {seed} | {label} | {r.num_gt_tracks} | {100 * r.mota:.1f} | '
+                         f'{100 * r.false_positive_rate:.1f} | {100 * r.miss_rate:.1f} | {r.num_switches} |')
+    return lines
+
+
+if __name__ == '__main__':
+    sys.exit(main())
