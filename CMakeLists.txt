@@ -64,6 +64,23 @@ file(GLOB NODELET_SOURCES CONFIGURE_DEPENDS src/nodelets/*.cpp)
 add_library(rgbd_people_tracking_nodelets ${NODELET_SOURCES})
 target_link_libraries(rgbd_people_tracking_nodelets rgbd_people_tracking_ros ${catkin_LIBRARIES})
 
+# Kinect v1 driver on Debian's libfreenect: the ROS-free device core and its nodelet, in libraries
+# of their own so that only the driver links libfreenect (and fakenect's can stand in for it).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBFREENECT IMPORTED_TARGET libfreenect)
+if(LIBFREENECT_FOUND)
+  add_library(rgbd_people_tracking_kinect src/kinect/kinect_depth.cpp src/kinect/kinect_device.cpp)
+  target_link_libraries(rgbd_people_tracking_kinect PkgConfig::LIBFREENECT)
+  add_library(rgbd_people_tracking_kinect_nodelet src/kinect/kinect_driver_nodelet.cpp)
+  target_link_libraries(rgbd_people_tracking_kinect_nodelet rgbd_people_tracking_kinect rgbd_people_tracking_ros
+    ${catkin_LIBRARIES})
+  install(TARGETS rgbd_people_tracking_kinect rgbd_people_tracking_kinect_nodelet
+    ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+    LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+else()
+  message(WARNING "libfreenect not found (apt-get install libfreenect-dev): no rgbd_people_tracking/kinect_driver")
+endif()
+
 # ROS nodes (src/nodes/NAME.cpp) and command-line tools (src/tools/NAME.cpp) each become
 # `rosrun rgbd_people_tracking NAME`.
 file(GLOB TOOL_SOURCES CONFIGURE_DEPENDS src/nodes/*.cpp src/tools/*.cpp)
@@ -93,7 +110,11 @@ if(CATKIN_ENABLE_TESTING)
   # The workspace links to the source tree; ../shared is beside the real checkout.
   get_filename_component(REAL_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
   # test/unit/<layer>/test_NAME.cpp: gtest on the ROS-free core, linking only that layer's library.
-  foreach(layer detection tracking)
+  set(UNIT_TEST_LAYERS detection tracking)
+  if(TARGET rgbd_people_tracking_kinect)
+    list(APPEND UNIT_TEST_LAYERS kinect)
+  endif()
+  foreach(layer ${UNIT_TEST_LAYERS})
     file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS test/unit/${layer}/test_*.cpp)
     foreach(test_source ${UNIT_TEST_SOURCES})
       get_filename_component(test_name ${test_source} NAME_WE)

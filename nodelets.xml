@@ -1,3 +1,4 @@
+<class_libraries>
 <library path="lib/librgbd_people_tracking_nodelets">
   <class name="rgbd_people_tracking/voxel_filter"
          type="rgbd_people_tracking::VoxelFilterNodelet" base_class_type="nodelet::Nodelet">
@@ -16,3 +17,10 @@
     <description>UKF + online AdaBoost multi-person tracker fusing every sensor's detections.</description>
   </class>
 </library>
+<library path="lib/librgbd_people_tracking_kinect_nodelet">
+  <class name="rgbd_people_tracking/kinect_driver"
+         type="rgbd_people_tracking::KinectDriverNodelet" base_class_type="nodelet::Nodelet">
+    <description>Kinect v1 through libfreenect: RGB, registered depth (mm) and camera_info on the detection module's topics.</description>
+  </class>
+</library>
+</class_libraries>

@@ -39,6 +39,8 @@
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <depend>opencv</depend>
+  <depend>libfreenect-dev</depend>
+  <exec_depend>libfreenect-bin</exec_depend>
 
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
