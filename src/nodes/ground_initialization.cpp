@@ -25,6 +25,13 @@
 //        every 5 s. With ~keep_alive a prior plane is replaced by an estimate once the floor comes
 //        into view, and ~reestimate never replaces an estimated plane by the prior.
 // ~base_frame: for tf (default base_link).
+// ~floor_frame: for a fixed camera (tracking.launch fixed_camera:=true): each plane found is also
+//        published as a static tf floor_frame -> camera frame: z up out of the floor, the origin on
+//        the floor under the camera, x the camera's view direction along the floor. Detections and
+//        tracks in that frame are then floor positions with z up. The node then stays up (the
+//        static transform lives as long as its publisher). Empty (default): no transform.
+// ~fixed_frame: the detector's fixed frame; once a plane is found, an error says so when that
+//        frame's z = 0 plane is not the floor (e.g. the camera's own optical frame).
 // ~keep_alive (default false): stay up, re-publish the plane every ~republish_period s (default 5;
 //        0: never) so a wrong plane someone else published on the topic does not stick, keep
 //        trying when no plane could be found, and offer the std_srvs/Trigger services
@@ -39,10 +46,14 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/buffer.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <vector>
@@ -184,7 +195,8 @@ public:
   // Obtains the plane by ~mode (see the top of the file); false with the reason logged.
   bool initialize();
   void publish();
-  bool keepAlive() const { return keep_alive_; }
+  // With a floor frame too: the static transform lives as long as this node.
+  bool keepAlive() const { return keep_alive_ || !floor_frame_.empty(); }
   void stayUp();
   int exitWhenDelivered();
 
@@ -202,10 +214,12 @@ private:
   bool reestimate(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response);
   bool republish(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response);
   void accept(const FoundPlane& found);
+  void publishFloorFrame(const FoundPlane& found);
+  void checkFixedFrame(const FoundPlane& found);
   FoundPlane currentPlane();
 
   ros::NodeHandle nh_, pnh_;
-  std::string mode_, input_file_, output_file_, base_frame_;
+  std::string mode_, input_file_, output_file_, base_frame_, floor_frame_, fixed_frame_;
   bool keep_alive_ = false;
   bool up_axis_given_ = false;
   int wait_for_subscribers_ = 1;
@@ -215,6 +229,7 @@ private:
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Publisher pub_;
+  std::unique_ptr<tf2_ros::StaticTransformBroadcaster> floor_broadcaster_;
   std::mutex mutex_;
   FoundPlane current_;
 };
@@ -227,6 +242,10 @@ GroundInitialization::GroundInitialization(ros::NodeHandle nh, ros::NodeHandle p
   input_file_ = params.getString("input_file", "");
   output_file_ = params.getString("output_file", "");
   base_frame_ = params.getString("base_frame", "base_link");
+  floor_frame_ = params.getString("floor_frame", "");
+  fixed_frame_ = params.getString("fixed_frame", "");
+  if (!floor_frame_.empty())
+    floor_broadcaster_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
   keep_alive_ = params.getBool("keep_alive", false);
   wait_for_subscribers_ = params.getInt("wait_for_subscribers", 1, 0, 1000);
   min_floor_points_ = params.getInt("min_floor_points", min_floor_points_, 3, 10000000);
@@ -414,6 +433,69 @@ void GroundInitialization::accept(const FoundPlane& found)
       ROS_ERROR("ground_initialization: %s", error.c_str());
   }
   publish();
+  publishFloorFrame(found);
+  checkFixedFrame(found);
+}
+
+// The floor frame in the camera's: z the plane's normal towards the camera, the origin the foot of
+// the camera on the floor, x the optical axis (z) along the floor (else its y, for a camera looking
+// straight down).
+Eigen::Isometry3d cameraFromFloor(const GroundPlane& plane)
+{
+  const Eigen::Vector3d normal = plane.coefficients.head<3>().cast<double>();
+  const double norm = normal.norm();
+  const double d = plane.coefficients[3] / norm;
+  const Eigen::Vector3d up = (d > 0.0 ? 1.0 : -1.0) * normal / norm;
+  Eigen::Vector3d forward = Eigen::Vector3d::UnitZ() - up.z() * up;
+  if (forward.norm() < 1e-3)
+    forward = Eigen::Vector3d::UnitY() - up.y() * up;
+  forward.normalize();
+  Eigen::Isometry3d camera_from_floor = Eigen::Isometry3d::Identity();
+  camera_from_floor.linear().col(0) = forward;
+  camera_from_floor.linear().col(1) = up.cross(forward);
+  camera_from_floor.linear().col(2) = up;
+  camera_from_floor.translation() = -d * normal / norm;
+  return camera_from_floor;
+}
+
+void GroundInitialization::publishFloorFrame(const FoundPlane& found)
+{
+  if (!floor_broadcaster_)
+    return;
+  if (found.frame_id.empty() || found.frame_id == floor_frame_)
+  {
+    ROS_ERROR("ground_initialization: the plane is in frame '%s', not the camera's: no floor frame '%s' from it",
+              found.frame_id.c_str(), floor_frame_.c_str());
+    return;
+  }
+  geometry_msgs::TransformStamped transform = tf2::eigenToTransform(cameraFromFloor(found.plane).inverse());
+  transform.header.stamp = ros::Time::now();
+  transform.header.frame_id = floor_frame_;
+  transform.child_frame_id = found.frame_id;
+  floor_broadcaster_->sendTransform(transform);
+  ROS_INFO("ground_initialization: static tf %s -> %s: the camera %.2f m above the floor (%s plane)",
+           floor_frame_.c_str(), found.frame_id.c_str(), transform.transform.translation.z, found.source.c_str());
+}
+
+void GroundInitialization::checkFixedFrame(const FoundPlane& found)
+{
+  if (fixed_frame_.empty() || fixed_frame_ == floor_frame_)
+    return;
+  std::string error;
+  if (!tf_buffer_.canTransform(fixed_frame_, found.frame_id, ros::Time(0), ros::Duration(2.0), &error))
+    return;  // the detector reports a missing transform itself
+  const Eigen::Isometry3d fixed_from_floor =
+      tf2::transformToEigen(tf_buffer_.lookupTransform(fixed_frame_, found.frame_id, ros::Time(0))) *
+      cameraFromFloor(found.plane);
+  // The floor frame's z (the floor's normal, up) against the fixed frame's z, and its origin's height.
+  const double tilt_deg = std::acos(std::clamp(fixed_from_floor.linear()(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
+  const double floor_z = fixed_from_floor.translation().z();
+  if (tilt_deg > 10.0 || std::abs(floor_z) > 0.3)
+    ROS_ERROR("ground_initialization: the fixed frame '%s' has no floor in it: the floor found in '%s' is %.0f deg "
+              "from its z = 0 plane and %.2f m off it, so detections and tracks would not stand on the floor. "
+              "For a camera on a tripod use tracking.launch fixed_camera:=true (a floor frame from this plane); on a "
+              "robot, fixed_frame must be a frame with z up on the floor (odom, map)",
+              fixed_frame_.c_str(), found.frame_id.c_str(), tilt_deg, floor_z);
 }
 
 FoundPlane GroundInitialization::currentPlane()
