@@ -25,6 +25,14 @@
        or, with voxel_filter:=pcl/VoxelGrid, from depth_image_proc's cloud -->
   <arg name="depth_images" default="false" doc="true: voxels straight from depth_registered/image_raw + camera_info + rgb/image_color (no XYZRGB cloud)"/>
   <arg name="voxel_filter" default="rgbd_people_tracking/voxel_filter" doc="voxel filter nodelet: rgbd_people_tracking/voxel_filter or pcl/VoxelGrid"/>
+  <!-- the camera's topic names in its namespace (tracking.launch's driver:= presets set them) -->
+  <arg name="rgb_image" default="rgb/image_color" doc="RGB image topic in the camera namespace"/>
+  <arg name="rgb_info" default="rgb/camera_info" doc="its camera_info"/>
+  <arg name="depth_image" default="depth_registered/image_raw" doc="depth image registered to the RGB image (depth_images:=true)"/>
+  <arg name="depth_info" default="depth_registered/camera_info" doc="its camera_info"/>
+  <arg name="cloud" default="depth_registered/points" doc="XYZRGB cloud (depth_images:=false)"/>
+  <arg name="fixed_camera" default="false" doc="true: a camera that does not move (tripod, wall): ground_initialization publishes a static tf fixed_frame -> camera from the floor it finds"/>
+  <arg name="kinect_driver" default="false" doc="true: load the built-in Kinect v1 driver (rgbd_people_tracking/kinect_driver, libfreenect) into the manager, publishing the camera's topics"/>
   <arg name="respawn" default="false" doc="a stage (or the manager) that dies is started again; nodelets are loaded again"/>
   <arg name="respawn_delay" default="0.5" doc="s before a dead process is started again"/>
   <arg name="output" default="log" doc="log or screen: where the nodes print"/>
@@ -37,12 +45,22 @@
   <arg name="voxel_plugin" value="$(eval 'rgbd_people_tracking/depth_image_voxel_filter' if depth_images and voxel_filter == 'rgbd_people_tracking/voxel_filter' else voxel_filter)"/>
 
   <group ns="$(arg camera)">
+    <remap from="rgb/image_color" to="$(arg rgb_image)"/>
+    <remap from="rgb/camera_info" to="$(arg rgb_info)"/>
+    <remap from="depth_registered/image_raw" to="$(arg depth_image)"/>
+    <remap from="depth_registered/camera_info" to="$(arg depth_info)"/>
+
+    <node if="$(arg kinect_driver)" pkg="$(arg loader_pkg)" type="$(arg loader_type)" name="kinect_driver" output="$(arg output)"
+          args="$(arg nodelet_mode) rgbd_people_tracking/kinect_driver $(arg nodelet_manager)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
+      <param name="frame_id" value="$(arg camera)_rgb_optical_frame"/>
+    </node>
+
     <!-- depth_image_proc: organized XYZRGB cloud from the registered depth image and the RGB image,
          for pcl/VoxelGrid and ground_initialization; lazy, so idle when nothing reads the cloud -->
     <node if="$(arg depth_images)" pkg="$(arg loader_pkg)" type="$(arg loader_type)" name="points_xyzrgb" output="$(arg output)"
           args="$(arg nodelet_mode) depth_image_proc/point_cloud_xyzrgb $(arg nodelet_manager)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
-      <remap from="rgb/image_rect_color" to="rgb/image_color"/>
-      <remap from="depth_registered/image_rect" to="depth_registered/image_raw"/>
+      <remap from="rgb/image_rect_color" to="$(arg rgb_image)"/>
+      <remap from="depth_registered/image_rect" to="$(arg depth_image)"/>
     </node>
 
     <node unless="$(eval ground == 'tf')" pkg="rgbd_people_tracking" type="ground_initialization"
@@ -54,6 +72,9 @@
       <param if="$(eval up_axis != '')" name="up_axis" value="$(arg up_axis)"/>
       <param name="base_frame" value="$(arg base_frame)"/>
       <param name="keep_alive" value="$(arg respawn)"/>
+      <param name="fixed_frame" value="$(arg fixed_frame)"/>
+      <param if="$(arg fixed_camera)" name="floor_frame" value="$(arg fixed_frame)"/>
+      <remap unless="$(arg depth_images)" from="depth_registered/points" to="$(arg cloud)"/>
     </node>
 
     <node pkg="$(arg loader_pkg)" type="$(arg loader_type)" name="voxel_grid" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"
@@ -64,7 +85,7 @@
       <param name="filter_field_name" value="z"/>
       <param name="filter_limit_min" value="0.5"/>
       <param name="filter_limit_max" value="9.0"/>
-      <remap from="~input" to="depth_registered/points"/>
+      <remap from="~input" to="$(arg cloud)"/>
     </node>
 
     <node pkg="$(arg loader_pkg)" type="$(arg loader_type)" name="people_detector" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"

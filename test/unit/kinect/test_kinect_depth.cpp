@@ -49,3 +49,9 @@ TEST(KinectDepth, FrameToMillimetres)
   EXPECT_EQ(mm[3], static_cast<std::uint16_t>(std::round(315.0 / 1090.0 * 1000.0)));
   EXPECT_EQ(mm[4], 0);  // not an 11-bit value
 }
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
