@@ -124,3 +124,25 @@ def test_fakenect_recording_through_the_graph_tracks_like_the_bag(tmp_path):
     people = {row.id for row in mot_files.read_ground_truth(scenario.ground_truth)}
     assert len({row.id for row in live.rows}) >= len(people), scores
     assert live_score.mota >= offline.mota - MOTA_TOLERANCE, scores
+
+
+def test_without_a_kinect_the_driver_says_so_and_keeps_trying(tmp_path):
+    """The real libfreenect with no Kinect on USB (as on a CI machine): a clear error, repeated while
+    the driver retries, and the manager and the rest of the graph stay up."""
+    require_ros_graph()
+    require_kinect_driver()
+    from rgbd_people_tracking.architecture.processes import wait_until
+    from rgbd_people_tracking.architecture.ros_session import RosSession
+    if glob.glob('/dev/bus/usb/*/*') and subprocess.run(['sh', '-c', 'lsusb 2>/dev/null | grep -qi 045e:02ae'],
+                                                        check=False).returncode == 0:
+        pytest.skip('a Kinect v1 (045e:02ae) is plugged in')
+    with RosSession(tmp_path / 'ros') as ros:
+        graph = ros.launch('graph', 'tracking.launch', {'sensor': 'kinect', 'output': 'screen'})
+        log = lambda: Path(graph.log_path).read_text(errors='replace')  # noqa: E731
+        wait_until(lambda: 'no Kinect #0 found' in log() or not graph.running(), 60.0, what='the driver\'s error')
+        time.sleep(3.0)  # at least one retry
+        assert graph.running(), f'roslaunch ended; log {graph.log_path}:\n{graph.log_tail()}'
+        assert ros.node_pid('/rgbd_people_tracking_manager') > 0
+    text = log()
+    assert 'trying again every 2.0 s' in text, text[-3000:]
+    assert 'is it plugged in' in text
