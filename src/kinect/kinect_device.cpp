@@ -78,6 +78,9 @@ std::string KinectDevice::open()
     close();
     return "the Kinect refused the 640x480 RGB / depth modes";
   }
+  // Frames land in a buffer of ours: aligned for uint16_t (fakenect's own would sit after a file header).
+  depth_buffer_.assign(static_cast<std::size_t>(depth.bytes + 1) / 2, 0);
+  freenect_set_depth_buffer(device_, depth_buffer_.data());
   freenect_set_user(device_, this);
   freenect_set_depth_callback(device_, &KinectDevice::depthCallback);
   freenect_set_video_callback(device_, &KinectDevice::videoCallback);

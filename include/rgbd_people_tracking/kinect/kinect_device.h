@@ -56,6 +56,7 @@ private:
   _freenect_context* context_ = nullptr;
   _freenect_device* device_ = nullptr;
   bool registered_ = false;
-  std::vector<std::uint16_t> millimetres_;  // the 11-bit fallback's converted frame
+  std::vector<std::uint16_t> depth_buffer_;  // where libfreenect writes each depth frame
+  std::vector<std::uint16_t> millimetres_;   // the 11-bit fallback's converted frame
 };
 }  // namespace rgbd_people_tracking
