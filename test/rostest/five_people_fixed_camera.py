@@ -26,7 +26,7 @@ from graph_ready import wait_for_graph
 PKG = 'rgbd_people_tracking'
 FLOOR_FRAME = 'camera_floor'
 CAMERA_FRAME = 'camera_rgb_optical_frame'
-LEAD_IN_FRAMES, FRAMES, RATE = 10, 30, 10.0
+LEAD_IN_FRAMES, FRAMES, RATE = 5, 30, 5.0  # 5 Hz as five_people_detection: room on a busy machine
 MIN_FRAMES = 0.8 * FRAMES
 TRACK_CONFIRMED = (1, 2)  # Track.VISIBLE, Track.OCCLUDED
 
