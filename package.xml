@@ -39,6 +39,7 @@
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
+  <depend>libfreenect-dev</depend>
 
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
@@ -60,6 +61,7 @@
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-opencv</test_depend>
+  <test_depend>libfreenect-bin</test_depend>  <!-- fakenect: the Kinect driver's test without hardware -->
   <test_depend>python3-scipy</test_depend>
   <test_depend>python3-matplotlib</test_depend>
   <test_depend>python3-pytest</test_depend>
