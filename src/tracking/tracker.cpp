@@ -305,75 +305,59 @@ struct Tracker::Impl
     return admitted;
   }
 
-  // Checks every detection; returns the usable ones and reports the rest in one warning.
-  std::vector<ValidDetection> validate(double stamp, const std::string& sensor_frame,
-                                       const std::vector<TrackerDetection>& detections)
+  // Why a detection cannot be used ("" when it can), apart from its colour histogram.
+  std::string detectionProblem(const TrackerDetection& d, double stamp, const std::string& sensor_frame) const
   {
-    std::vector<ValidDetection> valid;
-    valid.reserve(detections.size());
-    std::ostringstream problems;
-    int rejected = 0;
-    auto reject = [&](size_t index, const std::string& why) {
-      problems << (rejected ? "; " : "") << "detection " << index << ": " << why;
-      ++rejected;
-    };
-    for (size_t i = 0; i < detections.size(); ++i)
+    if (!d.position.allFinite())
+      return "non-finite position";
+    if (d.position.cwiseAbs().maxCoeff() > params.max_abs_coordinate)
+      return "position (" + formatFixed(d.position.x()) + ", " + formatFixed(d.position.y()) +
+             ") farther than max_abs_coordinate";
+    if (!std::isfinite(d.height) || d.height < 0.0 || d.height > params.max_person_height)
+      return "height " + std::to_string(d.height) + " m outside [0, max_person_height]";
+    if (!std::isfinite(d.confidence))
+      return "non-finite confidence";
+    if (!std::isfinite(d.evidence))
+      return "non-finite evidence";
+    if (!d.sensor_frame.empty() && d.sensor_frame != sensor_frame)
+      return "sensor_frame '" + d.sensor_frame + "' differs from the frame's '" + sensor_frame + "'";
+    if (d.stamp != 0.0 && !(std::abs(d.stamp - stamp) <= 1e-3))
+      return "stamp " + formatFixed(d.stamp) + " differs from the frame's " + formatFixed(stamp);
+    return "";
+  }
+
+  // The appearance features of a detection's colour histogram (none without one), or why the
+  // histogram cannot be used. The first histogram seen sizes the feature bank.
+  std::string appearanceFeatures(const TrackerDetection& d, std::vector<float>& features)
+  {
+    if (d.color_histogram.empty())
+      return "";
+    bool finite_non_negative = true;
+    double mass = 0.0;
+    for (float bin : d.color_histogram)
     {
-      const TrackerDetection& d = detections[i];
-      if (!d.position.allFinite())
-        reject(i, "non-finite position");
-      else if (d.position.cwiseAbs().maxCoeff() > params.max_abs_coordinate)
-        reject(i, "position (" + formatFixed(d.position.x()) + ", " + formatFixed(d.position.y()) +
-                      ") farther than max_abs_coordinate");
-      else if (!std::isfinite(d.height) || d.height < 0.0 || d.height > params.max_person_height)
-        reject(i, "height " + std::to_string(d.height) + " m outside [0, max_person_height]");
-      else if (!std::isfinite(d.confidence))
-        reject(i, "non-finite confidence");
-      else if (!std::isfinite(d.evidence))
-        reject(i, "non-finite evidence");
-      else if (!d.sensor_frame.empty() && d.sensor_frame != sensor_frame)
-        reject(i, "sensor_frame '" + d.sensor_frame + "' differs from the frame's '" + sensor_frame + "'");
-      else if (d.stamp != 0.0 && !(std::abs(d.stamp - stamp) <= 1e-3))
-        reject(i, "stamp " + formatFixed(d.stamp) + " differs from the frame's " + formatFixed(stamp));
-      else
-      {
-        ValidDetection v{&d, {}};
-        std::string histogram_problem;
-        if (!d.color_histogram.empty())
-        {
-          bool finite_non_negative = true;
-          double mass = 0.0;
-          for (float bin : d.color_histogram)
-          {
-            finite_non_negative = finite_non_negative && std::isfinite(bin) && bin >= 0.0f;
-            mass += bin;
-          }
-          if (!finite_non_negative)
-            histogram_problem = "colour histogram has negative or non-finite bins";
-          else if (!(mass > 0.0))
-            histogram_problem = "colour histogram is all zero";
-          else
-          {
-            if (feature_bank.empty())
-              feature_bank = HistogramFeatureBank(static_cast<int>(d.color_histogram.size()),
-                                                  params.adaboost_feature_bank_size, params.random_seed);
-            if (static_cast<int>(d.color_histogram.size()) != feature_bank.histogramSize())
-              histogram_problem = "colour histogram has " + std::to_string(d.color_histogram.size()) +
-                                  " bins, expected " + std::to_string(feature_bank.histogramSize());
-            else if (params.appearance_weight > 0.0)
-              feature_bank.compute(d.color_histogram, v.features);
-          }
-        }
-        if (histogram_problem.empty())
-          valid.push_back(std::move(v));
-        else
-          reject(i, histogram_problem);
-      }
+      finite_non_negative = finite_non_negative && std::isfinite(bin) && bin >= 0.0f;
+      mass += bin;
     }
+    if (!finite_non_negative)
+      return "colour histogram has negative or non-finite bins";
+    if (!(mass > 0.0))
+      return "colour histogram is all zero";
+    if (feature_bank.empty())
+      feature_bank = HistogramFeatureBank(static_cast<int>(d.color_histogram.size()),
+                                          params.adaboost_feature_bank_size, params.random_seed);
+    if (static_cast<int>(d.color_histogram.size()) != feature_bank.histogramSize())
+      return "colour histogram has " + std::to_string(d.color_histogram.size()) + " bins, expected " +
+             std::to_string(feature_bank.histogramSize());
+    if (params.appearance_weight > 0.0)
+      feature_bank.compute(d.color_histogram, features);
+    return "";
+  }
 
-    capDetections(valid, stamp, sensor_frame);
-
-    // Duplicates: keep the more confident of two detections closer than duplicate_distance.
+  // Duplicate merging: of two detections closer than duplicate_distance the more confident stays.
+  // Returns how many were merged away.
+  int mergeDuplicates(std::vector<ValidDetection>& valid) const
+  {
     std::vector<char> keep(valid.size(), 1);
     int duplicates = 0;
     for (size_t i = 0; i < valid.size(); ++i)
@@ -395,9 +379,37 @@ struct Tracker::Impl
         if (keep[i])
           unique.push_back(std::move(valid[i]));
       valid.swap(unique);
+    }
+    return duplicates;
+  }
+
+  // Checks every detection, caps their number and merges duplicates; returns the usable ones and
+  // reports the rest in one warning.
+  std::vector<ValidDetection> validate(double stamp, const std::string& sensor_frame,
+                                       const std::vector<TrackerDetection>& detections)
+  {
+    std::vector<ValidDetection> valid;
+    valid.reserve(detections.size());
+    std::ostringstream problems;
+    int rejected = 0;
+    for (size_t i = 0; i < detections.size(); ++i)
+    {
+      ValidDetection v{&detections[i], {}};
+      std::string problem = detectionProblem(detections[i], stamp, sensor_frame);
+      if (problem.empty())
+        problem = appearanceFeatures(detections[i], v.features);
+      if (problem.empty())
+        valid.push_back(std::move(v));
+      else
+        problems << (rejected++ ? "; " : "") << "detection " << i << ": " << problem;
+    }
+
+    capDetections(valid, stamp, sensor_frame);
+
+    const int duplicates = mergeDuplicates(valid);
+    if (duplicates > 0)
       problems << (rejected ? "; " : "") << duplicates << " duplicate detection(s) closer than "
                << params.duplicate_distance << " m merged";
-    }
     if (rejected + duplicates > 0)
     {
       statistics.detections_rejected += rejected + duplicates;
@@ -472,18 +484,25 @@ struct Tracker::Impl
                                             std::to_string(params.max_tracks) + ") are alive");
   }
 
-  // New -> deleted, Visible -> Occluded, -> deleted, as of `now`.
-  void manageTracks(double now)
+  // Track expiry: a track unseen for longer than delete_after (a New one: new_track_timeout) at
+  // `now` is gone; a Visible one unseen for occluded_after is Occluded.
+  bool expired(const Track& t, double now) const
   {
-    tracks.erase(std::remove_if(tracks.begin(), tracks.end(),
-                                [&](const Track& t) {
-                                  const double unseen = now - t.last_detection_time;
-                                  return unseen > params.delete_after ||
-                                         (t.state == TrackState::New && unseen > params.new_track_timeout);
-                                }),
+    const double unseen = now - t.last_detection_time;
+    return unseen > params.delete_after || (t.state == TrackState::New && unseen > params.new_track_timeout);
+  }
+  bool occluded(const Track& t, double now) const
+  {
+    return t.state == TrackState::Visible && now - t.last_detection_time >= params.occluded_after;
+  }
+
+  // Deletes the expired tracks and marks the occluded ones, as of `now`.
+  void expireTracks(double now)
+  {
+    tracks.erase(std::remove_if(tracks.begin(), tracks.end(), [&](const Track& t) { return expired(t, now); }),
                  tracks.end());
     for (Track& t : tracks)
-      if (t.state == TrackState::Visible && now - t.last_detection_time >= params.occluded_after)
+      if (occluded(t, now))
         t.state = TrackState::Occluded;
   }
 
@@ -623,20 +642,31 @@ struct Tracker::Impl
       processAdmittedFrame(frame.stamp, sensor_frame, frame.detections);
   }
 
-  // A frame on the timeline.
+  // A frame on the timeline, in named steps.
   void processAdmittedFrame(double stamp, const std::string& sensor_frame,
                             const std::vector<TrackerDetection>& detections)
+  {
+    advanceClock(stamp, sensor_frame);
+    const std::vector<ValidDetection> valid = validate(stamp, sensor_frame, detections);
+    expireTracks(newest_stamp);
+    predictTracks(stamp);
+    const std::vector<int> track_of_detection = assign(associationCosts(valid), valid.size());
+    updateAssociatedTracks(track_of_detection, valid, stamp, sensor_frame);
+    startNewTracks(track_of_detection, valid, stamp, sensor_frame);
+  }
+
+  void advanceClock(double stamp, const std::string& sensor_frame)
   {
     has_time = true;
     newest_stamp = std::max(newest_stamp, stamp);
     double& last_stamp = sensor_last_stamp.emplace(sensor_frame, stamp).first->second;
     last_stamp = std::max(last_stamp, stamp);
     ++statistics.frames_processed;
+  }
 
-    const std::vector<ValidDetection> valid = validate(stamp, sensor_frame, detections);
-    manageTracks(newest_stamp);
-
-    // Predict every track to the frame's stamp, or prepare a lagged measurement when it is ahead.
+  // Prediction: every track to the frame's stamp, or a lagged measurement when the track is ahead.
+  void predictTracks(double stamp)
+  {
     for (Track& t : tracks)
     {
       t.associated_in_last_frame = false;
@@ -647,47 +677,63 @@ struct Tracker::Impl
       }
       t.prediction = t.filter.predictMeasurement(t.filter_time - stamp);
     }
+  }
 
-    // Joint log-likelihood of every allowed pair; the assignment minimises its negative.
+  // Association costs: the negative joint log-likelihood (motion, appearance, detector confidence)
+  // of every track (row) and detection (column); infinite outside the gate.
+  Eigen::MatrixXd associationCosts(const std::vector<ValidDetection>& valid) const
+  {
     const int rows = static_cast<int>(tracks.size()), cols = static_cast<int>(valid.size());
-    std::vector<int> track_of_detection(cols, -1);
-    if (rows > 0 && cols > 0)
-    {
-      const double inf = std::numeric_limits<double>::infinity();
-      const double log_det_r = logDetMeasurementNoise();
-      const double max_distance_squared = params.max_association_distance * params.max_association_distance;
-      std::vector<double> detector_term(cols);
-      for (int j = 0; j < cols; ++j)
-        detector_term[j] = logTwiceSigmoid(valid[j].detection->confidence);
-      Eigen::MatrixXd cost(rows, cols);
-      for (int i = 0; i < rows; ++i)
-      {
-        const Track& t = tracks[i];
-        for (int j = 0; j < cols; ++j)
-        {
-          const Eigen::Vector2d& z = valid[j].detection->position;
-          const double d2 = t.prediction.mahalanobisSquared(z);
-          if (!(d2 <= params.gate_distance) || (z - t.prediction.mean).squaredNorm() > max_distance_squared)
-          {
-            cost(i, j) = inf;
-            continue;
-          }
-          const double motion = -0.5 * d2 - 0.5 * (t.prediction.log_det_covariance - log_det_r);
-          double appearance = 0.0;
-          if (params.appearance_weight > 0.0 && !valid[j].features.empty() && t.classifier &&
-              t.classifier->samples() > 0)
-            appearance = logTwiceSigmoid(2.0 * t.classifier->margin(valid[j].features.data()));
-          cost(i, j) = -(params.motion_weight * motion + params.appearance_weight * appearance +
-                         params.detector_weight * detector_term[j]);
-        }
-      }
-      const std::vector<int> assignment = solveLinearAssignment(cost);
-      for (int i = 0; i < rows; ++i)
-        if (assignment[i] >= 0)
-          track_of_detection[assignment[i]] = i;
-    }
-
+    Eigen::MatrixXd cost(rows, cols);
+    if (rows == 0 || cols == 0)
+      return cost;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double log_det_r = logDetMeasurementNoise();
+    const double max_distance_squared = params.max_association_distance * params.max_association_distance;
+    std::vector<double> detector_term(cols);
     for (int j = 0; j < cols; ++j)
+      detector_term[j] = logTwiceSigmoid(valid[j].detection->confidence);
+    for (int i = 0; i < rows; ++i)
+    {
+      const Track& t = tracks[i];
+      for (int j = 0; j < cols; ++j)
+      {
+        const Eigen::Vector2d& z = valid[j].detection->position;
+        const double d2 = t.prediction.mahalanobisSquared(z);
+        if (!(d2 <= params.gate_distance) || (z - t.prediction.mean).squaredNorm() > max_distance_squared)
+        {
+          cost(i, j) = inf;
+          continue;
+        }
+        const double motion = -0.5 * d2 - 0.5 * (t.prediction.log_det_covariance - log_det_r);
+        double appearance = 0.0;
+        if (params.appearance_weight > 0.0 && !valid[j].features.empty() && t.classifier &&
+            t.classifier->samples() > 0)
+          appearance = logTwiceSigmoid(2.0 * t.classifier->margin(valid[j].features.data()));
+        cost(i, j) = -(params.motion_weight * motion + params.appearance_weight * appearance +
+                       params.detector_weight * detector_term[j]);
+      }
+    }
+    return cost;
+  }
+
+  // Assignment: the track of each detection (-1: none) minimising the total cost.
+  static std::vector<int> assign(const Eigen::MatrixXd& cost, size_t detections)
+  {
+    std::vector<int> track_of_detection(detections, -1);
+    if (cost.rows() == 0 || cost.cols() == 0)
+      return track_of_detection;
+    const std::vector<int> assignment = solveLinearAssignment(cost);
+    for (int i = 0; i < static_cast<int>(cost.rows()); ++i)
+      if (assignment[i] >= 0)
+        track_of_detection[assignment[i]] = i;
+    return track_of_detection;
+  }
+
+  void updateAssociatedTracks(const std::vector<int>& track_of_detection, const std::vector<ValidDetection>& valid,
+                              double stamp, const std::string& sensor_frame)
+  {
+    for (size_t j = 0; j < valid.size(); ++j)
     {
       if (track_of_detection[j] < 0)
         continue;
@@ -695,10 +741,14 @@ struct Tracker::Impl
       if (associate(track, valid[j], stamp, sensor_frame))
         learnAppearance(track, j, valid);
     }
+  }
 
-    // New tracks from unassociated detections with some evidence, away from every track.
+  // Track start: unassociated detections with some evidence, away from every track, up to max_tracks.
+  void startNewTracks(const std::vector<int>& track_of_detection, const std::vector<ValidDetection>& valid,
+                      double stamp, const std::string& sensor_frame)
+  {
     int tracks_refused = 0;
-    for (int j = 0; j < cols; ++j)
+    for (size_t j = 0; j < valid.size(); ++j)
     {
       if (track_of_detection[j] >= 0 || valid[j].detection->evidence < params.min_evidence_new_track)
         continue;
@@ -729,7 +779,7 @@ struct Tracker::Impl
     out.id = t.id;
     out.state = t.state;
     const double unseen = std::max(now - t.last_detection_time, 0.0);
-    if (out.state == TrackState::Visible && unseen >= params.occluded_after)
+    if (occluded(t, now))
       out.state = TrackState::Occluded;
     out.position = filter.position();
     out.velocity = filter.velocity();
@@ -749,8 +799,7 @@ struct Tracker::Impl
     std::vector<TrackOutput> result;
     for (const Track& t : tracks)
     {
-      const double unseen = std::max(stamp, t.filter_time) - t.last_detection_time;
-      if (unseen > params.delete_after || (t.state == TrackState::New && unseen > params.new_track_timeout))
+      if (expired(t, std::max(stamp, t.filter_time)))
         continue;
       result.push_back(output(t, stamp));
     }
