@@ -92,8 +92,9 @@ install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   # The workspace links to the source tree; ../shared is beside the real checkout.
   get_filename_component(REAL_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
-  # test/unit/<layer>/test_NAME.cpp: gtest on the ROS-free core, linking only that layer's library.
-  foreach(layer detection tracking)
+  # test/unit/<layer>/test_NAME.cpp: gtest on the ROS-free core, linking only that layer's library
+  # (ros: the wrappers' ROS-side rules without a master, e.g. the frame pipeline's).
+  foreach(layer detection tracking ros)
     file(GLOB UNIT_TEST_SOURCES CONFIGURE_DEPENDS test/unit/${layer}/test_*.cpp)
     foreach(test_source ${UNIT_TEST_SOURCES})
       get_filename_component(test_name ${test_source} NAME_WE)

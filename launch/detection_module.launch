@@ -76,6 +76,7 @@
       <param name="portrait" value="$(arg portrait)"/>
       <param name="svm_file" value="$(arg svm_file)"/>
       <param if="$(eval confidence_threshold != '')" name="confidence_threshold" value="$(arg confidence_threshold)"/>
+      <remap from="detections" to="/detector/output"/>
     </node>
   </group>
 </launch>

@@ -17,6 +17,9 @@
         args="$(eval ('rgbd_people_tracking/tracker /' + manager) if use_nodelets else 'standalone rgbd_people_tracking/tracker')">
     <rosparam file="$(find rgbd_people_tracking)/config/tracker.yaml" command="load"/>
     <param name="fixed_frame" value="$(arg fixed_frame)"/>
-    <param name="image_topic" value="$(arg image_topic)"/>
+    <remap from="detections" to="/detector/output"/>
+    <remap if="$(eval image_topic != '')" from="image" to="$(arg image_topic)"/>
+    <!-- no image to draw on (no camera): no image subscription -->
+    <param if="$(eval image_topic == '')" name="image_topic" value=""/>
   </node>
 </launch>

@@ -175,18 +175,7 @@ bool RefusalLog::refuse(const std::string& input, const std::string& kind, doubl
   std::lock_guard<std::mutex> lock(mutex_);
   ++total_;
   ++by_input_[input];
-  KindState& state = kinds_[{ input, kind }];
-  if (state.reported && now - state.last_report < report_interval_)
-  {
-    ++state.suppressed;
-    return false;
-  }
-  if (suppressed)
-    *suppressed = state.suppressed;
-  state.reported = true;
-  state.last_report = now;
-  state.suppressed = 0;
-  return true;
+  return kinds_.allow({ input, kind }, report_interval_, now, suppressed);
 }
 
 std::map<std::string, long> RefusalLog::refusalsByInput() const

@@ -135,8 +135,8 @@ void DepthImageVoxelFilterRos::imagesCallback(const ImageEvent& depth_event, con
   ROS_DEBUG_NAMED("zero_copy", "depth_image_voxel_filter: publish cloud %p stamp %lu",
                   static_cast<const void*>(output.get()), static_cast<unsigned long>(output->header.stamp));
   if (output->empty())
-    ROS_WARN_THROTTLE(5.0, "depth_image_voxel_filter: no depth within %.1f to %.1f m in the image on %s",
-                      filter_.params().min_depth, filter_.params().max_depth, depth_sub_.getTopic().c_str());
+    throttle_.warn("no_depth_in_range", 5.0, "depth_image_voxel_filter: no depth within %.1f to %.1f m in the image "
+                   "on %s", filter_.params().min_depth, filter_.params().max_depth, depth_sub_.getTopic().c_str());
   output_pub_.publish(output);
 }
 }  // namespace rgbd_people_tracking

@@ -1,6 +1,5 @@
 #include "rgbd_people_tracking/ros/people_detector_ros.h"
 
-#include <cv_bridge/cv_bridge.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <pcl_ros/point_cloud.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -11,11 +10,6 @@
 
 namespace rgbd_people_tracking
 {
-namespace
-{
-constexpr size_t kImageCacheSize = 10;
-}
-
 PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_)
 {
@@ -71,7 +65,9 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
   reconfigure_server_->setCallback(boost::bind(&PeopleDetectorRos::reconfigure, this, boost::placeholders::_1,
                                                boost::placeholders::_2));
 
-  detections_pub_ = nh_.advertise<DetectionArray>("/detector/output", 5);
+  assembler_.emplace(max_image_delay_);
+  // Relative names (launch/detection_module.launch remaps `detections` to /detector/output).
+  detections_pub_ = nh_.advertise<DetectionArray>("detections", 5);
   input_guard_->publishDiagnostics(nh_);
   image_sub_ = nh_.subscribe("rgb/image_color", 5, &PeopleDetectorRos::imageCallback, this);
   info_sub_ = nh_.subscribe("rgb/camera_info", 1, &PeopleDetectorRos::cameraInfoCallback, this);
@@ -86,9 +82,9 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
   tf_filter_ = std::make_unique<tf2_ros::MessageFilter<Cloud>>(tf_buffer_, fixed_frame_, 5, nh_);
   tf_filter_->registerCallback(boost::bind(&PeopleDetectorRos::cloudCallback, this, boost::placeholders::_1));
   tf_filter_->registerFailureCallback([this](const RosCloudConstPtr& cloud, tf2_ros::filter_failure_reasons::FilterFailureReason) {
-    ROS_WARN_THROTTLE(5.0, "people_detector: no transform from '%s' to the fixed frame '%s' at the cloud's stamp "
-                           "%.3f; dropping the cloud", cloud->header.frame_id.c_str(), fixed_frame_.c_str(),
-                      pcl_conversions::fromPCL(cloud->header.stamp).toSec());
+    throttle_.warn("no_transform", 5.0, "people_detector: no transform from '%s' to the fixed frame '%s' at the "
+                   "cloud's stamp %.3f; dropping the cloud", cloud->header.frame_id.c_str(), fixed_frame_.c_str(),
+                   pcl_conversions::fromPCL(cloud->header.stamp).toSec());
   });
   const std::string cloud_topic = nh_.resolveName("voxel_grid/output");
   input_guard_->watch(cloud_topic, "sensor_msgs/PointCloud2");
@@ -129,20 +125,12 @@ void PeopleDetectorRos::imageCallback(const ros::MessageEvent<const sensor_msgs:
   input_guard_->received(image_sub_.getTopic());
   if (!input_guard_->accept(*image, image_sub_.getTopic(), event.getPublisherName()))
     return;
-  RosCloudConstPtr pending;
+  std::vector<AssembledFrame> ready;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    recent_images_.push_back(image);
-    while (recent_images_.size() > kImageCacheSize)
-      recent_images_.pop_front();
-    pending.swap(pending_cloud_);
+    ready = assembler_->addImage(image);
   }
-  if (pending && !tryProcess(pending))
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!pending_cloud_)
-      pending_cloud_ = pending;
-  }
+  processFrames(ready);
 }
 
 void PeopleDetectorRos::cameraInfoCallback(const ros::MessageEvent<const sensor_msgs::CameraInfo>& event)
@@ -150,8 +138,12 @@ void PeopleDetectorRos::cameraInfoCallback(const ros::MessageEvent<const sensor_
   input_guard_->received(info_sub_.getTopic());
   if (!input_guard_->accept(*event.getConstMessage(), info_sub_.getTopic(), event.getPublisherName()))
     return;
-  std::lock_guard<std::mutex> lock(mutex_);
-  camera_info_ = event.getConstMessage();
+  std::vector<AssembledFrame> ready;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ready = assembler_->setCameraInfo(event.getConstMessage());
+  }
+  processFrames(ready);
 }
 
 bool PeopleDetectorRos::acceptGround(const GroundPlane& plane, const std::string& plane_frame, const std::string& input,
@@ -206,9 +198,7 @@ std::optional<GroundPlane> PeopleDetectorRos::currentGround(const std::string& s
   {
     try
     {
-      const Eigen::Isometry3d sensor_from_base =
-          tf2::transformToEigen(tf_buffer_.lookupTransform(sensor_frame, base_frame_, stamp));
-      const GroundPlane plane = groundPlaneFromTransform(sensor_from_base);
+      const GroundPlane plane = groundFromTf(tf_buffer_, sensor_frame, base_frame_, stamp);
       const bool good = acceptGround(plane, sensor_frame, "tf " + base_frame_ + " -> " + sensor_frame, "tf");
       std::lock_guard<std::mutex> lock(mutex_);
       if (good)
@@ -217,15 +207,15 @@ std::optional<GroundPlane> PeopleDetectorRos::currentGround(const std::string& s
     }
     catch (const tf2::TransformException& e)
     {
-      ROS_WARN_THROTTLE(5.0, "people_detector: ground_source is tf but %s -> %s is unavailable: %s",
-                        base_frame_.c_str(), sensor_frame.c_str(), e.what());
+      throttle_.warn("no_ground_transform", 5.0, "people_detector: ground_source is tf but %s -> %s is unavailable: "
+                     "%s", base_frame_.c_str(), sensor_frame.c_str(), e.what());
       return std::nullopt;
     }
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (ground_ && !ground_frame_.empty() && ground_frame_ != sensor_frame)
-    ROS_WARN_THROTTLE(30.0, "people_detector: the ground plane is in '%s' but clouds are in '%s'; using it as is",
-                      ground_frame_.c_str(), sensor_frame.c_str());
+    throttle_.warn("ground_frame", 30.0, "people_detector: the ground plane is in '%s' but clouds are in '%s'; "
+                   "using it as is", ground_frame_.c_str(), sensor_frame.c_str());
   return ground_;
 }
 
@@ -233,110 +223,62 @@ void PeopleDetectorRos::cloudCallback(const RosCloudConstPtr& cloud)
 {
   ROS_DEBUG_NAMED("zero_copy", "people_detector: receive cloud %p stamp %lu", static_cast<const void*>(cloud.get()),
                   static_cast<unsigned long>(cloud->header.stamp));
-  if (!tryProcess(cloud))
+  std::vector<AssembledFrame> ready;
+  bool have_camera_info;
+  size_t dropped;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    pending_cloud_ = cloud;  // its image may still be on its way
+    ready = assembler_->addCloud(cloud);
+    have_camera_info = assembler_->hasCameraInfo();
+    dropped = assembler_->takeDroppedClouds();
   }
+  if (!have_camera_info)
+    throttle_.warn("no_camera_info", 5.0, "people_detector: waiting for camera_info on %s",
+                   info_sub_.getTopic().c_str());
+  if (dropped > 0)
+    throttle_.warn("no_image", 5.0, "people_detector: no RGB image on %s within %.3f s of %zu cloud(s) on %s; "
+                   "dropped them", image_sub_.getTopic().c_str(), max_image_delay_, dropped,
+                   cloud_sub_.getTopic().c_str());
+  processFrames(ready);
 }
 
-bool PeopleDetectorRos::tryProcess(const RosCloudConstPtr& cloud)
+void PeopleDetectorRos::processFrames(const std::vector<AssembledFrame>& frames)
 {
-  const ros::Time stamp = pcl_conversions::fromPCL(cloud->header.stamp);
+  for (const AssembledFrame& frame : frames)
+    processFrame(frame);
+}
+
+void PeopleDetectorRos::processFrame(const AssembledFrame& frame)
+{
+  const RosCloudConstPtr& cloud = frame.cloud;
   if (!detector_ready_)
   {
-    ROS_ERROR_THROTTLE(10.0, "people_detector: idle, the classifier could not be loaded: %s", detector_error_.c_str());
-    return true;
+    throttle_.error("idle", 10.0, "people_detector: idle, the classifier could not be loaded: %s",
+                    detector_error_.c_str());
+    return;
   }
-  const std::optional<GroundPlane> ground = currentGround(cloud->header.frame_id, stamp);
+  const std::optional<GroundPlane> ground =
+      currentGround(cloud->header.frame_id, pcl_conversions::fromPCL(cloud->header.stamp));
   if (!ground)
   {
-    ROS_WARN_THROTTLE(5.0, "people_detector: waiting for a ground plane (ground_source: %s%s)", ground_source_.c_str(),
-                      ground_source_ == "topic" ? (", on " + ground_sub_.getTopic()).c_str() : "");
-    return true;
+    throttle_.warn("no_ground", 5.0, "people_detector: waiting for a ground plane (ground_source: %s%s)",
+                   ground_source_.c_str(), ground_source_ == "topic" ? (", on " + ground_sub_.getTopic()).c_str() : "");
+    return;
   }
-
-  sensor_msgs::ImageConstPtr image;
-  sensor_msgs::CameraInfoConstPtr info;
+  DetectedFrame detected;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    info = camera_info_;
-    double best = max_image_delay_;
-    for (const auto& candidate : recent_images_)
-    {
-      const double dt = std::abs((candidate->header.stamp - stamp).toSec());
-      if (dt <= best)
-      {
-        best = dt;
-        image = candidate;
-      }
-    }
+    detected = detectFrame(*detector_, frame, *ground, tf_buffer_, fixed_frame_);
   }
-  if (!info)
-  {
-    ROS_WARN_THROTTLE(5.0, "people_detector: waiting for camera_info on %s", info_sub_.getTopic().c_str());
-    return true;
-  }
-  if (!image)
-  {
-    ROS_WARN_THROTTLE(5.0, "people_detector: no RGB image on %s within %.3f s of the cloud's stamp %.3f (yet)",
-                      image_sub_.getTopic().c_str(), max_image_delay_, stamp.toSec());
-    return false;
-  }
-  if (image->width != info->width || image->height != info->height)
-  {
-    ROS_WARN_THROTTLE(5.0, "people_detector: image %ux%u on %s disagrees with camera_info %ux%u on %s; skipping",
-                      image->width, image->height, image_sub_.getTopic().c_str(), info->width, info->height,
-                      info_sub_.getTopic().c_str());
-    return true;
-  }
-  if (info->K[0] <= 0.0 || info->K[4] <= 0.0)
-  {
-    ROS_WARN_THROTTLE(5.0, "people_detector: camera_info on %s has no focal length; skipping",
-                      info_sub_.getTopic().c_str());
-    return true;
-  }
-  cv_bridge::CvImageConstPtr bgr;
-  try
-  {
-    bgr = cv_bridge::toCvShare(image, sensor_msgs::image_encodings::BGR8);
-  }
-  catch (const cv_bridge::Exception& e)
-  {
-    ROS_WARN_THROTTLE(5.0, "people_detector: cannot convert the image on %s (%s) to bgr8: %s",
-                      image_sub_.getTopic().c_str(), image->encoding.c_str(), e.what());
-    return true;
-  }
-
-  Eigen::Isometry3d fixed_from_sensor;
-  try
-  {
-    fixed_from_sensor = tf2::transformToEigen(tf_buffer_.lookupTransform(fixed_frame_, cloud->header.frame_id, stamp));
-  }
-  catch (const tf2::TransformException& e)
-  {
-    ROS_WARN_THROTTLE(5.0, "people_detector: %s", e.what());
-    return true;
-  }
-
-  const CameraIntrinsics intrinsics = intrinsicsFromCameraInfo(*info);
-  std::vector<PersonDetection> people;
-  DetectionReport report;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    people = detector_->detect(*cloud, bgr->image, intrinsics, *ground, nullptr, &report);
-  }
-  if (report.status != DetectionStatus::kOk)
-    ROS_WARN_THROTTLE(5.0, "people_detector: no detection in the cloud on %s (frame '%s'): %s",
-                      cloud_sub_.getTopic().c_str(), cloud->header.frame_id.c_str(), report.reason.c_str());
-  std_msgs::Header header;
-  header.stamp = stamp;
-  header.frame_id = cloud->header.frame_id;
-  DetectionArray::Ptr out(new DetectionArray(
-      makeDetectionArray(people, header, fixed_frame_, fixed_from_sensor, intrinsics, *ground)));
-  ROS_DEBUG_NAMED("zero_copy", "people_detector: publish detections %p stamp %lu", static_cast<const void*>(out.get()),
-                  static_cast<unsigned long>(stamp.toNSec()));
-  detections_pub_.publish(out);
-  return true;
+  if (detected.problem)
+    throttle_.warn(detected.problem->kind, 5.0, "people_detector: %s (cloud on %s, image on %s, camera_info on %s)",
+                   detected.problem->message.c_str(), cloud_sub_.getTopic().c_str(), image_sub_.getTopic().c_str(),
+                   info_sub_.getTopic().c_str());
+  if (!detected.detections)
+    return;
+  ROS_DEBUG_NAMED("zero_copy", "people_detector: publish detections %p stamp %lu",
+                  static_cast<const void*>(detected.detections.get()),
+                  static_cast<unsigned long>(detected.detections->header.stamp.toNSec()));
+  detections_pub_.publish(detected.detections);
 }
 }  // namespace rgbd_people_tracking

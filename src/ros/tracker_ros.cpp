@@ -7,8 +7,7 @@
 #include <sstream>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
-#include <tf2_eigen/tf2_eigen.h>
-
+#include "rgbd_people_tracking/ros/frame_pipeline.h"
 #include "rgbd_people_tracking/ros/message_conversions.h"
 #include "rgbd_people_tracking/ros/parameters.h"
 
@@ -19,29 +18,14 @@ namespace
 constexpr size_t kImageCacheSize = 10;
 constexpr double kWarningPeriod = 5.0;  // s between two warnings of one kind (resets: every one)
 
-// The core's warnings, throttled per kind (and per tracker, being a member of its handler), so that
-// one kind cannot hide another; the number of suppressed ones is told with the next.
-Tracker::WarningHandler throttledWarnings()
+// The core's warnings, throttled per kind (and per tracker, each owning its `throttle`), so that
+// one kind cannot hide another; a reset is always told.
+Tracker::WarningHandler throttledWarnings(LogThrottle& throttle)
 {
-  struct Throttle
-  {
-    ros::WallTime last;
-    int suppressed = 0;
-  };
-  return [throttles = std::vector<Throttle>(kTrackerWarningKinds)](TrackerWarning kind,
-                                                                   const std::string& warning) mutable {
-    Throttle& throttle = throttles[static_cast<size_t>(kind)];
-    const ros::WallTime now = ros::WallTime::now();
-    if (kind != TrackerWarning::Reset && !throttle.last.isZero() && (now - throttle.last).toSec() < kWarningPeriod)
-    {
-      ++throttle.suppressed;
-      return;
-    }
-    const std::string suppressed =
-        throttle.suppressed ? " [" + std::to_string(throttle.suppressed) + " more since the last]" : "";
-    ROS_WARN("tracker (%s): %s%s", trackerWarningName(kind), warning.c_str(), suppressed.c_str());
-    throttle.last = now;
-    throttle.suppressed = 0;
+  return [&throttle](TrackerWarning kind, const std::string& warning) {
+    const char* name = trackerWarningName(kind);
+    throttle.warn(name, kind == TrackerWarning::Reset ? 0.0 : kWarningPeriod, "tracker (%s): %s", name,
+                  warning.c_str());
   };
 }
 
@@ -80,11 +64,11 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   const ParamReader params(private_nh_);
   fixed_frame_ = params.getString("fixed_frame", "odom");
   trails_ = TrackTrails(static_cast<size_t>(params.getInt("trail_length", 60, 2, 100000)));
-  const std::string image_topic = params.getString("image_topic", "/camera/rgb/image_color");
+  const std::string image_topic = params.getString("image_topic", "image");  // deprecated: remap `image`
   sensor_timeout_ = params.getDouble("sensor_timeout", sensor_timeout_, 0.05, 3600.0);
   predicted_box_timeout_ = loadPredictedBoxTimeout(params);
 
-  tracker_.setWarningHandler(throttledWarnings());
+  tracker_.setWarningHandler(throttledWarnings(throttle_));
 
   reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<TrackerConfig>>(reconfigure_mutex_, private_nh_);
   const TrackerParams& p = tracker_.params();
@@ -106,16 +90,20 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
   started_ = ros::WallTime::now();
   restoreAfterRestart();
 
-  results_pub_ = nh_.advertise<TrackArray>("/tracker/results", 10);
-  poses_pub_ = nh_.advertise<geometry_msgs::PoseArray>("/tracker/poses", 10);
-  markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("/tracker/markers", 10);
-  image_pub_ = nh_.advertise<sensor_msgs::Image>("/tracker/image", 2);
+  // Relative names: outputs in the node's namespace (/tracker/results for a node named tracker),
+  // inputs `detections` and `image` remapped by launch/tracker.launch.
+  results_pub_ = private_nh_.advertise<TrackArray>("results", 10);
+  poses_pub_ = private_nh_.advertise<geometry_msgs::PoseArray>("poses", 10);
+  markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 10);
+  image_pub_ = private_nh_.advertise<sensor_msgs::Image>("image", 2);
   if (!image_topic.empty())
   {
+    if (image_topic != "image")
+      ROS_WARN("tracker: ~image_topic is deprecated; remap `image` to %s instead", image_topic.c_str());
     image_sub_ = nh_.subscribe(image_topic, 5, &TrackerRos::imageCallback, this);
     input_guard_.watch(image_sub_.getTopic(), "sensor_msgs/Image");
   }
-  detections_sub_ = nh_.subscribe("/detector/output", 20, &TrackerRos::detectionsCallback, this);
+  detections_sub_ = nh_.subscribe("detections", 20, &TrackerRos::detectionsCallback, this);
   input_guard_.watch(detections_sub_.getTopic(), "rgbd_people_tracking/DetectionArray");
   diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   diagnostics_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &TrackerRos::publishDiagnostics, this);
@@ -177,8 +165,8 @@ void TrackerRos::checkMaster(diagnostic_msgs::DiagnosticStatus& self)
   {
     self.level = diagnostic_msgs::DiagnosticStatus::ERROR;
     self.message = "the ROS master " + ros::master::getURI() + " is unreachable";
-    ROS_ERROR_THROTTLE(10.0, "tracker: %s; connections made before go on, nothing new can connect",
-                       self.message.c_str());
+    throttle_.error("no_master", 10.0, "tracker: %s; connections made before go on, nothing new can connect",
+                    self.message.c_str());
     return;
   }
   std::string run_id;
@@ -244,7 +232,8 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
     {
       s.level = diagnostic_msgs::DiagnosticStatus::STALE;
       s.message = "no detections for " + std::to_string(static_cast<int>(silent)) + " s";
-      ROS_WARN_THROTTLE(10.0, "tracker: sensor '%s' has sent no detections for %.1f s", frame.c_str(), silent);
+      throttle_.warn("stale_sensor " + frame, 10.0, "tracker: sensor '%s' has sent no detections for %.1f s",
+                     frame.c_str(), silent);
     }
     else
     {
@@ -301,25 +290,12 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
   input_guard_.received(detections_sub_.getTopic());
   if (detections->header.frame_id != fixed_frame_)
   {
-    ROS_WARN_THROTTLE(5.0, "tracker: detections from '%s' are in frame '%s', not the fixed frame '%s'; ignoring them",
-                      detections->sensor_frame.c_str(), detections->header.frame_id.c_str(), fixed_frame_.c_str());
+    throttle_.warn("wrong_frame", 5.0, "tracker: detections from '%s' are in frame '%s', not the fixed frame '%s'; "
+                   "ignoring them", detections->sensor_frame.c_str(), detections->header.frame_id.c_str(),
+                   fixed_frame_.c_str());
     return;
   }
-  const double stamp = detections->header.stamp.toSec();
-  Eigen::Isometry3d sensor_from_fixed;  // for the boxes of people this sensor should see but did not detect
-  bool have_transform = false;
-  try
-  {
-    sensor_from_fixed = tf2::transformToEigen(
-        tf_buffer_.lookupTransform(detections->sensor_frame, fixed_frame_, detections->header.stamp));
-    have_transform = true;
-  }
-  catch (const tf2::TransformException& e)
-  {
-    ROS_WARN_THROTTLE(10.0, "tracker: no transform %s -> %s, so no predicted boxes for unseen people: %s",
-                      fixed_frame_.c_str(), detections->sensor_frame.c_str(), e.what());
-  }
-  TrackArray::Ptr results(new TrackArray);
+  TrackedFrame tracked;
   int next_track_id = 0;
   std::unique_ptr<std::vector<std::string>> sensor_names;  // set when a new sensor appears
   {
@@ -334,31 +310,30 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     SensorStatus& sensor = sensors_[detections->sensor_frame];
     sensor.last_arrival = ros::WallTime::now();
     ++sensor.frames;
-    const long resets_before = tracker_.statistics().resets;
-    const long processed_before = tracker_.statistics().frames_processed;
     const ros::Time now = ros::Time::now();  // zero while a simulated clock has not started
-    tracker_.processFrame(stamp, detections->sensor_frame, trackerDetectionsFromMsg(*detections),
-                          now.isZero() ? std::numeric_limits<double>::quiet_NaN() : now.toSec());
-    if (tracker_.statistics().resets != resets_before)
+    tracked = trackFrame(tracker_, *detections, tf_buffer_, predicted_box_timeout_,
+                         now.isZero() ? std::numeric_limits<double>::quiet_NaN() : now.toSec());
+    if (tracked.reset)
       trails_.clear();  // the core reset itself (time went backwards); the trails follow
-    // A frame dropped or held for its stamp gets no output: results stamped 1 s back or days ahead
-    // would look like a clock jump to consumers (the follower stops on one).
-    if (tracker_.statistics().frames_processed == processed_before)
-      return;
-    *results = tracksAfterFrame(tracker_.tracks(), *detections, have_transform ? &sensor_from_fixed : nullptr,
-                                predicted_box_timeout_);
-    trails_.update(*results);
-    if (markers_pub_.getNumSubscribers() > 0)
-      markers_pub_.publish(makeTrackMarkers(*results, trails_));
-    next_track_id = tracker_.nextTrackId();
-    live_tracks_ = results->tracks.size();
+    if (tracked.processed)
+    {
+      trails_.update(*tracked.tracks);
+      if (markers_pub_.getNumSubscribers() > 0)
+        markers_pub_.publish(makeTrackMarkers(*tracked.tracks, trails_));
+      next_track_id = tracker_.nextTrackId();
+      live_tracks_ = tracked.tracks->tracks.size();
+    }
   }
+  if (tracked.problem)
+    throttle_.warn(tracked.problem->kind, 10.0, "tracker: %s", tracked.problem->message.c_str());
+  if (!tracked.processed)
+    return;
   // Before the ids reach anyone; only a new id or sensor costs a call to the master.
   saveRestartState(next_track_id, nullptr, sensor_names.get());
-  results_pub_.publish(results);
-  poses_pub_.publish(confirmedTrackPoses(*results));
+  results_pub_.publish(tracked.tracks);
+  poses_pub_.publish(confirmedTrackPoses(*tracked.tracks));
   if (image_pub_.getNumSubscribers() > 0)
-    publishImage(*results, *detections);
+    publishImage(*tracked.tracks, *detections);
 }
 
 void TrackerRos::publishImage(const TrackArray& tracks, const DetectionArray& detections)
@@ -380,7 +355,8 @@ void TrackerRos::publishImage(const TrackArray& tracks, const DetectionArray& de
   }
   catch (const cv_bridge::Exception& e)
   {
-    ROS_WARN_THROTTLE(5.0, "tracker: cannot draw on the image (%s): %s", image->encoding.c_str(), e.what());
+    throttle_.warn("image_encoding", 5.0, "tracker: cannot draw on the image (%s): %s", image->encoding.c_str(),
+                   e.what());
     return;
   }
   drawTracks(canvas->image, tracks, detections.sensor_frame);

@@ -31,17 +31,17 @@ void VoxelFilterRos::cloudCallback(const ros::MessageEvent<const sensor_msgs::Po
   for (const sensor_msgs::PointField& f : message->fields)
     has_rgb = has_rgb || f.name == "rgb" || f.name == "rgba";
   if (!has_rgb)
-    ROS_WARN_THROTTLE(30.0, "voxel_filter: the cloud on %s has no rgb field; the voxels are black (the detector "
-                            "takes colours from the RGB image)", cloud_sub_.getTopic().c_str());
+    throttle_.warn("no_rgb", 30.0, "voxel_filter: the cloud on %s has no rgb field; the voxels are black (the "
+                   "detector takes colours from the RGB image)", cloud_sub_.getTopic().c_str());
   Cloud converted;
   pcl::fromROSMsg(*message, converted);
   const Cloud* cloud = &converted;
   if (cloud->empty())
-    ROS_WARN_THROTTLE(5.0, "voxel_filter: received an empty cloud on %s (frame '%s'); publishing an empty one",
-                      cloud_sub_.getTopic().c_str(), message->header.frame_id.c_str());
+    throttle_.warn("empty", 5.0, "voxel_filter: received an empty cloud on %s (frame '%s'); publishing an empty one",
+                   cloud_sub_.getTopic().c_str(), message->header.frame_id.c_str());
   else if (!cloud->isOrganized())
-    ROS_WARN_THROTTLE(30.0, "voxel_filter: the cloud on %s is not organized (%ux%u); filtering it anyway, more "
-                            "slowly", cloud_sub_.getTopic().c_str(), cloud->width, cloud->height);
+    throttle_.warn("unorganized", 30.0, "voxel_filter: the cloud on %s is not organized (%ux%u); filtering it "
+                   "anyway, more slowly", cloud_sub_.getTopic().c_str(), cloud->width, cloud->height);
   RosCloudPtr output(new Cloud);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -53,8 +53,8 @@ void VoxelFilterRos::cloudCallback(const ros::MessageEvent<const sensor_msgs::Po
   ROS_DEBUG_NAMED("zero_copy", "voxel_filter: publish cloud %p stamp %lu", static_cast<const void*>(output.get()),
                   static_cast<unsigned long>(output->header.stamp));
   if (!cloud->empty() && output->empty())
-    ROS_WARN_THROTTLE(5.0, "voxel_filter: no finite point within %.1f to %.1f m in the cloud on %s",
-                      filter_.params().min_depth, filter_.params().max_depth, cloud_sub_.getTopic().c_str());
+    throttle_.warn("no_point_in_range", 5.0, "voxel_filter: no finite point within %.1f to %.1f m in the cloud on %s",
+                   filter_.params().min_depth, filter_.params().max_depth, cloud_sub_.getTopic().c_str());
   output_pub_.publish(output);
 }
 }  // namespace rgbd_people_tracking

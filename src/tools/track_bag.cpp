@@ -11,24 +11,25 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <ros/package.h>
-#include <cv_bridge/cv_bridge.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2/buffer_core.h>
-#include <tf2_eigen/tf2_eigen.h>
+#include <tf2/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "rgbd_people_tracking/common/atomic_file.h"
+#include "rgbd_people_tracking/ros/frame_pipeline.h"
 #include "rgbd_people_tracking/ros/message_conversions.h"
 #include "rgbd_people_tracking/ros/parameters.h"
 
@@ -122,12 +123,6 @@ private:
   mutable std::set<std::string> queried_, bad_;
 };
 
-struct SensorFrame
-{
-  sensor_msgs::PointCloud2::ConstPtr cloud;
-  sensor_msgs::Image::ConstPtr image;
-};
-
 std::string topicNamespace(const std::string& topic, const std::string& suffix)
 {
   if (topic.size() <= suffix.size() || topic.compare(topic.size() - suffix.size(), suffix.size(), suffix) != 0)
@@ -213,7 +208,7 @@ int main(int argc, char** argv)
   VoxelFilterParams voxel_params;
   PeopleDetectorParams detector_params;
   TrackerParams tracker_params;
-  double predicted_box_timeout = 0.0;
+  double predicted_box_timeout = 0.0, max_image_delay = 0.02;
   try
   {
     // A value out of its range is replaced by the default with a complaint; for a value the user gave
@@ -237,6 +232,7 @@ int main(int argc, char** argv)
     detector_params = loadPeopleDetectorParams(ParamReader(detector_source, complain));
     tracker_params = loadTrackerParams(ParamReader(tracker_source, complain));
     predicted_box_timeout = loadPredictedBoxTimeout(ParamReader(tracker_source, complain));
+    max_image_delay = ParamReader(detector_source, complain).getDouble("max_image_delay", 0.02, 0.0, 1.0);
     const std::pair<const char*, const OverriddenYamlSource*> stages[] = {
         {"voxel_filter", &voxel_source}, {"people_detector", &detector_source}, {"tracker", &tracker_source}};
     for (const auto& [stage, source] : stages)
@@ -317,13 +313,15 @@ int main(int argc, char** argv)
     if (!quiet)
       std::cerr << "track_bag: tracker (" << trackerWarningName(kind) << "): " << w << "\n";
   });
+  auto warn = [quiet](const std::string& stage, const FrameProblem& problem) {
+    if (!quiet)
+      std::cerr << "track_bag: " << stage << " (" << problem.kind << "): " << problem.message << "\n";
+  };
 
-  std::ostringstream out;  // written in one go at the end (writeFileAtomically)
+  std::map<std::pair<size_t, uint32_t>, std::string> track_rows;  // by (frame, id), as write_mot_file sorts
+  std::ostringstream detections_out;  // with --detections; both written at the end (writeFileAtomically)
 
-  std::ostringstream detections_out;  // with --detections; written at the end like `out`
-
-  std::map<std::string, sensor_msgs::CameraInfo::ConstPtr> camera_info;
-  std::map<std::string, std::map<double, SensorFrame>> pending;  // per namespace, by stamp
+  std::map<std::string, FrameAssembler> assemblers;  // per sensor namespace
   rosbag::View view(bag, rosbag::TopicQuery(topics));
   const size_t total_images = [&] {
     size_t n = 0;
@@ -332,113 +330,83 @@ int main(int argc, char** argv)
         n += rosbag::View(bag, rosbag::TopicQuery(c->topic)).size();
     return n;
   }();
-  size_t image_count = 0, frames_done = 0, lines = 0;
-  std::map<std::pair<std::string, double>, size_t> image_index;
+  size_t image_count = 0, frames_done = 0;
+  std::map<const sensor_msgs::Image*, size_t> image_index;  // frame index of each image in the bag
   DetectionTimings timings_sum;
   const auto start = std::chrono::steady_clock::now();
 
-  auto process = [&](const std::string& ns, const SensorFrame& f, size_t frame_index) {
-    const auto info = camera_info[ns];
-    Cloud cloud;
-    pcl::fromROSMsg(*f.cloud, cloud);
-    Cloud voxels;
-    voxel_filter.filter(cloud, voxels);
-    cv_bridge::CvImageConstPtr bgr = cv_bridge::toCvShare(f.image, sensor_msgs::image_encodings::BGR8);
-    const ros::Time stamp = f.cloud->header.stamp;
-    Eigen::Isometry3d fixed_from_sensor, sensor_from_base;
+  // The nodelets' work on one frame (frame_pipeline.h), with the floor from tf (ground:=tf).
+  auto process = [&](const AssembledFrame& frame) {
+    const ros::Time stamp = pcl_conversions::fromPCL(frame.cloud->header.stamp);
+    GroundPlane ground;
     try
     {
-      fixed_from_sensor = tf2::transformToEigen(tf.lookupTransform(fixed_frame, f.cloud->header.frame_id, stamp));
-      sensor_from_base = tf2::transformToEigen(tf.lookupTransform(f.cloud->header.frame_id, base_frame, stamp));
+      ground = groundFromTf(tf, frame.cloud->header.frame_id, base_frame, stamp);
     }
     catch (const tf2::TransformException& e)
     {
-      if (!quiet)
-        std::cerr << "track_bag: " << e.what() << "; skipping a frame\n";
+      warn("people_detector", FrameProblem{ "no_transform", std::string(e.what()) + "; skipping a frame" });
       return;
     }
-    const GroundPlane ground = groundPlaneFromTransform(sensor_from_base);
-    const CameraIntrinsics intrinsics = intrinsicsFromCameraInfo(*info);
-    DetectionTimings t;
-    const std::vector<PersonDetection> people = detector->detect(voxels, bgr->image, intrinsics, ground, &t);
-    timings_sum.total_ms += t.total_ms;
-    std_msgs::Header header;
-    header.stamp = stamp;
-    header.frame_id = f.cloud->header.frame_id;
-    const DetectionArray array = makeDetectionArray(people, header, fixed_frame, fixed_from_sensor, intrinsics, ground);
-    tracker.processFrame(stamp.toSec(), array.sensor_frame, trackerDetectionsFromMsg(array));
+    const DetectedFrame detected = detectFrame(*detector, frame, ground, tf, fixed_frame);
+    if (detected.problem)
+      warn("people_detector", *detected.problem);
+    if (!detected.detections)
+      return;
+    timings_sum.total_ms += detected.timings.total_ms;
+    const size_t frame_index = image_index.at(frame.image.get());
     if (!detections_path.empty())
-      for (const Detection& d : array.detections)
+      for (const Detection& d : detected.detections->detections)
         detections_out << frame_index << ',' << d.bottom.x << ',' << d.bottom.y << ',' << d.height << ','
                        << d.confidence << ',' << d.evidence << ',' << d.box.x_offset << ',' << d.box.y_offset << ','
                        << d.box.width << ',' << d.box.height << ',' << int(d.fully_visible) << '\n';
-    const Eigen::Isometry3d sensor_from_fixed = fixed_from_sensor.inverse();
-    for (const Track& track : tracksAfterFrame(tracker.tracks(), array, &sensor_from_fixed, predicted_box_timeout).tracks)
-    {
-      if (!track.has_box || track.state == Track::NEW)
-        continue;
-      out << frame_index << ',' << track.id << ',' << track.box.x_offset << ',' << track.box.y_offset << ','
-          << track.box.width << ',' << track.box.height << ',' << track.confidence << ',' << track.position.x << ','
-          << track.position.y << ",0\n";
-      ++lines;
-    }
+    const TrackedFrame tracked =
+        trackFrame(tracker, *detected.detections, tf, predicted_box_timeout, std::numeric_limits<double>::quiet_NaN());
+    if (tracked.problem)
+      warn("tracker", *tracked.problem);
+    if (tracked.processed)
+      for (TracksFileRow& row : tracksFileRows(*tracked.tracks, frame_index))
+        track_rows[{ row.frame, row.id }] = std::move(row.line);
     ++frames_done;
-  };
-
-  // A frame is processed once its cloud, its image and the sensor's camera_info are all there.
-  auto processReady = [&](const std::string& ns) {
-    auto& frames = pending[ns];
-    for (auto it = frames.begin(); it != frames.end();)
+    if (!quiet && frames_done % 100 == 0)
     {
-      if (!it->second.cloud || !it->second.image || !camera_info[ns])
-      {
-        ++it;
-        continue;
-      }
-      process(ns, it->second, image_index[{ ns, it->first }]);
-      it = frames.erase(it);
-      if (!quiet && frames_done > 0 && frames_done % 100 == 0)
-      {
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::cerr << "track_bag: " << image_count << "/" << total_images << " images, " << frames_done / s
-                  << " frames/s\n";
-      }
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::cerr << "track_bag: " << image_count << "/" << total_images << " images, " << frames_done / s
+                << " frames/s\n";
     }
-    // Frames whose partner never came are dropped once they are a second older than the newest.
-    while (!frames.empty() && frames.begin()->first < frames.rbegin()->first - 1.0)
-      frames.erase(frames.begin());
   };
 
   for (const rosbag::MessageInstance& m : view)
   {
     std::string ns;
+    std::vector<AssembledFrame> ready;
+    auto assembler = [&]() -> FrameAssembler& { return assemblers.try_emplace(ns, max_image_delay).first->second; };
     if (!(ns = topicNamespace(m.getTopic(), "/rgb/camera_info")).empty())
-      camera_info[ns] = m.instantiate<sensor_msgs::CameraInfo>();
+      ready = assembler().setCameraInfo(m.instantiate<sensor_msgs::CameraInfo>());
     else if (!(ns = topicNamespace(m.getTopic(), "/rgb/image_color")).empty())
     {
-      const auto image = m.instantiate<sensor_msgs::Image>();
+      const sensor_msgs::Image::ConstPtr image = m.instantiate<sensor_msgs::Image>();
       ++image_count;
-      const double stamp = image->header.stamp.toSec();
-      image_index[{ ns, stamp }] = image->header.seq > 0 ? image->header.seq : image_count;
-      pending[ns][stamp].image = image;
+      image_index[image.get()] = image->header.seq > 0 ? image->header.seq : image_count;
+      ready = assembler().addImage(image);
     }
     else if (!(ns = topicNamespace(m.getTopic(), "/depth_registered/points")).empty())
-    {
-      const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
-      pending[ns][cloud->header.stamp.toSec()].cloud = cloud;
-    }
-    if (!ns.empty())
-      processReady(ns);
+      ready = assembler().addCloud(voxelize(voxel_filter, *m.instantiate<sensor_msgs::PointCloud2>()));
+    for (const AssembledFrame& frame : ready)
+      process(frame);
   }
+  std::string tracks_text;
+  for (const auto& [key, line] : track_rows)
+    tracks_text += line;
   std::string write_error;
-  if (!writeFileAtomically(out_path, out.str(), &write_error) ||
+  if (!writeFileAtomically(out_path, tracks_text, &write_error) ||
       (!detections_path.empty() && !writeFileAtomically(detections_path, detections_out.str(), &write_error)))
   {
     std::cerr << "track_bag: " << write_error << "\n";
     return 1;
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "track_bag: " << frames_done << " frames from " << sensor_namespaces.size() << " sensor(s), " << lines
+  std::cout << "track_bag: " << frames_done << " frames from " << sensor_namespaces.size() << " sensor(s), " << track_rows.size()
             << " track boxes written to " << out_path << " (" << (frames_done ? timings_sum.total_ms / frames_done : 0)
             << " ms detection per frame, " << s << " s in all)\n";
   return 0;

@@ -1,12 +1,20 @@
 """`track_bag --set STAGE.KEY=VALUE`: a setting the tool would not use (a typo, an unknown stage) or
 a value it would not take (not a number, out of range) stops the run with exit 2 and names it, instead
 of running with the default as if the user had not asked. The checks happen before the bag is read,
-so an empty file stands in for the bag."""
+so an empty file stands in for the bag. And the tracks file it writes is byte for byte what the
+Python writer (harness/mot_files.py) writes for the same rows."""
+import os
 import subprocess
+from pathlib import Path
 
 import pytest
 
 from ros_graph_support import require_ros_graph
+
+from rgbd_people_tracking.harness import mot_files
+
+SHARED = Path(os.environ.get('RGBD_PT_SHARED_DATA', Path(__file__).resolve().parents[3] / 'shared' / 'data'))
+FIVE_PEOPLE_GROUND = '-0.0103586,0.997011,0.0765573,-1.26614'
 
 
 def track_bag(tmp_path, setting):
@@ -39,3 +47,24 @@ def test_good_setting_gets_past_the_checks(tmp_path):
     assert result.returncode == 1, result.stderr
     assert 'cannot open bag' in result.stderr
     assert '--set' not in result.stderr
+
+
+def test_the_tracks_file_is_what_the_python_writer_writes(tmp_path):
+    """One tracks-file rule (frame_pipeline.h tracksFileRows, harness/mot_files.py): the rows
+    track_bag writes, read and written again by mot_files, are the same bytes."""
+    require_ros_graph()
+    five_people = SHARED / 'five_people.pcd'
+    if not five_people.is_file():
+        pytest.skip(f'{five_people} is missing (the shared data directory)')
+    bag = tmp_path / 'five10.bag'
+    subprocess.run(['rosrun', 'rgbd_people_tracking', 'pcd_to_bag', str(five_people), str(bag),
+                    '--ground', FIVE_PEOPLE_GROUND, '--frames', '10'], check=True, stdout=subprocess.DEVNULL,
+                   timeout=120)
+    written = tmp_path / 'five10.tracks.txt'
+    subprocess.run(['rosrun', 'rgbd_people_tracking', 'track_bag', str(bag), '--out', str(written), '--quiet'],
+                   check=True, stdout=subprocess.DEVNULL, timeout=120)
+    rows = mot_files.read_tracks(written)
+    assert len({row.id for row in rows}) == 5, 'the five people are not all tracked: nothing much to compare'
+    rewritten = tmp_path / 'rewritten.tracks.txt'
+    mot_files.write_mot_file(rewritten, rows)
+    assert written.read_bytes() == rewritten.read_bytes()

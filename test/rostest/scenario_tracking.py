@@ -1,13 +1,17 @@
 #!/usr/bin/env python3
 """rostest: a rendered scenario played with `rosbag play` through the running graph (detection
-module + tracker) gives tracks on /tracker/results whose CLEAR MOT scores match those of the
-deterministic offline run (`track_bag`) on the same bag.
+module + tracker) gives the same tracks as the deterministic offline run (`track_bag`) on the same
+bag: both run the same frame pipeline (frame_pipeline.h), so the tracks file the live graph gives
+(record_tracks, Python's writer) and track_bag's (C++'s writer) are the same bytes, row for row.
+
+A frame the live graph drops (a queue overflowing on a machine busy with other work) changes the
+tracker's state from then on, so the rows are compared exactly up to the first frame the live
+tracker did not process, and the scores of the whole runs within ~max_mota_gap.
 
 Parameters: ~scenario (built-in name, default ci_short), ~min_mota (default 0.5),
-~max_mota_gap (live vs offline, default 0.01: the issue's "within 1 point"), ~rate (of rosbag play,
+~max_mota_gap (live vs offline when a frame was dropped, default 0.01), ~rate (of rosbag play,
 default 0.5: on sim time the result does not depend on it, and half speed leaves room for a CI
-machine busy with other work, where a dropped frame would cost ci_short's 150 people 2 points;
-at full speed on an idle machine the two runs agree exactly, see `make demo`).
+machine busy with other work).
 """
 import os
 import signal
@@ -20,7 +24,7 @@ import unittest
 import rospy
 import rostest
 from rgbd_people_tracking.harness import clear_mot, mot_files
-from rgbd_people_tracking.harness.evaluate import tracks_from_messages
+from rgbd_people_tracking.harness.evaluate import FrameIndex, tracks_from_messages
 from rgbd_people_tracking.harness.scenario_cache import rendered_scenario
 from rgbd_people_tracking.msg import DetectionArray, TrackArray
 
@@ -70,6 +74,8 @@ class ScenarioTracking(unittest.TestCase):
             subprocess.run(['rosrun', PKG, 'track_bag', str(self.scenario.bag), '--out', offline_file, '--quiet'],
                            check=True)
             offline = evaluate(self.scenario, mot_files.read_tracks(offline_file))
+            with open(recorded_file) as live_file, open(offline_file) as offline_text:
+                live_lines, offline_lines = live_file.read().splitlines(), offline_text.read().splitlines()
 
         frames = len(mot_files.read_frames_file(self.scenario.frames))
         self.assertGreater(len(self.detections), 0.9 * frames, 'detector output frames')
@@ -78,6 +84,21 @@ class ScenarioTracking(unittest.TestCase):
             for d in array.detections:
                 self.assertAlmostEqual(d.bottom.z, 0.0, delta=0.05)
         self.assertGreater(len(self.tracks), 0.9 * frames, 'tracker output frames')
+        # The frames the live tracker processed (it publishes once per processed frame, by its stamp).
+        index = FrameIndex.from_file(self.scenario.frames)
+        live_frames = {index.frame_of(ns, m.header.stamp.to_nsec()) for m in self.tracks for ns in index.namespaces}
+        all_frames = [f.frame for f in mot_files.read_frames_file(self.scenario.frames)]
+        dropped = [f for f in all_frames if f not in live_frames]
+        first_dropped = min(dropped) if dropped else max(all_frames) + 1
+        def before(lines):
+            return [line for line in lines if int(line.split(',')[0]) < first_dropped]
+        print(f'live graph dropped {len(dropped)} of {len(all_frames)} frames'
+              + (f' (first: {first_dropped}); rows compared exactly before it' if dropped else ''))
+        self.assertGreater(len(before(offline_lines)), 0, 'no offline row to compare')
+        self.assertEqual(before(live_lines), before(offline_lines),
+                         'the live graph and track_bag wrote different rows for the same frames')
+        if not dropped:
+            self.assertEqual(live_lines, offline_lines)
         scores = (f'live MOTA {live.mota:.3f} MOTP {live.motp:.3f} IDSW {live.num_switches}; '
                   f'offline MOTA {offline.mota:.3f} MOTP {offline.motp:.3f} IDSW {offline.num_switches}')
         print(scores)

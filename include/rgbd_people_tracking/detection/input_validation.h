@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "rgbd_people_tracking/common/kind_throttle.h"
 #include "rgbd_people_tracking/detection/types.h"
 
 namespace rgbd_people_tracking
@@ -119,15 +120,9 @@ public:
   long total() const;
 
 private:
-  struct KindState
-  {
-    double last_report = 0.0;
-    long suppressed = 0;
-    bool reported = false;
-  };
   double report_interval_;
   mutable std::mutex mutex_;
-  std::map<std::pair<std::string, std::string>, KindState> kinds_;
+  KindThrottle<std::pair<std::string, std::string>> kinds_;  // (input, kind)
   std::map<std::string, long> by_input_;
   long total_ = 0;
 };

@@ -16,6 +16,7 @@
 
 #include "rgbd_people_tracking/detection/voxel_filter.h"
 #include "rgbd_people_tracking/ros/input_guard.h"
+#include "rgbd_people_tracking/ros/log_throttle.h"
 #include "rgbd_people_tracking/ros/voxel_filter_reconfigure.h"
 
 namespace rgbd_people_tracking
@@ -53,6 +54,7 @@ private:
   std::unique_ptr<message_filters::Synchronizer<SyncPolicy>> sync_;
   ros::Publisher output_pub_;
   std::mutex mutex_;
+  LogThrottle throttle_;  // this instance's warnings, throttled per kind
   VoxelFilter filter_;
   std::unique_ptr<VoxelFilterReconfigure> reconfigure_;
   std::shared_ptr<InputGuard> guard_;  // refusals logged per input and kind, counted on /diagnostics

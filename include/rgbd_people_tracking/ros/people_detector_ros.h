@@ -1,8 +1,8 @@
 // ROS side of the people detector: voxel cloud + RGB image + camera_info + ground plane in, a
-// DetectionArray in the fixed frame out on /detector/output (tf at the cloud's stamp).
+// DetectionArray in the fixed frame out on `detections` (tf at the cloud's stamp). The per-frame
+// work is frame_pipeline.h's, as in track_bag; this adds the subscriptions, tf and the ground source.
 #pragma once
 
-#include <deque>
 #include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/server.h>
 #include <memory>
@@ -19,7 +19,9 @@
 #include "rgbd_people_tracking/PeopleDetectorConfig.h"
 #include "rgbd_people_tracking/detection/people_detector.h"
 #include "rgbd_people_tracking/ros/cloud_types.h"
+#include "rgbd_people_tracking/ros/frame_pipeline.h"
 #include "rgbd_people_tracking/ros/input_guard.h"
+#include "rgbd_people_tracking/ros/log_throttle.h"
 #include "rgbd_people_tracking/ros/parameters.h"
 
 namespace rgbd_people_tracking
@@ -28,7 +30,8 @@ class PeopleDetectorRos
 {
 public:
   // Topics relative to `nh` (the sensor namespace): voxel_grid/output, rgb/image_color,
-  // rgb/camera_info, ground_initialization/output; publishes /detector/output.
+  // rgb/camera_info, ground_initialization/output; publishes `detections` (remapped to
+  // /detector/output by launch/detection_module.launch).
   PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private_nh);
 
 private:
@@ -41,8 +44,8 @@ private:
   bool acceptGround(const GroundPlane& plane, const std::string& plane_frame, const std::string& input,
                     const std::string& sender);
   void reconfigure(PeopleDetectorConfig& config, uint32_t level);
-  // Runs the detector when the cloud's image is there; false when it is not (yet).
-  bool tryProcess(const RosCloudConstPtr& cloud);
+  void processFrames(const std::vector<AssembledFrame>& frames);
+  void processFrame(const AssembledFrame& frame);  // detects and publishes (frame_pipeline.h)
   std::optional<GroundPlane> currentGround(const std::string& sensor_frame, const ros::Time& stamp);
 
   ros::NodeHandle nh_, private_nh_;
@@ -55,6 +58,7 @@ private:
   tf2_ros::TransformListener tf_listener_;
   std::shared_ptr<InputGuard> input_guard_;  // checks every incoming message; /diagnostics
   GroundGuardParams ground_guard_;
+  LogThrottle throttle_;  // this instance's warnings, throttled per kind
   std::unique_ptr<tf2_ros::MessageFilter<Cloud>> tf_filter_;
   ros::Subscriber cloud_sub_, image_sub_, info_sub_, ground_sub_;
   ros::Publisher detections_pub_;
@@ -64,11 +68,9 @@ private:
   std::mutex mutex_;
   std::unique_ptr<PeopleDetector> detector_;
   PeopleDetectorParams params_;
-  std::deque<sensor_msgs::ImageConstPtr> recent_images_;
-  sensor_msgs::CameraInfoConstPtr camera_info_;
+  std::optional<FrameAssembler> assembler_;  // the cloud/image pairing (max_image_delay)
   std::optional<GroundPlane> ground_;
   std::optional<GroundPlane> last_good_tf_ground_;  // ground_source tf: kept when tf gives an absurd floor
   std::string ground_frame_;
-  RosCloudConstPtr pending_cloud_;  // waiting for its image
 };
 }  // namespace rgbd_people_tracking

@@ -1,5 +1,5 @@
-// ROS side of the tracker: /detector/output (every sensor's DetectionArray) in; /tracker/results,
-// /tracker/markers and /tracker/image out.
+// ROS side of the tracker: `detections` (every sensor's DetectionArray, remapped to /detector/output)
+// and `image` in; ~results, ~poses, ~markers and ~image (/tracker/... for a node named tracker) out.
 #pragma once
 
 #include <deque>
@@ -19,6 +19,7 @@
 #include "rgbd_people_tracking/DetectionArray.h"
 #include "rgbd_people_tracking/TrackerConfig.h"
 #include "rgbd_people_tracking/ros/input_guard.h"
+#include "rgbd_people_tracking/ros/log_throttle.h"
 #include "rgbd_people_tracking/ros/track_visualization.h"
 #include "rgbd_people_tracking/tracking/tracker.h"
 
@@ -54,6 +55,7 @@ private:
   ros::Publisher results_pub_, poses_pub_, markers_pub_, image_pub_, diagnostics_pub_;
   ros::WallTimer diagnostics_timer_;
   InputGuard input_guard_;  // checks the images; its refusal counts join the diagnostics
+  LogThrottle throttle_;    // this instance's warnings, throttled per kind
   double predicted_box_timeout_ = 0.0;
   double sensor_timeout_ = 1.0;  // wall-clock s without detections before a sensor is reported stale
   boost::recursive_mutex reconfigure_mutex_;

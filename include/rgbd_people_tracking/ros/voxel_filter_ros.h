@@ -10,6 +10,7 @@
 #include "rgbd_people_tracking/detection/voxel_filter.h"
 #include "rgbd_people_tracking/ros/cloud_types.h"
 #include "rgbd_people_tracking/ros/input_guard.h"
+#include "rgbd_people_tracking/ros/log_throttle.h"
 #include "rgbd_people_tracking/ros/voxel_filter_reconfigure.h"
 
 namespace rgbd_people_tracking
@@ -29,6 +30,7 @@ private:
   ros::Publisher output_pub_;
   std::shared_ptr<InputGuard> input_guard_;
   std::mutex mutex_;
+  LogThrottle throttle_;  // this instance's warnings, throttled per kind
   VoxelFilter filter_;
   std::unique_ptr<VoxelFilterReconfigure> reconfigure_;
 };

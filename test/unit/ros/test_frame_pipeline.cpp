@@ -1,0 +1,132 @@
+// The frame pipeline's rules shared by the nodelets and track_bag: the cloud/image pairing, the
+// tracks-file rows (the same bytes as harness/mot_files.write_mot_file), and the per-instance log
+// throttle.
+#include <gtest/gtest.h>
+
+#include <pcl_conversions/pcl_conversions.h>
+
+#include "rgbd_people_tracking/ros/frame_pipeline.h"
+#include "rgbd_people_tracking/ros/log_throttle.h"
+
+using namespace rgbd_people_tracking;
+
+namespace
+{
+RosCloudConstPtr cloudAt(double stamp)
+{
+  RosCloudPtr cloud(new Cloud);
+  std_msgs::Header header;
+  header.stamp = ros::Time(stamp);
+  header.frame_id = "camera_rgb_optical_frame";
+  cloud->header = pcl_conversions::toPCL(header);
+  return cloud;
+}
+
+sensor_msgs::ImageConstPtr imageAt(double stamp)
+{
+  sensor_msgs::ImagePtr image(new sensor_msgs::Image);
+  image->header.stamp = ros::Time(stamp);
+  return image;
+}
+
+sensor_msgs::CameraInfoConstPtr info() { return sensor_msgs::CameraInfoConstPtr(new sensor_msgs::CameraInfo); }
+}  // namespace
+
+TEST(PythonFloatRepr, WritesWhatPythonReprWrites)
+{
+  // Each expected text is repr(float(value)) in Python 3.
+  EXPECT_EQ(pythonFloatRepr(0.0), "0.0");
+  EXPECT_EQ(pythonFloatRepr(-0.0), "-0.0");
+  EXPECT_EQ(pythonFloatRepr(12.0), "12.0");
+  EXPECT_EQ(pythonFloatRepr(640.0), "640.0");
+  EXPECT_EQ(pythonFloatRepr(0.1), "0.1");
+  EXPECT_EQ(pythonFloatRepr(-1.2345678901234567), "-1.2345678901234567");
+  EXPECT_EQ(pythonFloatRepr(0.0001), "0.0001");
+  EXPECT_EQ(pythonFloatRepr(0.00001), "1e-05");
+  EXPECT_EQ(pythonFloatRepr(1.5e-7), "1.5e-07");
+  EXPECT_EQ(pythonFloatRepr(1e15), "1000000000000000.0");
+  EXPECT_EQ(pythonFloatRepr(1e16), "1e+16");
+  EXPECT_EQ(pythonFloatRepr(1.25e22), "1.25e+22");
+  EXPECT_EQ(pythonFloatRepr(123456.789), "123456.789");
+  EXPECT_EQ(pythonFloatRepr(1.0 / 3.0), "0.3333333333333333");
+}
+
+TEST(TracksFileRows, ConfirmedTracksWithABoxOnlyInTheEvaluatorsFormat)
+{
+  TrackArray tracks;
+  Track seen;
+  seen.id = 7;
+  seen.state = Track::VISIBLE;
+  seen.has_box = true;
+  seen.box.x_offset = 12;
+  seen.box.y_offset = 30;
+  seen.box.width = 40;
+  seen.box.height = 100;
+  seen.confidence = 0.1f;  // float32: written as 0.1, as harness/evaluate.py reads it
+  seen.position.x = 1.5;
+  seen.position.y = -0.25;
+  Track unconfirmed = seen, without_box = seen, empty_box = seen;
+  unconfirmed.id = 8;
+  unconfirmed.state = Track::NEW;
+  without_box.id = 9;
+  without_box.has_box = false;
+  empty_box.id = 10;
+  empty_box.box.width = 0;
+  tracks.tracks = { seen, unconfirmed, without_box, empty_box };
+  const std::vector<TracksFileRow> rows = tracksFileRows(tracks, 3);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].frame, 3u);
+  EXPECT_EQ(rows[0].id, 7u);
+  EXPECT_EQ(rows[0].line, "3,7,12.0,30.0,40.0,100.0,0.1,1.5,-0.25,0.0\n");
+}
+
+TEST(FrameAssembler, PairsTheNearestImageWithinTheBoundInEitherOrder)
+{
+  FrameAssembler assembler(0.02);
+  EXPECT_TRUE(assembler.setCameraInfo(info()).empty());
+  // Image first.
+  EXPECT_TRUE(assembler.addImage(imageAt(10.0)).empty());
+  EXPECT_TRUE(assembler.addImage(imageAt(10.015)).empty());
+  std::vector<AssembledFrame> ready = assembler.addCloud(cloudAt(10.01));
+  ASSERT_EQ(ready.size(), 1u);
+  EXPECT_EQ(ready[0].image->header.stamp, ros::Time(10.015));  // 5 ms away, not 10 ms
+  // Cloud first: it waits for its image.
+  EXPECT_TRUE(assembler.addCloud(cloudAt(10.1)).empty());
+  ready = assembler.addImage(imageAt(10.1));
+  ASSERT_EQ(ready.size(), 1u);
+  EXPECT_EQ(pcl_conversions::fromPCL(ready[0].cloud->header.stamp), ros::Time(10.1));
+  EXPECT_EQ(assembler.takeDroppedClouds(), 0u);
+}
+
+TEST(FrameAssembler, DropsACloudOnceNoImageCanPairAndWaitsForCameraInfo)
+{
+  FrameAssembler assembler(0.02);
+  EXPECT_TRUE(assembler.addImage(imageAt(5.0)).empty());
+  EXPECT_TRUE(assembler.addCloud(cloudAt(5.0)).empty());  // no camera_info yet
+  EXPECT_EQ(assembler.setCameraInfo(info()).size(), 1u);
+  EXPECT_TRUE(assembler.addCloud(cloudAt(5.1)).empty());
+  EXPECT_TRUE(assembler.addImage(imageAt(5.2)).empty());  // 0.1 s later than the cloud: hopeless
+  EXPECT_EQ(assembler.takeDroppedClouds(), 1u);
+  EXPECT_TRUE(assembler.addImage(imageAt(5.1)).empty());  // the cloud is gone
+}
+
+TEST(LogThrottle, EachInstanceAndKindHasItsOwnPeriod)
+{
+  LogThrottle first_detector, second_detector;
+  EXPECT_TRUE(first_detector.allow("no_image", 5.0, 100.0));
+  // Another instance (another nodelet in the same manager) still gets its first warning out.
+  EXPECT_TRUE(second_detector.allow("no_image", 5.0, 100.5));
+  // Another kind of the same instance too.
+  EXPECT_TRUE(first_detector.allow("no_camera_info", 5.0, 101.0));
+  EXPECT_FALSE(first_detector.allow("no_image", 5.0, 102.0));
+  EXPECT_FALSE(first_detector.allow("no_image", 5.0, 103.0));
+  long suppressed = -1;
+  EXPECT_TRUE(first_detector.allow("no_image", 5.0, 105.0, &suppressed));
+  EXPECT_EQ(suppressed, 2);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
