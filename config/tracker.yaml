@@ -1,8 +1,8 @@
 # tracker nodelet (rgbd_people_tracking/tracker): ~parameters with their defaults.
 # Marked (live) ones are also in dynamic_reconfigure.
 fixed_frame: odom                # detections must come in this frame
-image_topic: /camera/rgb/image_color  # the image /tracker/image draws on ("" for none)
-max_image_pixels: 10000000   # larger images on image_topic are refused
+# the image /tracker/image draws on: remap `image` (launch/tracker.launch's image_topic)
+max_image_pixels: 10000000   # larger images on `image` are refused
 trail_length: 60                 # positions kept per trail in /tracker/markers
 # Motion (UKF, constant velocity on the floor)
 process_noise_acceleration: 1.0  # m/s^2
