@@ -146,8 +146,9 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   # The workspace links to the source tree; ../shared is beside the real checkout.
   get_filename_component(REAL_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
-  # test/unit/<layer>/test_NAME.cpp: gtest on the ROS-free core, linking only that layer's library.
-  set(UNIT_TEST_LAYERS detection tracking)
+  # test/unit/<layer>/test_NAME.cpp: gtest on the ROS-free core, linking only that layer's library
+  # (ros: the wrappers' ROS-side rules without a master, e.g. the frame pipeline's).
+  set(UNIT_TEST_LAYERS detection tracking ros)
   if(TARGET rgbd_people_tracking_kinect)
     list(APPEND UNIT_TEST_LAYERS kinect)
   endif()

@@ -2,8 +2,9 @@
 # Marked (live) ones are also in dynamic_reconfigure. The table in src/ros/parameters.cpp
 # (docs/parameters.md) is the reference: test/python/test_stage_params.py checks this file against it.
 fixed_frame: odom                # detections must come in this frame
-image_topic: /camera/rgb/image_color  # the image /tracker/image draws on ("" for none)
-max_image_pixels: 10000000   # larger images on image_topic are refused
+# image_topic: image  # deprecated: remap `image` (launch/tracker.launch's image_topic) to the image
+#                      /tracker/image draws on
+max_image_pixels: 10000000   # larger images on `image` are refused
 trail_length: 60                 # positions kept per trail in /tracker/markers
 # Motion (UKF, constant velocity on the floor)
 process_noise_acceleration: 1.0  # m/s^2

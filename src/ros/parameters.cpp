@@ -232,7 +232,8 @@ const ParamTable<TrackerNodeParams>& trackerParamTable()
   using P = TrackerNodeParams;
   static const ParamTable<P> table = {
       param<P>("fixed_frame", &P::fixed_frame, 0, 0, kStartup, "detections must come in this frame"),
-      param<P>("image_topic", &P::image_topic, 0, 0, kStartup, "the image /tracker/image draws on (\"\" for none)"),
+      optional(param<P>("image_topic", &P::image_topic, 0, 0, kStartup,
+                        "deprecated, remap `image` instead: the image /tracker/image draws on (\"\" for none)")),
       param<P>("trail_length", &P::trail_length, 2, 100000, kStartup, "positions kept per trail in /tracker/markers"),
       param<P>("process_noise_acceleration", &P::process_noise_acceleration, 1e-3, 100.0, kStartup,
                "m/s^2 (UKF, constant velocity on the floor)"),

@@ -64,7 +64,7 @@ std::string peopleDetectorProblem(const PeopleDetectorParams& p);
 struct TrackerNodeParams : TrackerParams
 {
   std::string fixed_frame = "odom";
-  std::string image_topic = "/camera/rgb/image_color";
+  std::string image_topic = "image";
   int trail_length = 60;
   double sensor_timeout = 1.0;         // wall-clock s without detections before a sensor is called stale
   double predicted_box_timeout = 0.6;  // s an unseen confirmed track keeps a predicted box
