@@ -12,6 +12,9 @@ float32 confidence              # HOG classifier score (higher is more person-li
 float32 evidence                # the same score on a classifier-independent scale: 0 at the
                                 # classifier's reference threshold, 1 at a typical person (people_detector.h)
 bool fully_visible              # the box lies inside the image and the feet are seen
+bool truncated                  # the head is above the image (a person close to the sensor): found by
+                                # the trunk's depth shape, not HOG; height and top are the visible top,
+                                # confidence is that shape score (0..1), the box starts at the image's top
 # Appearance descriptor: a normalized colour histogram of the person's points
 # (bins_per_channel^3 bins, RGB order), in place of the raw image patch.
 uint8 histogram_bins_per_channel

@@ -12,6 +12,8 @@ float64 age                     # seconds since the track was created
 float64 time_since_detection    # seconds since the last associated detection
 float32 confidence              # detector confidence of the last associated detection
 bool has_box                    # box is valid for this frame's image (sensor_frame)
+bool truncated                  # the last associated detection was truncated: the person is so close
+                                # that the head is above the image (Detection.truncated)
 bool box_predicted              # the box is where the predicted position projects (not seen in this
                                 # frame: occluded or missed), not an associated detection's box
 string sensor_frame             # sensor whose image the box refers to

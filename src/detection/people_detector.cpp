@@ -10,6 +10,7 @@
 #include "rgbd_people_tracking/detection/ground_plane_estimator.h"
 #include "rgbd_people_tracking/detection/head_based_subclustering.h"
 #include "rgbd_people_tracking/detection/hog_classifier.h"
+#include "rgbd_people_tracking/detection/truncated_person_check.h"
 
 namespace rgbd_people_tracking
 {
@@ -95,7 +96,7 @@ bool floatsInView(const PersonCluster& cluster, const std::vector<FloorPoint>& p
 }
 
 std::vector<float> colourHistogram(const Cloud& voxels, const std::vector<int>& voxel_of_point,
-                                   const PersonCluster& cluster, int bins, const cv::Mat& bgr,
+                                   const std::vector<int>& indices, int bins, const cv::Mat& bgr,
                                    const CameraIntrinsics& intrinsics)
 {
   std::vector<float> hist(std::size_t(bins) * bins * bins, 0.0f);
@@ -103,7 +104,7 @@ std::vector<float> colourHistogram(const Cloud& voxels, const std::vector<int>& 
     hist[std::size_t((r * bins) >> 8) * bins * bins + std::size_t((g * bins) >> 8) * bins + ((b * bins) >> 8)] += 1.0f;
   };
   bool coloured = false;
-  for (int i : cluster.indices)
+  for (int i : indices)
   {
     const PointT& p = voxels.points[voxel_of_point[i]];
     if (p.r || p.g || p.b)
@@ -113,7 +114,7 @@ std::vector<float> colourHistogram(const Cloud& voxels, const std::vector<int>& 
     }
   }
   float total = 0.0f;
-  for (int i : cluster.indices)
+  for (int i : indices)
   {
     const PointT& p = voxels.points[voxel_of_point[i]];
     if (coloured)
@@ -134,6 +135,47 @@ std::vector<float> colourHistogram(const Cloud& voxels, const std::vector<int>& 
   if (total > 0.0f)
     for (float& h : hist) h /= total;
   return hist;
+}
+
+// A truncated person as a detection: on the floor where the check put its trunk's axis, its
+// visible top as `top` and `height`, its box from the image's top row down to its floor point (or
+// the image's bottom), as wide as its points project.
+PersonDetection truncatedDetection(const TruncatedPerson& person, const std::vector<FloorPoint>& points,
+                                   const GroundFrame& frame, const CameraIntrinsics& intrinsics, float voxel_size)
+{
+  PersonDetection d;
+  d.truncated = true;
+  d.fully_visible = false;
+  d.bottom = frame.lateral * person.floor_position.x() + frame.forward * person.floor_position.y() -
+             frame.up * frame.sensor_height;
+  d.top = d.bottom + frame.up * person.top_height;
+  d.centroid = 0.5f * (d.top + d.bottom);
+  d.height = person.top_height;
+  d.distance = d.centroid.norm();
+  d.confidence = person.score;
+  d.evidence = truncatedPersonEvidence(person.score);
+  d.num_points = int(person.indices.size());
+  float left = std::numeric_limits<float>::max(), right = std::numeric_limits<float>::lowest();
+  float lowest_row = std::numeric_limits<float>::lowest();
+  for (int i : person.indices)
+  {
+    Eigen::Vector2f px;
+    const Eigen::Vector3f& q = points[i].position;
+    if (!project(intrinsics, q, px)) continue;
+    const float half_voxel_px = 0.5f * voxel_size * float(intrinsics.fx) / q.z();
+    left = std::min(left, px.x() - half_voxel_px);
+    right = std::max(right, px.x() + half_voxel_px);
+    lowest_row = std::max(lowest_row, px.y() + half_voxel_px);
+  }
+  Eigen::Vector2f feet_px;
+  const float bottom_row = project(intrinsics, d.bottom, feet_px) ? std::max(feet_px.y(), lowest_row) : lowest_row;
+  const cv::Rect box = cv::Rect(int(std::lround(left)), 0, int(std::lround(right - left)), int(std::lround(bottom_row))) &
+                       cv::Rect(0, 0, intrinsics.width, intrinsics.height);
+  d.box.x = box.x;
+  d.box.y = box.y;
+  d.box.width = box.width;
+  d.box.height = box.height;
+  return d;
 }
 }  // namespace
 
@@ -274,9 +316,27 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   sub.heads_minimum_distance = params_.heads_minimum_distance;
   sub.bin_size = params_.voxel_size;
   sub.min_points = params_.min_cluster_points;
+  // Portrait: turn the image so that the floor's up direction points to its top.
+  ImageRotation rotation = ImageRotation::kNone;
+  // (Only when the floor's up direction really is sideways in the image: upright images need no turn.)
+  if (params_.portrait && std::abs(up.x()) > std::abs(up.y()))
+    rotation = up.x() > 0.0f ? ImageRotation::kCounterClockwise90 : ImageRotation::kClockwise90;
+  // Clusters cut by the image's top border have no head in view: the truncated-person check judges
+  // them (landscape images only), not the head-based sub-clustering and HOG.
+  TruncatedPersonParams truncated_params;
+  truncated_params.voxel_size = params_.voxel_size;
+  truncated_params.max_feet_height = params_.max_feet_height;
+  truncated_params.max_visible_top = params_.max_height;
+  const bool detect_truncated = params_.detect_truncated && rotation == ImageRotation::kNone;
+  std::vector<TruncatedPerson> truncated;
+  for (const std::vector<int>& cluster : clusters)
+    if (detect_truncated && touchesTopBorder(points, cluster, intrinsics, truncated_params))
+      for (TruncatedPersonVerdict& verdict : checkTruncatedPeople(points, cluster, intrinsics, truncated_params))
+        if (verdict.person) truncated.push_back(std::move(verdict.found));
   std::vector<PersonCluster> candidates;
   for (PersonCluster& c : headBasedSubclustering(points, clusters, frame, sub))
   {
+    if (detect_truncated && touchesTopBorder(points, c.indices, intrinsics, truncated_params)) continue;
     const bool tall_enough = c.height > params_.min_height && c.height < params_.max_height;
     const bool wide_enough = c.width() >= params_.min_width && c.width() <= params_.max_width;
     if (!tall_enough || !wide_enough) continue;
@@ -287,16 +347,19 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
     }
     candidates.push_back(std::move(c));
   }
-  r.candidates = int(candidates.size());
+  r.candidates = int(candidates.size() + truncated.size());
   t.subclustering_ms = msSince(stage);
 
   stage = Clock::now();
-  // Portrait: turn the image so that the floor's up direction points to its top.
-  ImageRotation rotation = ImageRotation::kNone;
-  // (Only when the floor's up direction really is sideways in the image: upright images need no turn.)
-  if (params_.portrait && std::abs(up.x()) > std::abs(up.y()))
-    rotation = up.x() > 0.0f ? ImageRotation::kCounterClockwise90 : ImageRotation::kClockwise90;
   std::vector<PersonDetection> detections;
+  for (const TruncatedPerson& person : truncated)
+  {
+    PersonDetection d = truncatedDetection(person, points, frame, intrinsics, params_.voxel_size);
+    if (!params_.keep_rejected && !(d.evidence > 0.0f)) continue;
+    d.histogram_bins_per_channel = params_.histogram_bins_per_channel;
+    d.color_histogram = colourHistogram(voxels, kept, person.indices, params_.histogram_bins_per_channel, bgr, intrinsics);
+    detections.push_back(std::move(d));
+  }
   for (const PersonCluster& c : candidates)
   {
     Eigen::Vector2f top_px, bottom_px, centre_px;
@@ -357,11 +420,11 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
     const bool box_inside = clipped.width == full.width && clipped.height == full.height;
     d.fully_visible = box_inside && c.lowest <= params_.max_feet_height;
     d.histogram_bins_per_channel = params_.histogram_bins_per_channel;
-    d.color_histogram = colourHistogram(voxels, kept, c, params_.histogram_bins_per_channel, bgr, intrinsics);
+    d.color_histogram = colourHistogram(voxels, kept, c.indices, params_.histogram_bins_per_channel, bgr, intrinsics);
     detections.push_back(std::move(d));
   }
   std::stable_sort(detections.begin(), detections.end(),
-                   [](const PersonDetection& a, const PersonDetection& b) { return a.confidence > b.confidence; });
+                   [](const PersonDetection& a, const PersonDetection& b) { return a.evidence > b.evidence; });
   t.hog_ms = msSince(stage);
   t.total_ms = msSince(start);
   return detections;

@@ -89,6 +89,7 @@ DetectionArray makeDetectionArray(const std::vector<PersonDetection>& people, co
     d.confidence = person.confidence;
     d.evidence = person.evidence;
     d.fully_visible = person.fully_visible;
+    d.truncated = person.truncated;
     d.histogram_bins_per_channel = static_cast<uint8_t>(person.histogram_bins_per_channel);
     d.color_histogram = person.color_histogram;
     array.detections.push_back(std::move(d));
@@ -114,6 +115,7 @@ std::vector<TrackerDetection> trackerDetectionsFromMsg(const DetectionArray& arr
     t.box = ImageBox{ static_cast<int>(d.box.x_offset), static_cast<int>(d.box.y_offset),
                       static_cast<int>(d.box.width), static_cast<int>(d.box.height) };
     t.fully_visible = d.fully_visible;
+    t.truncated = d.truncated;
     out.push_back(std::move(t));
   }
   return out;
@@ -137,6 +139,7 @@ Track trackToMsg(const TrackOutput& track)
   msg.time_since_detection = track.time_since_detection;
   msg.confidence = track.confidence;
   msg.has_box = track.has_box;
+  msg.truncated = track.truncated;
   msg.sensor_frame = track.sensor_frame;
   msg.box = toRoi(track.box);
   return msg;

@@ -75,6 +75,7 @@ struct Tracker::Impl
     // (stamp, evidence) of the detections associated within the last evidence_window seconds.
     std::deque<std::pair<double, double>> recent_evidence;
     double height = 0.0;
+    bool truncated = false;  // the last associated detection was
     double confidence = 0.0;
     std::unique_ptr<OnlineAdaBoost> classifier;
     bool associated_in_last_frame = false;
@@ -563,7 +564,9 @@ struct Tracker::Impl
     track.last_detection_time = std::max(track.last_detection_time, stamp);
     ++track.detections;
     recordEvidence(track, stamp, d.evidence);
-    track.height += kHeightRate * (d.height - track.height);
+    // A truncated detection's height is only what is in view: the person is at least that tall.
+    track.height = d.truncated ? std::max(track.height, d.height) : track.height + kHeightRate * (d.height - track.height);
+    track.truncated = d.truncated;
     track.confidence = d.confidence;
     track.associated_in_last_frame = true;
     track.sensor_frame = sensor_frame;
@@ -586,6 +589,7 @@ struct Tracker::Impl
     track.detections = 1;
     recordEvidence(track, stamp, d.evidence);
     track.height = d.height;
+    track.truncated = d.truncated;
     track.confidence = d.confidence;
     track.classifier = makeClassifier(track.id);
     track.associated_in_last_frame = true;
@@ -739,6 +743,7 @@ struct Tracker::Impl
     out.time_since_detection = unseen;
     out.confidence = t.confidence;
     out.has_box = t.associated_in_last_frame;
+    out.truncated = t.truncated;
     out.sensor_frame = t.sensor_frame;
     out.box = t.box;
     return out;

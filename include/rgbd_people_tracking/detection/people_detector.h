@@ -61,6 +61,9 @@ struct PeopleDetectorParams
   // something hides its legs. When the floor just in front of its foot point is in plain view
   // instead, nothing does: the cluster floats (coats on a rack, a lamp on a stand) and is dropped.
   bool reject_floating = true;
+  // Clusters cut by the image's top border (people closer than about 2 m to a Kinect at 1.1 m)
+  // become detections flagged `truncated` when their trunk passes truncated_person_check.h.
+  bool detect_truncated = true;
   bool keep_rejected = false;        // also return candidates below the confidence threshold
 };
 

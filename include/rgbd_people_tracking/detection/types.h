@@ -79,6 +79,10 @@ struct PersonDetection
   float confidence = 0.0f;  // the classifier's own score (scales differ between classifiers)
   float evidence = 0.0f;    // classifier-independent: personEvidence() of the confidence
   bool fully_visible = true;
+  // Cut by the image's top border (the head above the view): found by the truncated-person check
+  // (truncated_person_check.h), `height` and `top` are the visible top, `confidence` is the check's
+  // shape score (0..1), not a classifier's.
+  bool truncated = false;
   int histogram_bins_per_channel = 0;
   std::vector<float> color_histogram;  // bins^3, sums to 1 (RGB order)
   int num_points = 0;

@@ -23,6 +23,7 @@ struct TrackerDetection
   std::vector<float> color_histogram;              // normalized, any length (same for all detections)
   ImageBox box;                                    // in that sensor's RGB image
   bool fully_visible = true;
+  bool truncated = false;                          // head above the image: `height` is the visible top
 };
 
 enum class TrackState
@@ -44,6 +45,7 @@ struct TrackOutput
   double time_since_detection = 0.0;  // s
   double confidence = 0.0;            // of the last associated detection
   bool has_box = false;               // associated in the last processed frame
+  bool truncated = false;             // the last associated detection was truncated (head out of view)
   std::string sensor_frame;           // of the box
   ImageBox box;
 };

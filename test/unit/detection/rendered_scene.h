@@ -27,6 +27,22 @@ struct RenderedPanel
   float left, right, z, height;
 };
 
+// An organized cloud of the camera's size, each point set by `cast(ray, point)` from the ray through
+// its pixel (scaled to z = 1).
+template <class Cast>
+Cloud castRays(const CameraIntrinsics& k, Cast cast)
+{
+  Cloud cloud;
+  cloud.width = k.width;
+  cloud.height = k.height;
+  cloud.points.resize(std::size_t(k.width) * k.height);
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u)
+      cast(Eigen::Vector3f(float((u - k.cx) / k.fx), float((v - k.cy) / k.fy), 1.0f),
+           cloud.points[std::size_t(v) * k.width + u]);
+  return cloud;
+}
+
 inline Cloud renderScene(const std::vector<RenderedPerson>& people, float camera_height = 1.3f,
                          const std::vector<RenderedPanel>& panels = {}, const CameraIntrinsics& k = CameraIntrinsics())
 {
@@ -51,14 +67,7 @@ inline Cloud renderScene(const std::vector<RenderedPerson>& people, float camera
     cylinders.push_back({p.x, p.z, head_radius, p.height - 0.3f, p.height - head_radius, 200, 30, shade});
     heads.push_back({Eigen::Vector3f(p.x, camera_height - (p.height - head_radius), p.z), head_radius});
   }
-  Cloud cloud;
-  cloud.width = k.width;
-  cloud.height = k.height;
-  cloud.points.resize(std::size_t(k.width) * k.height);
-  for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < k.width; ++u)
-    {
-      const Eigen::Vector3f d(float((u - k.cx) / k.fx), float((v - k.cy) / k.fy), 1.0f);
+  return castRays(k, [&](const Eigen::Vector3f& d, PointT& pt) {
       float best = std::numeric_limits<float>::infinity();
       std::uint8_t r = 60, g = 60, b = 60;  // background: colour, no depth
       if (d.y() > 0)
@@ -109,7 +118,6 @@ inline Cloud renderScene(const std::vector<RenderedPerson>& people, float camera
           b = 150;
         }
       }
-      PointT& pt = cloud.points[std::size_t(v) * k.width + u];
       pt.r = r;
       pt.g = g;
       pt.b = b;
@@ -117,8 +125,7 @@ inline Cloud renderScene(const std::vector<RenderedPerson>& people, float camera
         pt.getVector3fMap() = d * best;
       else
         pt.x = pt.y = pt.z = std::numeric_limits<float>::quiet_NaN();
-    }
-  return cloud;
+  });
 }
 
 }  // namespace test

@@ -1,0 +1,156 @@
+// Close range (issue 13): people whose head is above the view become truncated detections on
+// their floor position; walls, door frames, cabinets, a chair and an arm seen from the same
+// distances give nothing. Rendered frames (close_range_scene.h), no data files.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "close_range_scene.h"
+#include "rgbd_people_tracking/detection/people_detector.h"
+
+namespace rgbd_people_tracking
+{
+namespace
+{
+using test::CloseScene;
+
+constexpr float kCameraHeight = 1.1f;  // a Kinect on the front of a base
+const float kDistances[] = {0.7f, 1.0f, 1.4f, 1.8f};
+// A level camera sees the head of a 1.75 m person from about 1.4 m; pitched down 12 degrees
+// (a camera looking at the floor ahead) the head stays out of view to beyond 1.8 m.
+const float kPitches[] = {0.0f, 12.0f};
+
+std::vector<PersonDetection> detectIn(const CloseScene& scene, float pitch, DetectionReport* report = nullptr)
+{
+  static const PeopleDetector detector;  // OpenCV's HOG, default parameters
+  return detector.detectOrganized(test::renderCloseScene(scene, kCameraHeight, pitch), CameraIntrinsics(),
+                                  test::closeRangeFloor(kCameraHeight, pitch), VoxelFilterParams(), nullptr, report);
+}
+
+std::string describe(const std::vector<PersonDetection>& people)
+{
+  std::string text;
+  for (const PersonDetection& d : people)
+  {
+    char line[200];
+    std::snprintf(line, sizeof(line), "[%s at (%.2f %.2f %.2f) evidence %.2f box %d,%d %dx%d] ",
+                  d.truncated ? "truncated" : "full", d.bottom.x(), d.bottom.y(), d.bottom.z(), d.evidence, d.box.x,
+                  d.box.y, d.box.width, d.box.height);
+    text += line;
+  }
+  return text;
+}
+
+struct PersonCase
+{
+  float x, z, height, yaw;
+};
+
+TEST(TruncatedPerson, PeopleWithTheHeadOutOfViewAreFoundOnTheirFloorPosition)
+{
+  int checked = 0;
+  for (float pitch : kPitches)
+    for (float z : kDistances)
+      for (const PersonCase& c : {PersonCase{0.0f, z, 1.75f, 0.0f}, PersonCase{0.12f * z, z, 1.65f, 1.5708f},
+                                  PersonCase{-0.15f * z, z, 1.85f, 0.6f}})
+      {
+        // Side-on at 0.7 m the near arm is closer than the Kinect's 0.5 m: no depth there.
+        if (c.yaw > 1.0f && c.z < 1.0f) continue;
+        if (test::visibleTop(c.z, kCameraHeight, pitch) > c.height - 0.22f) continue;  // head in view
+        ++checked;
+        CloseScene scene;
+        scene.addPerson(c.x, c.z, c.height, c.yaw);
+        const std::vector<PersonDetection> people = detectIn(scene, pitch);
+        const std::string where = "person at x " + std::to_string(c.x) + " z " + std::to_string(c.z) + " yaw " +
+                                  std::to_string(c.yaw) + ", pitch " + std::to_string(pitch) + ": " + describe(people);
+        ASSERT_EQ(people.size(), 1u) << where;
+        const PersonDetection& d = people[0];
+        EXPECT_TRUE(d.truncated) << where;
+        EXPECT_FALSE(d.fully_visible) << where;
+        const Eigen::Vector3f truth = test::closeRangeFloorPoint(c.x, c.z, kCameraHeight, pitch);
+        EXPECT_LT((d.bottom - truth).norm(), 0.15f) << where;
+        EXPECT_GT(d.evidence, 0.0f) << where;
+        // The box is clipped to the image and starts at its top row.
+        EXPECT_EQ(d.box.y, 0) << where;
+        EXPECT_GE(d.box.x, 0) << where;
+        EXPECT_LE(d.box.x + d.box.width, 640) << where;
+        EXPECT_LE(d.box.y + d.box.height, 480) << where;
+        EXPECT_GT(d.box.width, 0) << where;
+        EXPECT_EQ(d.color_histogram.size(), 64u) << where;
+      }
+  EXPECT_GE(checked, 10);  // every distance is checked with the head out of view
+}
+
+TEST(TruncatedPerson, TwoPeopleSideBySideAreTwoDetections)
+{
+  for (float z : {1.0f, 1.5f})
+  {
+    CloseScene scene;
+    scene.addPerson(-0.3f, z, 1.75f);
+    scene.addPerson(0.32f, z, 1.70f);
+    const std::vector<PersonDetection> people = detectIn(scene, 12.0f);
+    ASSERT_EQ(people.size(), 2u) << "at " << z << ": " << describe(people);
+    EXPECT_TRUE(people[0].truncated && people[1].truncated) << describe(people);
+  }
+}
+
+TEST(TruncatedPerson, WallsDoorFramesCabinetsChairsAndArmsGiveNothing)
+{
+  struct Case
+  {
+    std::string name;
+    void (*build)(CloseScene&, float z);
+  };
+  const Case cases[] = {
+      {"wall", [](CloseScene& s, float z) { s.addWallWithDoor(z, 0, 0); }},
+      {"oblique wall", [](CloseScene& s, float z) { s.addBox(0.0f, z + 0.5f, 6.0f, 0.12f, 2.8f, 0.5f); }},
+      {"wall edge", [](CloseScene& s, float z) { s.addBox(-1.6f + 0.2f * z, z, 3.0f, 0.12f, 2.8f); }},
+      {"door frame", [](CloseScene& s, float z) { s.addWallWithDoor(z, -0.45f, 0.45f); }},
+      {"door frame to the side", [](CloseScene& s, float z) { s.addWallWithDoor(z, 0.1f, 1.0f); }},
+      {"free-standing door frame",
+       [](CloseScene& s, float z) {
+         s.addBox(-0.49f, z, 0.08f, 0.12f, 2.1f);
+         s.addBox(0.49f, z, 0.08f, 0.12f, 2.1f);
+         s.addBox(0.0f, z, 1.06f, 0.12f, 0.1f, 0.0f, 2.0f);
+       }},
+      {"cabinet", [](CloseScene& s, float z) { s.addBox(0.0f, z + 0.22f, 0.6f, 0.45f, 1.95f); }},
+      {"narrow cabinet", [](CloseScene& s, float z) { s.addBox(0.1f, z + 0.2f, 0.4f, 0.4f, 2.0f); }},
+      {"cabinet corner", [](CloseScene& s, float z) { s.addBox(0.0f, z + 0.3f, 0.5f, 0.45f, 1.95f, 0.785f); }},
+      {"cabinet at 30 degrees", [](CloseScene& s, float z) { s.addBox(-0.1f, z + 0.3f, 0.6f, 0.45f, 1.95f, 0.52f); }},
+      {"chair", [](CloseScene& s, float z) { s.addChair(0.0f, z + 0.2f); }},
+      {"chair sideways", [](CloseScene& s, float z) { s.addChair(0.1f, z + 0.2f, 1.5708f); }},
+      {"raised arm", [](CloseScene& s, float z) { s.addBox(0.1f, z, 0.09f, 0.09f, 2.2f, 0.0f, 0.9f); }},
+      {"arm of a person beside the view",
+       [](CloseScene& s, float z) { s.addPerson(0.62f * z + 0.24f, z, 1.75f, 0.0f); }},
+  };
+  for (float pitch : kPitches)
+    for (float z : kDistances)
+      for (const Case& c : cases)
+      {
+        CloseScene scene;
+        c.build(scene, z);
+        const std::vector<PersonDetection> people = detectIn(scene, pitch);
+        EXPECT_TRUE(people.empty()) << c.name << " at " << z << " m, pitch " << pitch << ": " << describe(people);
+      }
+}
+
+TEST(TruncatedPerson, CanBeSwitchedOff)
+{
+  CloseScene scene;
+  scene.addPerson(0.0f, 1.0f);
+  PeopleDetectorParams params;
+  params.detect_truncated = false;
+  const std::vector<PersonDetection> people =
+      PeopleDetector(params).detectOrganized(test::renderCloseScene(scene, kCameraHeight, 0.0f), CameraIntrinsics(),
+                                             test::closeRangeFloor(kCameraHeight, 0.0f), VoxelFilterParams());
+  for (const PersonDetection& d : people) EXPECT_FALSE(d.truncated);
+}
+}  // namespace
+}  // namespace rgbd_people_tracking
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
