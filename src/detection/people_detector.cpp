@@ -321,8 +321,9 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   // (Only when the floor's up direction really is sideways in the image: upright images need no turn.)
   if (params_.portrait && std::abs(up.x()) > std::abs(up.y()))
     rotation = up.x() > 0.0f ? ImageRotation::kCounterClockwise90 : ImageRotation::kClockwise90;
-  // Clusters cut by the image's top border have no head in view: the truncated-person check judges
-  // them (landscape images only), not the head-based sub-clustering and HOG.
+  // Clusters cut by the image's top border may have no head in view: the truncated-person check
+  // judges them (landscape images only). A head-based candidate cut by the border that the check
+  // took is left to it; one it did not take (a person whose head just touches the border) to HOG.
   TruncatedPersonParams truncated_params;
   truncated_params.voxel_size = params_.voxel_size;
   truncated_params.max_feet_height = params_.max_feet_height;
@@ -332,11 +333,16 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   for (const std::vector<int>& cluster : clusters)
     if (detect_truncated && touchesTopBorder(points, cluster, intrinsics, truncated_params))
       for (TruncatedPersonVerdict& verdict : checkTruncatedPeople(points, cluster, intrinsics, truncated_params))
-        if (verdict.person) truncated.push_back(std::move(verdict.found));
+        if (verdict.person && (params_.keep_rejected || truncatedPersonEvidence(verdict.found.score) > 0.0f))
+          truncated.push_back(std::move(verdict.found));
+  std::vector<char> in_truncated(points.size(), 0);
+  for (const TruncatedPerson& person : truncated)
+    for (int i : person.indices) in_truncated[i] = 1;
   std::vector<PersonCluster> candidates;
   for (PersonCluster& c : headBasedSubclustering(points, clusters, frame, sub))
   {
-    if (detect_truncated && touchesTopBorder(points, c.indices, intrinsics, truncated_params)) continue;
+    const int taken = int(std::count_if(c.indices.begin(), c.indices.end(), [&](int i) { return in_truncated[i] != 0; }));
+    if (2 * taken >= c.size() && touchesTopBorder(points, c.indices, intrinsics, truncated_params)) continue;
     const bool tall_enough = c.height > params_.min_height && c.height < params_.max_height;
     const bool wide_enough = c.width() >= params_.min_width && c.width() <= params_.max_width;
     if (!tall_enough || !wide_enough) continue;
@@ -355,7 +361,6 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   for (const TruncatedPerson& person : truncated)
   {
     PersonDetection d = truncatedDetection(person, points, frame, intrinsics, params_.voxel_size);
-    if (!params_.keep_rejected && !(d.evidence > 0.0f)) continue;
     d.histogram_bins_per_channel = params_.histogram_bins_per_channel;
     d.color_histogram = colourHistogram(voxels, kept, person.indices, params_.histogram_bins_per_channel, bgr, intrinsics);
     detections.push_back(std::move(d));

@@ -47,6 +47,7 @@ PeopleDetectorParams loadPeopleDetectorParams(const ParamReader& params)
   p.histogram_bins_per_channel = params.getInt("histogram_bins_per_channel", p.histogram_bins_per_channel, 1, 16);
   p.max_feet_height = params.getDouble("max_feet_height", p.max_feet_height, 0.0, 2.0);
   p.reject_floating = params.getBool("reject_floating", p.reject_floating);
+  p.detect_truncated = params.getBool("detect_truncated", p.detect_truncated);
   if (p.max_height <= p.min_height)
   {
     params.complain("people_detector: max_height must exceed min_height; using 1.3 to 2.3 m");

@@ -130,7 +130,7 @@ def _track(store, row, state=1, has_box=True, sensor_frame='camera_rgb_optical_f
     return types['rgbd_people_tracking/msg/Track'](
         id=row.id, state=state, position=types['geometry_msgs/msg/Point'](x=row.x, y=row.y, z=row.z),
         velocity=types['geometry_msgs/msg/Vector3'](x=0.0, y=0.0, z=0.0), covariance=np.zeros(16),
-        height=1.7, age=1.0, time_since_detection=0.0, confidence=row.visibility, has_box=has_box, box_predicted=False,
+        height=1.7, age=1.0, time_since_detection=0.0, confidence=row.visibility, has_box=has_box, truncated=False, box_predicted=False,
         sensor_frame=sensor_frame, box=box)
 
 

@@ -220,7 +220,7 @@ class ScenarioBagWriter:
                 position=T['geometry_msgs/msg/Point'](x=person.floor_point[0], y=person.floor_point[1], z=0.0),
                 velocity=T['geometry_msgs/msg/Vector3'](x=person.velocity[0], y=person.velocity[1], z=0.0),
                 covariance=np.zeros(16), height=person.height, age=float(person_ages.get(person.id, 0.0)),
-                time_since_detection=0.0, confidence=person.visibility, has_box=True, box_predicted=False,
+                time_since_detection=0.0, confidence=person.visibility, has_box=True, truncated=top <= 0.0, box_predicted=False,
                 sensor_frame=sensor.optical_frame, box=box))
         return T['rgbd_people_tracking/msg/TrackArray'](header=self._header(seq, stamp_ns, FIXED_FRAME),
                                                         tracks=tracks)
