@@ -5,7 +5,7 @@ pipeline (`track_bag`: the same detector and tracker code as the nodelets) and t
 evaluator, then prints markdown tables and writes them, with pictures, into
 $RGBD_PT_ARTIFACTS/bench/accuracy (default ./artifacts/bench/accuracy).
 
-    benchmark_accuracy [--scenarios simple complex obstacles three_sensors crossing side_by_side]
+    benchmark_accuracy [--scenarios simple complex obstacles three_sensors crossing side_by_side close_range]
                        [--frames N] [--no-ablation]
 
 Ablation (paper: "motion only, motion + detector confidence, all three terms"): the tracker's
@@ -28,6 +28,21 @@ ABLATIONS = {
     'motion + detector + appearance': [],
 }
 ABLATION_CASES = ('crossing', 'side_by_side')  # built for it: pictures of who is where in each variant
+# Close range (issue 13): people 0.6-2 m from a front camera, the head above the image. Scored on
+# close_range (seed 132); close_range_tuning (seed 131) is what the truncated-person check was tuned on.
+CLOSE_RANGE_CASES = ('close_range',)
+
+
+def head_out_of_view_misses(ground_truth, result, frames, min_visibility=None):
+    """(boxes, missed) among the counted ground-truth boxes clipped at the image's top row (the
+    head, or its top, above the view) in the evaluated frames."""
+    from .harness import clear_mot
+    min_visibility = clear_mot.DEFAULT_MIN_VISIBILITY if min_visibility is None else min_visibility
+    matched = {(m.frame, m.gt_id) for m in result.matches}
+    in_frames = set(frames)
+    cut = [row for row in ground_truth
+           if row.frame in in_frames and row.visibility >= min_visibility and row.bb_top < 1.0]
+    return len(cut), sum((row.frame, row.id) not in matched for row in cut)
 
 
 def run_track_bag(bag, out, settings):
@@ -40,7 +55,8 @@ def run_track_bag(bag, out, settings):
 def main(argv=None):
     parser = argparse.ArgumentParser(prog='benchmark_accuracy', description=__doc__.split('\n')[0])
     parser.add_argument('--scenarios', nargs='+',
-                        default=['simple', 'complex', 'obstacles', 'three_sensors', *ABLATION_CASES])
+                        default=['simple', 'complex', 'obstacles', 'three_sensors', *ABLATION_CASES,
+                                 *CLOSE_RANGE_CASES])
     parser.add_argument('--frames', type=int, help='only the first N frames of each scenario')
     parser.add_argument('--no-ablation', action='store_true')
     args = parser.parse_args(argv)
@@ -50,7 +66,7 @@ def main(argv=None):
 
     out = Path(os.environ.get('RGBD_PT_ARTIFACTS', 'artifacts')) / 'bench' / 'accuracy'
     out.mkdir(parents=True, exist_ok=True)
-    results, ablation = [], {}
+    results, ablation, close_range = [], {}, []
     for index, name in enumerate(args.scenarios, start=1):
         print(f'[{index}/{len(args.scenarios)}] {name}: rendering (cached when unchanged)', file=sys.stderr, flush=True)
         scenario = rendered_scenario(name, frames=args.frames, progress=True)
@@ -67,6 +83,8 @@ def main(argv=None):
             ablation.setdefault(name, {})[label] = result
             if not settings:
                 results.append(result)
+                if name in CLOSE_RANGE_CASES:
+                    close_range.append((result, *head_out_of_view_misses(ground_truth, result, frames)))
                 evaluate.main([str(scenario.ground_truth), str(tracks_path), '--name', name, '--frames',
                                str(scenario.frames), '--out', str(out / name)])
         if name in ABLATION_CASES and not args.no_ablation:
@@ -90,6 +108,13 @@ def main(argv=None):
         for name, by_label in ablation.items():
             cells = [f'{100 * by_label[label].mota:.1f} / {by_label[label].num_switches}' for label in ABLATIONS]
             lines.append(f'| {name} | ' + ' | '.join(cells) + ' |')
+    if close_range:
+        lines += ['', '## Close range: people 0.6-2 m from a front camera, the head out of view', '',
+                  '| sequence | MOTA % | ID sw | head-out-of-view boxes | missed | missed % |',
+                  '|---|---:|---:|---:|---:|---:|']
+        for r, boxes, missed in close_range:
+            share = 100.0 * missed / boxes if boxes else 0.0
+            lines.append(f'| {r.name} | {100 * r.mota:.1f} | {r.num_switches} | {boxes} | {missed} | {share:.1f} |')
     report = '\n'.join(lines) + '\n'
     (out / 'accuracy.md').write_text(report)
     print(report)
