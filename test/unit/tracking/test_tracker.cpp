@@ -36,6 +36,8 @@ struct SimPerson
   std::function<bool(double)> visible = [](double) { return true; };
   std::function<double(double)> confidence = [](double) { return 1.5; };
   std::function<double(double)> evidence = [](double) { return 1.0; };  // a typical person
+  // Seen truncated (close to the sensor, head out of view): only the shirt and up to 1.3 m in view.
+  std::function<bool(double)> truncated = [](double) { return false; };
 };
 
 SimPerson walker(Eigen::Vector2d start, Eigen::Vector2d velocity, Eigen::Vector3d shirt = kRed,
@@ -77,11 +79,13 @@ std::vector<Frame> makeFrames(const std::vector<SimPerson>& people, double durat
       d.stamp = frame.stamp;
       d.sensor_frame = sensor;
       d.position = person.path(frame.stamp) + Eigen::Vector2d(noise(random), noise(random));
-      d.height = 1.75;
+      d.truncated = person.truncated(frame.stamp);
+      d.fully_visible = !d.truncated;
+      d.height = d.truncated ? 1.3 : 1.75;
       d.distance = 3.0;
       d.confidence = person.confidence(frame.stamp);
       d.evidence = person.evidence(frame.stamp);
-      d.color_histogram = personHistogram(random, person.shirt, person.trousers);
+      d.color_histogram = personHistogram(random, person.shirt, d.truncated ? person.shirt : person.trousers);
       d.box.width = 50;
       d.box.height = 120;
       frame.detections.push_back(d);
@@ -246,6 +250,49 @@ TEST(Tracker, SingleWalkerHasOneStableIdAndItsVelocity)
   EXPECT_LT((ahead[0].position - people[0].path(end + 0.1)).norm(), 0.08);
   EXPECT_GT(ahead[0].covariance(0, 0), tracks[0].covariance(0, 0));
   EXPECT_NEAR(ahead[0].time_since_detection, 0.1, 1e-9);
+}
+
+TEST(Tracker, APersonComingCloseStandingAndWalkingAwayKeepsOneIdThroughTruncatedDetections)
+{
+  // From 4 m to 0.8 m in front of the sensor at (0, 0), 3 s there, back to 4 m; closer than 1.9 m
+  // the detector sees it truncated (trunk only, its own evidence scale).
+  SimPerson person;
+  person.path = [](double t) -> Eigen::Vector2d {
+    const double x = t < 3.2 ? 4.0 - t : (t < 6.2 ? 0.8 : 0.8 + (t - 6.2));
+    return {x, 0.2};
+  };
+  person.truncated = [&person](double t) { return person.path(t).x() < 1.9; };
+  person.evidence = [&person](double t) { return person.truncated(t) ? 0.6 : 1.0; };
+  const std::vector<SimPerson> people = {person};
+  Tracker tracker;
+  const TrackedRun run = runFrames(tracker, makeFrames(people, 9.4, 3), people);
+
+  EXPECT_EQ(tracker.statistics().tracks_created, 1);
+  EXPECT_EQ(run.switches(0), 0);
+  EXPECT_GE(run.trackedFraction(0), 0.97);
+  const int standing = static_cast<int>(4.5 * kRate), leaving = static_cast<int>(9.3 * kRate);
+  ASSERT_EQ(run.outputs[standing].size(), 1u);
+  EXPECT_TRUE(run.outputs[standing][0].truncated);
+  EXPECT_NEAR(run.outputs[standing][0].height, 1.75, 1e-6);  // a truncated view does not shrink it
+  ASSERT_EQ(run.outputs[leaving].size(), 1u);
+  EXPECT_FALSE(run.outputs[leaving][0].truncated);
+}
+
+TEST(Tracker, APersonFirstSeenTruncatedStartsAndConfirmsATrack)
+{
+  SimPerson person;
+  person.path = [](double) -> Eigen::Vector2d { return {0.8, 0.0}; };
+  person.truncated = [](double) { return true; };
+  person.evidence = [](double) { return 0.6; };
+  const std::vector<SimPerson> people = {person};
+  Tracker tracker;
+  const TrackedRun run = runFrames(tracker, makeFrames(people, 2.0, 4), people);
+  EXPECT_EQ(tracker.statistics().tracks_created, 1);
+  const std::vector<TrackOutput> tracks = tracker.tracks();
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_EQ(tracks[0].state, TrackState::Visible);
+  EXPECT_TRUE(tracks[0].truncated);
+  EXPECT_EQ(run.switches(0), 0);
 }
 
 TEST(Tracker, CrossingPeopleKeepTheirIds)
