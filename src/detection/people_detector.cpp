@@ -177,6 +177,24 @@ PersonDetection truncatedDetection(const TruncatedPerson& person, const std::vec
   d.box.height = box.height;
   return d;
 }
+
+// The truncated people (truncated_person_check.h) among the clusters cut by the image's top border,
+// those without evidence left out unless `keep_rejected`; `taken` marks their points.
+std::vector<TruncatedPerson> findTruncatedPeople(const std::vector<FloorPoint>& points,
+                                                 const std::vector<std::vector<int>>& clusters,
+                                                 const CameraIntrinsics& intrinsics, const TruncatedPersonParams& params,
+                                                 bool keep_rejected, std::vector<char>& taken)
+{
+  std::vector<TruncatedPerson> people;
+  for (const std::vector<int>& cluster : clusters)
+    if (touchesTopBorder(points, cluster, intrinsics, params))
+      for (TruncatedPersonVerdict& verdict : checkTruncatedPeople(points, cluster, intrinsics, params))
+        if (verdict.person && (keep_rejected || truncatedPersonEvidence(verdict.found.score) > 0.0f))
+          people.push_back(std::move(verdict.found));
+  for (const TruncatedPerson& person : people)
+    for (int i : person.indices) taken[i] = 1;
+  return people;
+}
 }  // namespace
 
 const char* toString(DetectionStatus status)
@@ -328,16 +346,11 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   truncated_params.voxel_size = params_.voxel_size;
   truncated_params.max_feet_height = params_.max_feet_height;
   truncated_params.max_visible_top = params_.max_height;
-  const bool detect_truncated = params_.detect_truncated && rotation == ImageRotation::kNone;
-  std::vector<TruncatedPerson> truncated;
-  for (const std::vector<int>& cluster : clusters)
-    if (detect_truncated && touchesTopBorder(points, cluster, intrinsics, truncated_params))
-      for (TruncatedPersonVerdict& verdict : checkTruncatedPeople(points, cluster, intrinsics, truncated_params))
-        if (verdict.person && (params_.keep_rejected || truncatedPersonEvidence(verdict.found.score) > 0.0f))
-          truncated.push_back(std::move(verdict.found));
   std::vector<char> in_truncated(points.size(), 0);
-  for (const TruncatedPerson& person : truncated)
-    for (int i : person.indices) in_truncated[i] = 1;
+  const std::vector<TruncatedPerson> truncated =
+      params_.detect_truncated && rotation == ImageRotation::kNone
+          ? findTruncatedPeople(points, clusters, intrinsics, truncated_params, params_.keep_rejected, in_truncated)
+          : std::vector<TruncatedPerson>();
   std::vector<PersonCluster> candidates;
   for (PersonCluster& c : headBasedSubclustering(points, clusters, frame, sub))
   {
