@@ -159,6 +159,9 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
                  "fully_visible needs a point of the person this close to the floor (m)"),
         param<P>("reject_floating", &P::reject_floating, 0, 0, kStartup,
                  "drop clusters with no legs while the floor in front of them is in view"),
+        param<P>("detect_truncated", &P::detect_truncated, 0, 0, kStartup,
+                 "people whose head is above the image (close range): a depth-shape check of the trunk "
+                 "instead of HOG (truncated_person_check.h)"),
     };
     for (ParamEntry<P>& entry : t)
       if (entry.name == "confidence_threshold")
