@@ -54,7 +54,7 @@ def test_each_preset_reads_its_drivers_topics(driver):
     detector = remaps(config, 'people_detector')
     assert detector['rgb/image_color'] == expected['rgb']
     [tracker] = [n for n in config.nodes if n.name == 'tracker']
-    assert config.params['/tracker/image_topic'].value == '/camera/' + expected['rgb'], tracker
+    assert dict(tracker.remap_args)['image'] == '/camera/' + expected['rgb'], tracker
     if expected['depth']:  # the depth-image path: voxels and the organized cloud from the images
         voxels = remaps(config, 'voxel_grid')
         assert voxels['depth_registered/image_raw'] == expected['depth']
