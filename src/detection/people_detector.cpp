@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -195,6 +196,217 @@ std::vector<TruncatedPerson> findTruncatedPeople(const std::vector<FloorPoint>& 
     for (int i : person.indices) taken[i] = 1;
   return people;
 }
+// The stages of PeopleDetector::detect, in the order it runs them.
+
+// Why the inputs cannot be used ("" when they can), with the status to report.
+std::pair<DetectionStatus, std::string> inputProblem(const Cloud& voxels, const cv::Mat& bgr,
+                                                     const CameraIntrinsics& intrinsics, const GroundPlane& ground,
+                                                     const PeopleDetectorParams& params)
+{
+  if (!ground.valid()) return {DetectionStatus::kInvalidGround, "the ground plane has a zero or non-finite normal"};
+  if (ground.sensorHeight() < kMinSensorHeight)
+    return {DetectionStatus::kInvalidGround, "the ground plane passes through the sensor"};
+  if (!(intrinsics.fx > 0 && intrinsics.fy > 0 && std::isfinite(intrinsics.cx) && std::isfinite(intrinsics.cy) &&
+        std::isfinite(intrinsics.fx) && std::isfinite(intrinsics.fy) && intrinsics.width > 0 && intrinsics.height > 0))
+    return {DetectionStatus::kInvalidIntrinsics, "the camera intrinsics are not valid (fx, fy, size must be > 0)"};
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    return {DetectionStatus::kImageMismatch, "the RGB image is missing or not 8-bit, 3-channel"};
+  if (bgr.cols != intrinsics.width || bgr.rows != intrinsics.height)
+    return {DetectionStatus::kImageMismatch, "the image is " + sizeText(bgr.cols, bgr.rows) +
+                                                 " but the camera info is for " +
+                                                 sizeText(intrinsics.width, intrinsics.height)};
+  if (!(params.voxel_size > 0 && params.cluster_tolerance > 0 && params.ground_threshold >= 0 &&
+        params.histogram_bins_per_channel >= 1 && params.histogram_bins_per_channel <= 64))
+    return {DetectionStatus::kInvalidParameters,
+            "voxel_size and cluster_tolerance must be > 0, histogram_bins_per_channel in 1..64"};
+  if (voxels.empty()) return {DetectionStatus::kEmptyCloud, "the cloud is empty"};
+  if (isBlack(bgr)) return {DetectionStatus::kNoColour, "the RGB image is all black (a cloud without colour?)"};
+  return {DetectionStatus::kOk, ""};
+}
+
+// Ground removal: points within the band are floor, points under it are noise or reflections.
+struct GroundSplit
+{
+  Eigen::Vector3f up;   // the floor's unit normal, towards the sensor
+  float offset = 0.0f;  // the sensor's height above the given plane
+  std::vector<Eigen::Vector3f> floor_points;
+  std::vector<int> kept;  // indices (in the voxels) of the points above the band
+  int finite = 0;
+};
+
+GroundSplit splitAtGround(const Cloud& voxels, const GroundPlane& ground, float ground_threshold)
+{
+  GroundSplit split;
+  const Eigen::Vector3f normal = ground.coefficients.head<3>();
+  const float inv_norm = 1.0f / normal.norm();
+  const float sign = ground.coefficients[3] > 0.0f ? 1.0f : -1.0f;
+  split.up = sign * normal * inv_norm;
+  split.offset = sign * ground.coefficients[3] * inv_norm;
+  split.kept.reserve(voxels.size());
+  for (std::size_t i = 0; i < voxels.size(); ++i)
+  {
+    const PointT& p = voxels.points[i];
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) continue;
+    ++split.finite;
+    const Eigen::Vector3f q(p.x, p.y, p.z);
+    const float h = split.up.dot(q) + split.offset;
+    if (std::fabs(h) <= ground_threshold)
+      split.floor_points.push_back(q);
+    else if (h > 0.0f)
+      split.kept.push_back(int(i));
+  }
+  return split;
+}
+
+// PCL refits the plane to the floor points when there are enough of them (300 at 6 cm voxels); a
+// refit too far from the given plane is refused.
+GroundPlane refinedGround(const GroundPlane& ground, const GroundSplit& split, const PeopleDetectorParams& params)
+{
+  if (!params.refine_ground || float(split.floor_points.size()) < 300.0f * 0.06f / params.voxel_size) return ground;
+  GroundPlane refit;
+  if (!fitPlaneLeastSquares(split.floor_points, refit)) return ground;
+  const float refit_height = refit.coefficients[3] / refit.coefficients.head<3>().norm();
+  if (angleDeg(refit.upNormal(), split.up) <= params.max_ground_change_deg &&
+      std::fabs(refit_height - split.offset) <= params.max_ground_change_m)
+    return refit;
+  return ground;
+}
+
+// The points above the floor with their height and floor position in the ground frame.
+std::vector<FloorPoint> pointsAboveFloor(const Cloud& voxels, const std::vector<int>& kept, const GroundFrame& frame)
+{
+  std::vector<FloorPoint> points(kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k)
+  {
+    const PointT& p = voxels.points[kept[k]];
+    points[k].position = Eigen::Vector3f(p.x, p.y, p.z);
+    points[k].height = frame.heightOf(points[k].position);
+    points[k].floor = frame.floorOf(points[k].position);
+  }
+  return points;
+}
+
+// Portrait: turn the image so that the floor's up direction points to its top (only when that
+// direction really is sideways in the image: upright images need no turn).
+ImageRotation imageRotation(const PeopleDetectorParams& params, const Eigen::Vector3f& up)
+{
+  if (params.portrait && std::abs(up.x()) > std::abs(up.y()))
+    return up.x() > 0.0f ? ImageRotation::kCounterClockwise90 : ImageRotation::kClockwise90;
+  return ImageRotation::kNone;
+}
+
+// Head-based sub-clusters of a person's height and width, minus those the truncated-person check
+// took and those floating with no legs while the floor in front of them is in view.
+std::vector<PersonCluster> personCandidates(const std::vector<FloorPoint>& points,
+                                            const std::vector<std::vector<int>>& clusters, const GroundFrame& frame,
+                                            const std::vector<Eigen::Vector3f>& floor_points,
+                                            const std::vector<char>& in_truncated, const CameraIntrinsics& intrinsics,
+                                            const TruncatedPersonParams& truncated_params,
+                                            const PeopleDetectorParams& params, DetectionReport& r)
+{
+  SubclusteringParams sub;
+  sub.min_height = params.min_height;
+  sub.max_height = params.max_height;
+  sub.heads_minimum_distance = params.heads_minimum_distance;
+  sub.bin_size = params.voxel_size;
+  sub.min_points = params.min_cluster_points;
+  std::vector<PersonCluster> candidates;
+  for (PersonCluster& c : headBasedSubclustering(points, clusters, frame, sub))
+  {
+    const int taken = int(std::count_if(c.indices.begin(), c.indices.end(), [&](int i) { return in_truncated[i] != 0; }));
+    if (2 * taken >= c.size() && touchesTopBorder(points, c.indices, intrinsics, truncated_params)) continue;
+    const bool tall_enough = c.height > params.min_height && c.height < params.max_height;
+    const bool wide_enough = c.width() >= params.min_width && c.width() <= params.max_width;
+    if (!tall_enough || !wide_enough) continue;
+    if (params.reject_floating && floatsInView(c, points, floor_points, frame))
+    {
+      ++r.floating;
+      continue;
+    }
+    candidates.push_back(std::move(c));
+  }
+  return candidates;
+}
+
+// The person box: head top to floor point, as wide as the cluster's points project (each point a
+// voxel wide), so it hugs the person the way a ground-truth box does (the HOG window, half as wide
+// as tall, is the classifier's business); clipped to the image. Empty when nothing projects.
+std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<FloorPoint>& points,
+                                  const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
+                                  const CameraIntrinsics& intrinsics, ImageRotation rotation, const cv::Mat& bgr,
+                                  float voxel_size, bool* inside)
+{
+  const Eigen::Vector2f top_r = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
+  const Eigen::Vector2f bottom_r = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
+  float left = std::numeric_limits<float>::max(), right = std::numeric_limits<float>::lowest();
+  for (int index : c.indices)
+  {
+    const Eigen::Vector3f& q = points[index].position;
+    Eigen::Vector2f q_px;
+    if (!project(intrinsics, q, q_px)) continue;
+    const float half_voxel_px = 0.5f * voxel_size * float(intrinsics.fx) / q.z();
+    const Eigen::Vector2f q_r = rotatePixel(q_px, rotation, bgr.cols, bgr.rows);
+    left = std::min(left, q_r.x() - half_voxel_px);
+    right = std::max(right, q_r.x() + half_voxel_px);
+  }
+  if (!(right > left)) return std::nullopt;
+  // A person partly hidden or cut by the image edge projects narrower than a person is: then the
+  // box takes a person's usual width (a quarter of the height) centred under the head.
+  const float pixel_height = bottom_r.y() - top_r.y();
+  const float usual_width = kPersonWidthToHeight * pixel_height;
+  if (right - left < 0.8f * usual_width)
+  {
+    const float head_x = 0.5f * (top_r.x() + bottom_r.x());
+    left = head_x - 0.5f * usual_width;
+    right = head_x + 0.5f * usual_width;
+  }
+  ImageBox upright;
+  upright.height = int(std::lround(pixel_height));
+  upright.width = int(std::lround(right - left));
+  upright.x = int(std::lround(left));
+  upright.y = int(std::lround(top_r.y()));
+  const ImageBox full = unrotateBox(upright, rotation, bgr.cols, bgr.rows);
+  const cv::Rect clipped = cv::Rect(full.x, full.y, full.width, full.height) & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  *inside = clipped.width == full.width && clipped.height == full.height;
+  return clipped;
+}
+
+// A head-based candidate HOG accepts, as a detection; nothing when HOG refuses it or it does not
+// project into the image.
+std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::vector<FloorPoint>& points,
+                                            const Cloud& voxels, const std::vector<int>& kept, const cv::Mat& bgr,
+                                            const CameraIntrinsics& intrinsics, ImageRotation rotation,
+                                            const HogClassifier& classifier, const PeopleDetectorParams& params)
+{
+  Eigen::Vector2f top_px, bottom_px, centre_px;
+  if (!project(intrinsics, c.top, top_px) || !project(intrinsics, c.bottom, bottom_px) ||
+      !project(intrinsics, c.centre, centre_px))
+    return std::nullopt;
+  const double confidence = classifier.score(bgr, top_px, bottom_px, centre_px, rotation);
+  if (!std::isfinite(confidence)) return std::nullopt;
+  if (!params.keep_rejected && !(confidence > params.confidence_threshold)) return std::nullopt;
+  bool box_inside = false;
+  const std::optional<cv::Rect> box =
+      personBox(c, points, top_px, bottom_px, intrinsics, rotation, bgr, params.voxel_size, &box_inside);
+  if (!box) return std::nullopt;
+  PersonDetection d;
+  d.centroid = c.centre;
+  d.top = c.top;
+  d.bottom = c.bottom;
+  d.height = c.height;
+  d.distance = c.centre.norm();
+  d.confidence = float(confidence);
+  d.evidence = personEvidence(confidence, classifier.usesPclSvm());
+  d.num_points = c.size();
+  d.box.x = box->x;
+  d.box.y = box->y;
+  d.box.width = box->width;
+  d.box.height = box->height;
+  d.fully_visible = box_inside && c.lowest <= params.max_feet_height;
+  d.histogram_bins_per_channel = params.histogram_bins_per_channel;
+  d.color_histogram = colourHistogram(voxels, kept, c.indices, params.histogram_bins_per_channel, bgr, intrinsics);
+  return d;
+}
 }  // namespace
 
 const char* toString(DetectionStatus status)
@@ -247,98 +459,28 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
     t.total_ms = msSince(start);
     return std::vector<PersonDetection>();
   };
+  const auto [status, reason] = inputProblem(voxels, bgr, intrinsics, ground, params_);
+  if (status != DetectionStatus::kOk) return fail(status, reason);
 
-  if (!ground.valid()) return fail(DetectionStatus::kInvalidGround, "the ground plane has a zero or non-finite normal");
-  const float sensor_height = ground.sensorHeight();
-  if (sensor_height < kMinSensorHeight)
-    return fail(DetectionStatus::kInvalidGround, "the ground plane passes through the sensor");
-  if (!(intrinsics.fx > 0 && intrinsics.fy > 0 && std::isfinite(intrinsics.cx) && std::isfinite(intrinsics.cy) &&
-        std::isfinite(intrinsics.fx) && std::isfinite(intrinsics.fy) && intrinsics.width > 0 && intrinsics.height > 0))
-    return fail(DetectionStatus::kInvalidIntrinsics, "the camera intrinsics are not valid (fx, fy, size must be > 0)");
-  if (bgr.empty() || bgr.type() != CV_8UC3)
-    return fail(DetectionStatus::kImageMismatch, "the RGB image is missing or not 8-bit, 3-channel");
-  if (bgr.cols != intrinsics.width || bgr.rows != intrinsics.height)
-    return fail(DetectionStatus::kImageMismatch, "the image is " + sizeText(bgr.cols, bgr.rows) +
-                                                     " but the camera info is for " +
-                                                     sizeText(intrinsics.width, intrinsics.height));
-  if (!(params_.voxel_size > 0 && params_.cluster_tolerance > 0 && params_.ground_threshold >= 0 &&
-        params_.histogram_bins_per_channel >= 1 && params_.histogram_bins_per_channel <= 64))
-    return fail(DetectionStatus::kInvalidParameters,
-                "voxel_size and cluster_tolerance must be > 0, histogram_bins_per_channel in 1..64");
-  if (voxels.empty()) return fail(DetectionStatus::kEmptyCloud, "the cloud is empty");
-  if (isBlack(bgr)) return fail(DetectionStatus::kNoColour, "the RGB image is all black (a cloud without colour?)");
-
-  // Ground removal: points within the band are floor, points under it are noise or reflections.
   Clock::time_point stage = Clock::now();
-  const Eigen::Vector3f normal = ground.coefficients.head<3>();
-  const float inv_norm = 1.0f / normal.norm();
-  const float sign = ground.coefficients[3] > 0.0f ? 1.0f : -1.0f;
-  const Eigen::Vector3f up = sign * normal * inv_norm;
-  const float offset = sign * ground.coefficients[3] * inv_norm;
-  std::vector<Eigen::Vector3f> floor_points;
-  std::vector<int> kept;
-  kept.reserve(voxels.size());
-  int finite = 0;
-  for (std::size_t i = 0; i < voxels.size(); ++i)
-  {
-    const PointT& p = voxels.points[i];
-    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) continue;
-    ++finite;
-    const Eigen::Vector3f q(p.x, p.y, p.z);
-    const float h = up.dot(q) + offset;
-    if (std::fabs(h) <= params_.ground_threshold)
-      floor_points.push_back(q);
-    else if (h > 0.0f)
-      kept.push_back(int(i));
-  }
-  if (finite == 0) return fail(DetectionStatus::kNoFinitePoints, "every point of the cloud is NaN or infinite");
-
-  // PCL refits the plane to the floor points when there are enough of them (300 at 6 cm voxels).
-  GroundPlane used = ground;
-  if (params_.refine_ground && float(floor_points.size()) >= 300.0f * 0.06f / params_.voxel_size)
-  {
-    GroundPlane refit;
-    if (fitPlaneLeastSquares(floor_points, refit))
-    {
-      const float refit_height = refit.coefficients[3] / refit.coefficients.head<3>().norm();
-      if (angleDeg(refit.upNormal(), up) <= params_.max_ground_change_deg &&
-          std::fabs(refit_height - offset) <= params_.max_ground_change_m)
-        used = refit;
-    }
-  }
-  r.ground = used;
-  const GroundFrame frame(used);
-  std::vector<FloorPoint> points(kept.size());
-  std::vector<Eigen::Vector3f> positions(kept.size());
-  for (std::size_t k = 0; k < kept.size(); ++k)
-  {
-    const PointT& p = voxels.points[kept[k]];
-    points[k].position = Eigen::Vector3f(p.x, p.y, p.z);
-    points[k].height = frame.heightOf(points[k].position);
-    points[k].floor = frame.floorOf(points[k].position);
-    positions[k] = points[k].position;
-  }
-  r.no_ground_points = int(kept.size());
+  const GroundSplit split = splitAtGround(voxels, ground, params_.ground_threshold);
+  if (split.finite == 0) return fail(DetectionStatus::kNoFinitePoints, "every point of the cloud is NaN or infinite");
+  r.ground = refinedGround(ground, split, params_);
+  const GroundFrame frame(r.ground);
+  const std::vector<FloorPoint> points = pointsAboveFloor(voxels, split.kept, frame);
+  r.no_ground_points = int(points.size());
   t.ground_ms = msSince(stage);
 
   stage = Clock::now();
+  std::vector<Eigen::Vector3f> positions(points.size());
+  std::transform(points.begin(), points.end(), positions.begin(), [](const FloorPoint& p) { return p.position; });
   const std::vector<std::vector<int>> clusters = euclideanClusters(
       positions, params_.cluster_tolerance, params_.min_cluster_points, params_.max_cluster_points);
   r.clusters = int(clusters.size());
   t.clustering_ms = msSince(stage);
 
   stage = Clock::now();
-  SubclusteringParams sub;
-  sub.min_height = params_.min_height;
-  sub.max_height = params_.max_height;
-  sub.heads_minimum_distance = params_.heads_minimum_distance;
-  sub.bin_size = params_.voxel_size;
-  sub.min_points = params_.min_cluster_points;
-  // Portrait: turn the image so that the floor's up direction points to its top.
-  ImageRotation rotation = ImageRotation::kNone;
-  // (Only when the floor's up direction really is sideways in the image: upright images need no turn.)
-  if (params_.portrait && std::abs(up.x()) > std::abs(up.y()))
-    rotation = up.x() > 0.0f ? ImageRotation::kCounterClockwise90 : ImageRotation::kClockwise90;
+  const ImageRotation rotation = imageRotation(params_, split.up);
   // Clusters cut by the image's top border may have no head in view: the truncated-person check
   // judges them (landscape images only). A head-based candidate cut by the border that the check
   // took is left to it; one it did not take (a person whose head just touches the border) to HOG.
@@ -351,21 +493,8 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
       params_.detect_truncated && rotation == ImageRotation::kNone
           ? findTruncatedPeople(points, clusters, intrinsics, truncated_params, params_.keep_rejected, in_truncated)
           : std::vector<TruncatedPerson>();
-  std::vector<PersonCluster> candidates;
-  for (PersonCluster& c : headBasedSubclustering(points, clusters, frame, sub))
-  {
-    const int taken = int(std::count_if(c.indices.begin(), c.indices.end(), [&](int i) { return in_truncated[i] != 0; }));
-    if (2 * taken >= c.size() && touchesTopBorder(points, c.indices, intrinsics, truncated_params)) continue;
-    const bool tall_enough = c.height > params_.min_height && c.height < params_.max_height;
-    const bool wide_enough = c.width() >= params_.min_width && c.width() <= params_.max_width;
-    if (!tall_enough || !wide_enough) continue;
-    if (params_.reject_floating && floatsInView(c, points, floor_points, frame))
-    {
-      ++r.floating;
-      continue;
-    }
-    candidates.push_back(std::move(c));
-  }
+  const std::vector<PersonCluster> candidates = personCandidates(
+      points, clusters, frame, split.floor_points, in_truncated, intrinsics, truncated_params, params_, r);
   r.candidates = int(candidates.size() + truncated.size());
   t.subclustering_ms = msSince(stage);
 
@@ -375,72 +504,14 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   {
     PersonDetection d = truncatedDetection(person, points, frame, intrinsics, params_.voxel_size);
     d.histogram_bins_per_channel = params_.histogram_bins_per_channel;
-    d.color_histogram = colourHistogram(voxels, kept, person.indices, params_.histogram_bins_per_channel, bgr, intrinsics);
+    d.color_histogram =
+        colourHistogram(voxels, split.kept, person.indices, params_.histogram_bins_per_channel, bgr, intrinsics);
     detections.push_back(std::move(d));
   }
   for (const PersonCluster& c : candidates)
-  {
-    Eigen::Vector2f top_px, bottom_px, centre_px;
-    if (!project(intrinsics, c.top, top_px) || !project(intrinsics, c.bottom, bottom_px) ||
-        !project(intrinsics, c.centre, centre_px))
-      continue;
-    const double confidence = classifier_->score(bgr, top_px, bottom_px, centre_px, rotation);
-    if (!std::isfinite(confidence)) continue;
-    if (!params_.keep_rejected && !(confidence > params_.confidence_threshold)) continue;
-
-    PersonDetection d;
-    d.centroid = c.centre;
-    d.top = c.top;
-    d.bottom = c.bottom;
-    d.height = c.height;
-    d.distance = c.centre.norm();
-    d.confidence = float(confidence);
-    d.evidence = personEvidence(confidence, classifier_->usesPclSvm());
-    d.num_points = c.size();
-    // The person box: head top to floor point, as wide as the cluster's points project (each
-    // point a voxel wide), so it hugs the person the way a ground-truth box does; the HOG window
-    // (half as wide as tall) is the classifier's business.
-    const Eigen::Vector2f top_r = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
-    const Eigen::Vector2f bottom_r = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
-    float left = std::numeric_limits<float>::max(), right = std::numeric_limits<float>::lowest();
-    for (int index : c.indices)
-    {
-      const Eigen::Vector3f& q = points[index].position;
-      Eigen::Vector2f q_px;
-      if (!project(intrinsics, q, q_px)) continue;
-      const float half_voxel_px = 0.5f * params_.voxel_size * float(intrinsics.fx) / q.z();
-      const Eigen::Vector2f q_r = rotatePixel(q_px, rotation, bgr.cols, bgr.rows);
-      left = std::min(left, q_r.x() - half_voxel_px);
-      right = std::max(right, q_r.x() + half_voxel_px);
-    }
-    if (!(right > left)) continue;
-    // A person partly hidden or cut by the image edge projects narrower than a person is: then the
-    // box takes a person's usual width (a quarter of the height) centred under the head.
-    const float pixel_height = bottom_r.y() - top_r.y();
-    const float usual_width = kPersonWidthToHeight * pixel_height;
-    if (right - left < 0.8f * usual_width)
-    {
-      const float head_x = 0.5f * (top_r.x() + bottom_r.x());
-      left = head_x - 0.5f * usual_width;
-      right = head_x + 0.5f * usual_width;
-    }
-    ImageBox upright;
-    upright.height = int(std::lround(pixel_height));
-    upright.width = int(std::lround(right - left));
-    upright.x = int(std::lround(left));
-    upright.y = int(std::lround(top_r.y()));
-    const ImageBox full = unrotateBox(upright, rotation, bgr.cols, bgr.rows);
-    const cv::Rect clipped = cv::Rect(full.x, full.y, full.width, full.height) & cv::Rect(0, 0, bgr.cols, bgr.rows);
-    d.box.x = clipped.x;
-    d.box.y = clipped.y;
-    d.box.width = clipped.width;
-    d.box.height = clipped.height;
-    const bool box_inside = clipped.width == full.width && clipped.height == full.height;
-    d.fully_visible = box_inside && c.lowest <= params_.max_feet_height;
-    d.histogram_bins_per_channel = params_.histogram_bins_per_channel;
-    d.color_histogram = colourHistogram(voxels, kept, c.indices, params_.histogram_bins_per_channel, bgr, intrinsics);
-    detections.push_back(std::move(d));
-  }
+    if (std::optional<PersonDetection> d =
+            hogDetection(c, points, voxels, split.kept, bgr, intrinsics, rotation, *classifier_, params_))
+      detections.push_back(std::move(*d));
   std::stable_sort(detections.begin(), detections.end(),
                    [](const PersonDetection& a, const PersonDetection& b) { return a.evidence > b.evidence; });
   t.hog_ms = msSince(stage);
