@@ -16,6 +16,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common io filters search segmentation 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect highgui)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Boost REQUIRED COMPONENTS program_options)  # the C++ tools' command lines
 
 catkin_python_setup()
 
@@ -92,7 +93,7 @@ foreach(tool_source ${TOOL_SOURCES})
   add_executable(${tool} ${tool_source})
   add_dependencies(${tool} ${PROJECT_NAME}_generate_messages_cpp)
   target_link_libraries(${tool} rgbd_people_tracking_ros rgbd_people_tracking_detection
-    rgbd_people_tracking_tracking ${catkin_LIBRARIES} ${PCL_LIBRARIES} ${OpenCV_LIBS})
+    rgbd_people_tracking_tracking ${catkin_LIBRARIES} ${PCL_LIBRARIES} ${OpenCV_LIBS} Boost::program_options)
   list(APPEND PRODUCT_EXECUTABLES ${tool})
 endforeach()
 
@@ -122,7 +123,7 @@ foreach(benchmark_source ${TOOLING_BENCHMARK_SOURCES})
   get_filename_component(benchmark ${benchmark_source} NAME_WE)
   add_executable(${benchmark} ${benchmark_source})
   target_link_libraries(${benchmark} rgbd_people_tracking_detection rgbd_people_tracking_tracking
-    ${PCL_LIBRARIES} ${OpenCV_LIBS})
+    ${PCL_LIBRARIES} ${OpenCV_LIBS} Boost::program_options)
   list(APPEND TOOLING_EXECUTABLES ${benchmark})
 endforeach()
 file(GLOB TOOLING_SCRIPTS CONFIGURE_DEPENDS test/tooling/scripts/*)

@@ -39,6 +39,7 @@
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
+  <depend>libboost-program-options-dev</depend>
   <depend>libfreenect-dev</depend>
 
   <build_depend>message_generation</build_depend>

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "rgbd_people_tracking/common/command_line.h"
 #include "rgbd_people_tracking/detection/cloud_io.h"
 #include "rgbd_people_tracking/detection/ground_plane_estimator.h"
 #include "rgbd_people_tracking/detection/hog_classifier.h"
@@ -19,44 +20,10 @@ namespace
 {
 const char* const kUsage =
     "usage: detect_cloud CLOUD.pcd [--ground a,b,c,d] [--svm FILE] [--threshold T] [--repeat N]\n"
-    "                    [--intrinsics fx,fy,cx,cy] [--portrait] [--all]\n"
+    "                    [--intrinsics fx,fy,cx,cy] [--portrait] [--all]\n";
+const char* const kAbout =
     "  Runs the people detector on an organized XYZRGB cloud (camera optical frame) and prints one\n"
-    "  line per person, then the median time of each stage over the runs.\n"
-    "  --ground      floor plane a*x + b*y + c*z + d = 0 in the cloud's frame (default: estimated\n"
-    "                from the cloud by RANSAC)\n"
-    "  --svm         PCL-format linear SVM yaml (default: OpenCV's built-in people detector)\n"
-    "  --threshold   HOG confidence a person needs (default: -1.0 with OpenCV's detector, -1.5 with\n"
-    "                a PCL SVM)\n"
-    "  --repeat      runs to time (default 1)\n"
-    "  --intrinsics  of the RGB camera (default: Kinect v1, fx = fy = 525 at 640x480, scaled)\n"
-    "  --portrait    the sensor is mounted on its side (image rotated 90 degrees)\n"
-    "  --all         also list the candidates below the threshold\n";
-
-[[noreturn]] void usageError(const std::string& message)
-{
-  std::cerr << "detect_cloud: " << message << "\n" << kUsage;
-  std::exit(2);
-}
-
-std::vector<double> parseNumbers(const std::string& option, const std::string& text, std::size_t count,
-                                 const char* shape)
-{
-  std::vector<double> out;
-  bool ok = true;
-  std::stringstream ss(text);
-  std::string item;
-  while (ok && std::getline(ss, item, ','))
-  {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    ok = !item.empty() && *end == '\0' && std::isfinite(v);
-    out.push_back(v);
-  }
-  if (!ok || out.size() != count || text.empty() || text.back() == ',')
-    usageError(option + " needs " + std::to_string(count) + (count == 1 ? " number " : " comma-separated numbers ") +
-               shape + ", got '" + text + "'");
-  return out;
-}
+    "  line per person, then the median time of each stage over the runs.\n";
 
 double median(std::vector<double> v)
 {
@@ -69,52 +36,36 @@ double median(std::vector<double> v)
 
 int main(int argc, char** argv)
 {
-  std::string cloud_path, svm_path;
+  std::string cloud_path, svm_path, ground_text, intrinsics_text;
   std::vector<double> ground_values, intrinsics_values;
   double threshold = NAN;
   int repeat = 1;
   bool portrait = false, show_all = false;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usageError(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "-h" || arg == "--help")
-    {
-      std::cout << kUsage;
-      return 0;
-    }
-    else if (arg == "--ground")
-      ground_values = parseNumbers(arg, value(), 4, "a,b,c,d");
-    else if (arg == "--intrinsics")
-      intrinsics_values = parseNumbers(arg, value(), 4, "fx,fy,cx,cy");
-    else if (arg == "--svm")
-      svm_path = value();
-    else if (arg == "--threshold")
-      threshold = parseNumbers(arg, value(), 1, "T")[0];
-    else if (arg == "--repeat")
-    {
-      const std::string text = value();
-      char* end = nullptr;
-      const long n = std::strtol(text.c_str(), &end, 10);
-      if (text.empty() || *end != '\0' || n < 1 || n > 100000)
-        usageError("--repeat needs a whole number from 1 to 100000, got '" + text + "'");
-      repeat = int(n);
-    }
-    else if (arg == "--portrait")
-      portrait = true;
-    else if (arg == "--all")
-      show_all = true;
-    else if (!arg.empty() && arg[0] == '-')
-      usageError("unknown option '" + arg + "'");
-    else if (cloud_path.empty())
-      cloud_path = arg;
-    else
-      usageError("one cloud at a time ('" + cloud_path + "' and '" + arg + "' given)");
-  }
-  if (cloud_path.empty()) usageError("no cloud given");
+  CommandLine command_line("detect_cloud", kUsage, kAbout);
+  command_line.options.add_options()
+    ("ground", po::value(&ground_text)->value_name("a,b,c,d"),
+     "floor plane a*x + b*y + c*z + d = 0 in the cloud's frame (default: estimated from the cloud by RANSAC)")
+    ("svm", po::value(&svm_path)->value_name("FILE"),
+     "PCL-format linear SVM yaml (default: OpenCV's built-in people detector)")
+    ("threshold", po::value(&threshold)->value_name("T"),
+     "HOG confidence a person needs (default: -1.0 with OpenCV's detector, -1.5 with a PCL SVM)")
+    ("repeat", po::value(&repeat)->value_name("N")->default_value(1), "runs to time (1 to 100000)")
+    ("intrinsics", po::value(&intrinsics_text)->value_name("fx,fy,cx,cy"),
+     "of the RGB camera (default: Kinect v1, fx = fy = 525 at 640x480, scaled)")
+    ("portrait", po::bool_switch(&portrait), "the sensor is mounted on its side (image rotated 90 degrees)")
+    ("all", po::bool_switch(&show_all), "also list the candidates below the threshold");
+  command_line.positional("cloud", &cloud_path);
+  const po::variables_map given = command_line.parse(argc, argv);
+  if (cloud_path.empty())
+    command_line.usageError("no cloud given");
+  if (given.count("ground"))
+    ground_values = command_line.numbers("--ground", ground_text, 4, "a,b,c,d");
+  if (given.count("intrinsics"))
+    intrinsics_values = command_line.numbers("--intrinsics", intrinsics_text, 4, "fx,fy,cx,cy");
+  if (given.count("threshold") && !std::isfinite(threshold))
+    command_line.usageError("--threshold needs a finite number");
+  if (repeat < 1 || repeat > 100000)
+    command_line.usageError("--repeat needs a whole number from 1 to 100000, got " + std::to_string(repeat));
 
   try
   {

@@ -17,6 +17,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "rgbd_people_tracking/common/command_line.h"
 #include "rgbd_people_tracking/detection/people_detector.h"
 
 using namespace rgbd_people_tracking;
@@ -26,40 +27,10 @@ namespace
 const char* kUsage =
     "usage: pcd_to_bag CLOUD.pcd OUT.bag --ground a,b,c,d [--frames N] [--rate HZ] [--camera NS]\n"
     "                  [--fx F] [--fy F] [--cx C] [--cy C] [--depth-images [--depth-encoding 16UC1|32FC1]]\n";
-const char* kHelp =
+const char* kAbout =
     "\nWrites one organized XYZRGB .pcd as a bag the live graph can play: the same frame N times, with\n"
     "<ns>/depth_registered/points, <ns>/rgb/image_color, <ns>/rgb/camera_info, /tf (odom -> base_link)\n"
-    "and /tf_static (base_link -> the camera, placed over the floor the ground plane gives).\n\n"
-    "  --ground a,b,c,d   the floor a*x + b*y + c*z + d = 0 in the camera frame (required; for\n"
-    "                     five_people.pcd: -0.0103586,0.997011,0.0765573,-1.26614)\n"
-    "  --frames N         how many frames (default 30)\n"
-    "  --rate HZ          frames per second of the stamps (default 10)\n"
-    "  --camera NS        sensor namespace of the topics (default camera)\n"
-    "  --fx --fy --cx --cy  intrinsics of the RGB camera (default Kinect v1 VGA: 525, 525, 319.5, 239.5)\n"
-    "  --depth-images     write the registered depth image (each pixel's z) as <ns>/depth_registered/image_raw\n"
-    "                     and <ns>/depth_registered/camera_info instead of the cloud (depth_images:=true)\n"
-    "  --depth-encoding E 16UC1 (millimetres, as Kinect drivers publish; the default) or 32FC1 (metres)\n";
-
-bool parseGround(const std::string& text, Eigen::Vector4f& c)
-{
-  std::stringstream ss(text);
-  std::string item;
-  int i = 0;
-  while (std::getline(ss, item, ','))
-  {
-    if (i >= 4)
-      return false;
-    try
-    {
-      c[i++] = std::stof(item);
-    }
-    catch (const std::exception&)
-    {
-      return false;
-    }
-  }
-  return i == 4;
-}
+    "and /tf_static (base_link -> the camera, placed over the floor the ground plane gives).\n";
 
 // base_link: on the floor below the camera, z up, x along the camera's view projected on the floor.
 Eigen::Isometry3d baseFromCamera(const GroundPlane& ground)
@@ -88,92 +59,39 @@ geometry_msgs::TransformStamped transform(const Eigen::Isometry3d& t, const std:
 
 int main(int argc, char** argv)
 {
-  std::string pcd_path, bag_path, camera = "camera";
-  Eigen::Vector4f ground_coefficients;
-  bool have_ground = false;
+  std::string pcd_path, bag_path, camera, ground_text, depth_encoding;
   int frames = 30;
   bool depth_images = false;
-  std::string depth_encoding = sensor_msgs::image_encodings::TYPE_16UC1;
   double rate = 10.0, fx = 525.0, fy = 525.0, cx = 319.5, cy = 239.5;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string arg = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc)
-      {
-        std::cerr << "pcd_to_bag: " << arg << " needs a value\n" << kUsage;
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try
-    {
-      if (arg == "--ground")
-      {
-        const std::string g = value();
-        if (!(have_ground = parseGround(g, ground_coefficients)))
-        {
-          std::cerr << "pcd_to_bag: --ground takes four numbers a,b,c,d; got '" << g << "'\n";
-          return 2;
-        }
-      }
-      else if (arg == "--frames")
-        frames = std::stoi(value());
-      else if (arg == "--rate")
-        rate = std::stod(value());
-      else if (arg == "--camera")
-        camera = value();
-      else if (arg == "--fx")
-        fx = std::stod(value());
-      else if (arg == "--fy")
-        fy = std::stod(value());
-      else if (arg == "--cx")
-        cx = std::stod(value());
-      else if (arg == "--cy")
-        cy = std::stod(value());
-      else if (arg == "--depth-images")
-        depth_images = true;
-      else if (arg == "--depth-encoding")
-      {
-        depth_encoding = value();
-        if (depth_encoding != sensor_msgs::image_encodings::TYPE_16UC1 &&
-            depth_encoding != sensor_msgs::image_encodings::TYPE_32FC1)
-        {
-          std::cerr << "pcd_to_bag: --depth-encoding is 16UC1 or 32FC1; got '" << depth_encoding << "'\n";
-          return 2;
-        }
-      }
-      else if (arg == "-h" || arg == "--help")
-      {
-        std::cout << kUsage << kHelp;
-        return 0;
-      }
-      else if (!arg.empty() && arg[0] == '-')
-      {
-        std::cerr << "pcd_to_bag: unknown option " << arg << "\n" << kUsage;
-        return 2;
-      }
-      else if (pcd_path.empty())
-        pcd_path = arg;
-      else if (bag_path.empty())
-        bag_path = arg;
-      else
-      {
-        std::cerr << kUsage;
-        return 2;
-      }
-    }
-    catch (const std::exception&)
-    {
-      std::cerr << "pcd_to_bag: " << arg << " needs a number\n";
-      return 2;
-    }
-  }
-  if (pcd_path.empty() || bag_path.empty() || !have_ground || frames < 1 || !(rate > 0.0))
-  {
-    std::cerr << kUsage;
-    return 2;
-  }
+  CommandLine command_line("pcd_to_bag", kUsage, kAbout);
+  command_line.options.add_options()
+    ("ground", po::value(&ground_text)->value_name("a,b,c,d")->required(),
+     "the floor a*x + b*y + c*z + d = 0 in the camera frame (required; for five_people.pcd: "
+     "-0.0103586,0.997011,0.0765573,-1.26614)")
+    ("frames", po::value(&frames)->value_name("N")->default_value(30), "how many frames")
+    ("rate", po::value(&rate)->value_name("HZ")->default_value(10.0), "frames per second of the stamps")
+    ("camera", po::value(&camera)->value_name("NS")->default_value("camera"), "sensor namespace of the topics")
+    ("fx", po::value(&fx)->value_name("F")->default_value(525.0), "focal length x of the RGB camera (Kinect v1 VGA)")
+    ("fy", po::value(&fy)->value_name("F")->default_value(525.0), "focal length y of the RGB camera")
+    ("cx", po::value(&cx)->value_name("C")->default_value(319.5), "principal point x of the RGB camera")
+    ("cy", po::value(&cy)->value_name("C")->default_value(239.5), "principal point y of the RGB camera")
+    ("depth-images", po::bool_switch(&depth_images),
+     "write the registered depth image (each pixel's z) as <ns>/depth_registered/image_raw and "
+     "<ns>/depth_registered/camera_info instead of the cloud (depth_images:=true)")
+    ("depth-encoding", po::value(&depth_encoding)->value_name("E")->default_value(sensor_msgs::image_encodings::TYPE_16UC1),
+     "16UC1 (millimetres, as Kinect drivers publish) or 32FC1 (metres)");
+  command_line.positional("cloud", &pcd_path);
+  command_line.positional("bag", &bag_path);
+  command_line.parse(argc, argv);
+  if (pcd_path.empty() || bag_path.empty())
+    command_line.usageError("needs a cloud and a bag");
+  const std::vector<double> g = command_line.numbers("--ground", ground_text, 4, "a,b,c,d");
+  const Eigen::Vector4f ground_coefficients = Eigen::Vector4d(g[0], g[1], g[2], g[3]).cast<float>();
+  if (depth_encoding != sensor_msgs::image_encodings::TYPE_16UC1 &&
+      depth_encoding != sensor_msgs::image_encodings::TYPE_32FC1)
+    command_line.usageError("--depth-encoding is 16UC1 or 32FC1; got '" + depth_encoding + "'");
+  if (frames < 1 || !(rate > 0.0))
+    command_line.usageError("--frames needs at least 1 and --rate a positive number");
   const GroundPlane ground(ground_coefficients);
   if (!ground.valid())
   {

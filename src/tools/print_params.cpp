@@ -1,24 +1,22 @@
 // print_params: every stage's parameters from their tables (parameters.h), as JSON (for the
 // consistency test of cfg/*.cfg and config/*.yaml) or as the markdown of docs/parameters.md.
-#include <cstring>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "rgbd_people_tracking/common/command_line.h"
 #include "rgbd_people_tracking/ros/parameters.h"
 
 using namespace rgbd_people_tracking;
 
 namespace
 {
-const char* const kUsage =
-    "Usage: rosrun rgbd_people_tracking print_params [--json | --markdown]\n"
+const char* const kUsage = "usage: rosrun rgbd_people_tracking print_params [--json | --markdown]\n";
+const char* const kAbout =
     "Prints every stage's parameters (name, default, range, live or not, description) from the tables\n"
-    "the nodelets load them with.\n"
-    "  --json      (default) a list per stage: voxel_filter, people_detector, tracker, input_limits\n"
-    "  --markdown  the tables of docs/parameters.md\n";
+    "the nodelets load them with.\n";
 
 struct Stage
 {
@@ -138,22 +136,13 @@ void printMarkdown(const std::vector<Stage>& all)
 
 int main(int argc, char** argv)
 {
-  bool markdown = false;
-  for (int i = 1; i < argc; ++i)
-  {
-    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h"))
-    {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (!std::strcmp(argv[i], "--markdown"))
-      markdown = true;
-    else if (std::strcmp(argv[i], "--json"))
-    {
-      std::cerr << "print_params: unknown option " << argv[i] << "\n" << kUsage;
-      return 2;
-    }
-  }
+  bool markdown = false, json = false;  // --json is the default; --markdown wins when both are given
+  CommandLine command_line("print_params", kUsage, kAbout);
+  command_line.options.add_options()
+    ("json", po::bool_switch(&json),
+     "(default) a list per stage: voxel_filter, people_detector, tracker, input_limits")
+    ("markdown", po::bool_switch(&markdown), "the tables of docs/parameters.md");
+  command_line.parse(argc, argv);
   if (markdown)
     printMarkdown(stages());
   else

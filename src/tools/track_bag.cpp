@@ -29,6 +29,7 @@
 #include <sstream>
 
 #include "rgbd_people_tracking/common/atomic_file.h"
+#include "rgbd_people_tracking/common/command_line.h"
 #include "rgbd_people_tracking/ros/frame_pipeline.h"
 #include "rgbd_people_tracking/ros/message_conversions.h"
 #include "rgbd_people_tracking/ros/parameters.h"
@@ -41,22 +42,12 @@ const char* kUsage =
     "usage: track_bag BAG --out NAME.tracks.txt [--config DIR] [--camera NS]... [--fixed-frame F]\n"
     "                 [--base-frame F] [--svm FILE] [--set STAGE.KEY=VALUE]... [--detections FILE]\n"
     "                 [--quiet]\n";
-const char* kHelp =
+const char* kAbout =
     "\nRuns the people detector and tracker over a recorded bag, frame by frame, and writes the tracks\n"
     "in the evaluator's format (frame,id,bb_left,bb_top,bb_width,bb_height,confidence,x,y,z).\n\n"
-    "  BAG                 a bag with <ns>/depth_registered/points, <ns>/rgb/image_color,\n"
-    "                      <ns>/rgb/camera_info (and /tf, /tf_static)\n"
-    "  --out FILE          where to write the tracks (written beside it, then renamed)\n"
-    "  --config DIR        voxel_filter.yaml, people_detector.yaml, tracker.yaml (default: the package's config/)\n"
-    "  --camera NS         only this sensor namespace (repeatable; default: every one in the bag)\n"
-    "  --fixed-frame F     frame of the detections and tracks (default odom)\n"
-    "  --base-frame F      frame whose z = 0 plane is the floor (default base_link)\n"
-    "  --svm FILE          PCL-format HOG SVM instead of OpenCV's default people detector\n"
-    "  --set STAGE.KEY=V   override one parameter of STAGE (voxel_filter, people_detector, tracker);\n"
-    "                      an unknown key or an invalid value is an error (exit 2)\n"
-    "  --detections FILE   also write every detection: frame,x,y,height,confidence,evidence,box(4),fully_visible\n"
-    "  --quiet             no warnings or progress on stderr\n\n"
-    "Exit status: 0 done, 1 the bag or a file cannot be read or written, 2 bad command line.\n";
+    "  BAG  a bag with <ns>/depth_registered/points, <ns>/rgb/image_color, <ns>/rgb/camera_info\n"
+    "       (and /tf, /tf_static)\n";
+const char* kExitStatus = "\nExit status: 0 done, 1 the bag or a file cannot be read or written, 2 bad command line.\n";
 
 // A yaml parameter file with command-line overrides applied on top. It remembers which keys the
 // loaders asked for, so an override nobody reads (a typo) or one that is not a value of the asked
@@ -134,71 +125,47 @@ std::string topicNamespace(const std::string& topic, const std::string& suffix)
 
 int main(int argc, char** argv)
 {
-  std::string bag_path, out_path, detections_path, fixed_frame = "odom", base_frame = "base_link", svm_file;
-  std::string config_dir = ros::package::getPath("rgbd_people_tracking") + "/config";
-  std::set<std::string> cameras;
-  std::map<std::string, std::map<std::string, std::string>> overrides;
+  std::string bag_path, out_path, detections_path, fixed_frame, base_frame, svm_file, config_dir;
+  std::vector<std::string> camera_names, settings;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i)
+  CommandLine command_line("track_bag", kUsage, kAbout, kExitStatus);
+  command_line.options.add_options()
+    ("out", po::value(&out_path)->value_name("FILE")->required(),
+     "where to write the tracks (written beside it, then renamed)")
+    ("config",
+     po::value(&config_dir)->value_name("DIR")->default_value(
+         ros::package::getPath("rgbd_people_tracking") + "/config", "the package's config/"),
+     "voxel_filter.yaml, people_detector.yaml, tracker.yaml")
+    ("camera", po::value(&camera_names)->value_name("NS")->composing(),
+     "only this sensor namespace (repeatable; default: every one in the bag)")
+    ("fixed-frame", po::value(&fixed_frame)->value_name("F")->default_value("odom"),
+     "frame of the detections and tracks")
+    ("base-frame", po::value(&base_frame)->value_name("F")->default_value("base_link"),
+     "frame whose z = 0 plane is the floor")
+    ("svm", po::value(&svm_file)->value_name("FILE"), "PCL-format HOG SVM instead of OpenCV's default people detector")
+    ("set", po::value(&settings)->value_name("STAGE.KEY=V")->composing(),
+     "override one parameter of STAGE (voxel_filter, people_detector, tracker); an unknown key or an invalid "
+     "value is an error (exit 2)")
+    ("detections", po::value(&detections_path)->value_name("FILE"),
+     "also write every detection: frame, x, y, height, confidence, evidence, box (4), fully_visible")
+    ("quiet", po::bool_switch(&quiet), "no warnings or progress on stderr");
+  command_line.positional("bag", &bag_path);
+  command_line.parse(argc, argv);
+  if (bag_path.empty())
+    command_line.usageError("no bag given");
+  std::set<std::string> cameras;
+  for (const std::string& name : camera_names)
+    cameras.insert("/" + name);
+  std::map<std::string, std::map<std::string, std::string>> overrides;
+  for (const std::string& kv : settings)
   {
-    const std::string arg = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc)
-      {
-        std::cerr << "track_bag: " << arg << " needs a value\n" << kUsage;
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (arg == "--out")
-      out_path = next();
-    else if (arg == "--config")
-      config_dir = next();
-    else if (arg == "--camera")
-      cameras.insert("/" + next());
-    else if (arg == "--fixed-frame")
-      fixed_frame = next();
-    else if (arg == "--base-frame")
-      base_frame = next();
-    else if (arg == "--svm")
-      svm_file = next();
-    else if (arg == "--quiet")
-      quiet = true;
-    else if (arg == "--detections")
-      detections_path = next();
-    else if (arg == "--set")
+    const size_t dot = kv.find('.'), eq = kv.find('=');
+    if (dot == std::string::npos || eq == std::string::npos || eq < dot)
     {
-      const std::string kv = next();
-      const size_t dot = kv.find('.'), eq = kv.find('=');
-      if (dot == std::string::npos || eq == std::string::npos || eq < dot)
-      {
-        std::cerr << "track_bag: --set takes STAGE.KEY=VALUE, got '" << kv << "'\n";
-        return 2;
-      }
-      overrides[kv.substr(0, dot)][kv.substr(dot + 1, eq - dot - 1)] = kv.substr(eq + 1);
-    }
-    else if (arg == "-h" || arg == "--help")
-    {
-      std::cout << kUsage << kHelp;
-      return 0;
-    }
-    else if (!arg.empty() && arg[0] == '-')
-    {
-      std::cerr << "track_bag: unknown option " << arg << "\n" << kUsage;
+      std::cerr << "track_bag: --set takes STAGE.KEY=VALUE, got '" << kv << "'\n";
       return 2;
     }
-    else if (bag_path.empty())
-      bag_path = arg;
-    else
-    {
-      std::cerr << "track_bag: more than one bag given\n" << kUsage;
-      return 2;
-    }
-  }
-  if (bag_path.empty() || out_path.empty())
-  {
-    std::cerr << kUsage;
-    return 2;
+    overrides[kv.substr(0, dot)][kv.substr(dot + 1, eq - dot - 1)] = kv.substr(eq + 1);
   }
 
   // --svm is people_detector.svm_file, given before the parameters are read so that the default

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "rgbd_people_tracking/common/command_line.h"
 #include "rgbd_people_tracking/detection/cloud_io.h"
 #include "rgbd_people_tracking/detection/ground_plane_estimator.h"
 #include "rgbd_people_tracking/detection/hog_classifier.h"
@@ -28,19 +29,14 @@ using Clock = std::chrono::steady_clock;
 using PclPoint = pcl::PointXYZRGBA;
 using PclCloud = pcl::PointCloud<PclPoint>;
 
-const char* const kUsage =
-    "usage: benchmark_detector [--pcd FILE] [--svm FILE] [--ground a,b,c,d] [--repeat N]\n"
+const char* const kUsage = "usage: benchmark_detector [--pcd FILE] [--svm FILE] [--ground a,b,c,d] [--repeat N]\n";
+const char* const kAbout =
     "  Times our people detector per stage and PCL 1.13's GroundBasedPeopleDetectionApp on the\n"
     "  same frames (the cloud at VGA, and subsampled by 2 and 4 for QVGA and QQVGA), with the\n"
     "  same parameters: voxel 0.06 m, depth 0.5-9 m, height 1.3-2.3 m, width 0.1-8 m, PCL's SVM,\n"
     "  confidence > -1.5; single-threaded. Prints markdown tables (medians, milliseconds). On the VGA\n"
     "  frame also the detection path from images: the voxels straight from the frame's registered\n"
-    "  depth image (16UC1 mm) and RGB image, without the XYZRGB cloud, in the same interleaved runs.\n"
-    "  --pcd     organized XYZRGB cloud (default: $RGBD_PT_SHARED_DATA/five_people.pcd,\n"
-    "            else ../shared/data/five_people.pcd)\n"
-    "  --svm     PCL-format SVM (default: trainedLinearSVMForPeopleDetectionWithHOG.yaml beside the cloud)\n"
-    "  --ground  floor plane in the camera frame (default: five_people.pcd's, else estimated)\n"
-    "  --repeat  timed runs per frame and detector (default 30)\n";
+    "  depth image (16UC1 mm) and RGB image, without the XYZRGB cloud, in the same interleaved runs.\n";
 
 double median(std::vector<double> v)
 {
@@ -68,21 +64,6 @@ std::string fixed(double v, int digits = 2)
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << v;
   return s.str();
-}
-
-bool parseList(const std::string& text, std::vector<double>& out)
-{
-  out.clear();
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ','))
-  {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v)) return false;
-    out.push_back(v);
-  }
-  return true;
 }
 
 std::string dataDir()
@@ -136,56 +117,23 @@ bool samePeople(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::
 
 int main(int argc, char** argv)
 {
-  std::string pcd_path, svm_path;
+  std::string pcd_path, svm_path, ground_text;
   std::vector<double> ground_values;
   int repeat = 30;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string arg = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc)
-      {
-        std::cerr << "benchmark_detector: " << name << " needs a value\n" << kUsage;
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (arg == "-h" || arg == "--help")
-    {
-      std::cout << kUsage;
-      return 0;
-    }
-    else if (arg == "--pcd")
-      pcd_path = value("--pcd");
-    else if (arg == "--svm")
-      svm_path = value("--svm");
-    else if (arg == "--ground")
-    {
-      const std::string text = value("--ground");
-      if (!parseList(text, ground_values) || ground_values.size() != 4)
-      {
-        std::cerr << "benchmark_detector: --ground needs four comma-separated numbers a,b,c,d, got '" << text << "'\n";
-        return 2;
-      }
-    }
-    else if (arg == "--repeat")
-    {
-      const std::string text = value("--repeat");
-      char* end = nullptr;
-      const long n = std::strtol(text.c_str(), &end, 10);
-      if (text.empty() || *end != '\0' || n < 1 || n > 100000)
-      {
-        std::cerr << "benchmark_detector: --repeat needs a whole number from 1 to 100000, got '" << text << "'\n";
-        return 2;
-      }
-      repeat = int(n);
-    }
-    else
-    {
-      std::cerr << "benchmark_detector: unknown argument '" << arg << "'\n" << kUsage;
-      return 2;
-    }
-  }
+  CommandLine command_line("benchmark_detector", kUsage, kAbout);
+  command_line.options.add_options()
+    ("pcd", po::value(&pcd_path)->value_name("FILE"),
+     "organized XYZRGB cloud (default: $RGBD_PT_SHARED_DATA/five_people.pcd, else ../shared/data/five_people.pcd)")
+    ("svm", po::value(&svm_path)->value_name("FILE"),
+     "PCL-format SVM (default: trainedLinearSVMForPeopleDetectionWithHOG.yaml beside the cloud)")
+    ("ground", po::value(&ground_text)->value_name("a,b,c,d"),
+     "floor plane in the camera frame (default: five_people.pcd's, else estimated)")
+    ("repeat", po::value(&repeat)->value_name("N")->default_value(30), "timed runs per frame and detector");
+  const po::variables_map given = command_line.parse(argc, argv);
+  if (given.count("ground"))
+    ground_values = command_line.numbers("--ground", ground_text, 4, "a,b,c,d");
+  if (repeat < 1 || repeat > 100000)
+    command_line.usageError("--repeat needs a whole number from 1 to 100000, got " + std::to_string(repeat));
   if (pcd_path.empty()) pcd_path = dataDir() + "/five_people.pcd";
   if (svm_path.empty()) svm_path = directoryOf(pcd_path) + "/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
 

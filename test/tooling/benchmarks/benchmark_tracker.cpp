@@ -24,6 +24,7 @@
 #include <sched.h>
 #endif
 
+#include "rgbd_people_tracking/common/command_line.h"
 #include "rgbd_people_tracking/tracking/tracker.h"
 
 using namespace rgbd_people_tracking;
@@ -126,67 +127,39 @@ double percentile(std::vector<double> values, double fraction)
   return values[index];
 }
 
-std::vector<int> parseList(const std::string& text)
-{
-  std::vector<int> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ','))
-    if (!item.empty())
-      values.push_back(std::atoi(item.c_str()));
-  return values;
-}
-
 const char* kUsage =
     "usage: benchmark_tracker [--people 1,5,10,50] [--frames 900] [--appearance-weight W]\n"
     "                         [--weak-classifiers N] [--selectors N]\n";
-const char* kHelp =
+const char* kAbout =
     "\nTimes the tracker's per-frame update (Tracker::processFrame + Tracker::tracks) on one core against\n"
     "the number of people in view, on random walks seen by a simulated 30 Hz sensor, and prints a\n"
-    "markdown table of the median and 95th percentile (thread CPU time and wall-clock microseconds).\n\n"
-    "  --people LIST           comma-separated people counts, one table row each (default 1,5,10,50)\n"
-    "  --frames N              frames per row, 30 per second; the first second is not timed (default 900)\n"
-    "  --appearance-weight W   tracker appearance_weight; 0 switches the AdaBoost classifiers off (default 1)\n"
-    "  --weak-classifiers N    adaboost_weak_classifiers, the pool size per track (default 50)\n"
-    "  --selectors N           adaboost_selectors per track (default 10)\n";
-
-void usage() { std::fputs(kUsage, stderr); }
+    "markdown table of the median and 95th percentile (thread CPU time and wall-clock microseconds).\n";
 }  // namespace
 
 int main(int argc, char** argv)
 {
-  std::vector<int> people_counts = {1, 5, 10, 50};
+  std::vector<int> people_counts;
+  std::string people_text;
   int frames = 900;
   TrackerParams params;
-  for (int i = 1; i < argc; ++i)
+  CommandLine command_line("benchmark_tracker", kUsage, kAbout);
+  command_line.options.add_options()
+    ("people", po::value(&people_text)->value_name("LIST")->default_value("1,5,10,50"),
+     "comma-separated people counts, one table row each")
+    ("frames", po::value(&frames)->value_name("N")->default_value(900),
+     "frames per row, 30 per second; the first second is not timed")
+    ("appearance-weight", po::value(&params.appearance_weight)->value_name("W")->default_value(1.0),
+     "tracker appearance_weight; 0 switches the AdaBoost classifiers off")
+    ("weak-classifiers", po::value(&params.adaboost_weak_classifiers)->value_name("N")->default_value(50),
+     "adaboost_weak_classifiers, the pool size per track")
+    ("selectors", po::value(&params.adaboost_selectors)->value_name("N")->default_value(10),
+     "adaboost_selectors per track");
+  command_line.parse(argc, argv);
+  for (const double count : command_line.numbers("--people", people_text, 0, "LIST"))
   {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help")
-    {
-      std::printf("%s%s", kUsage, kHelp);
-      return 0;
-    }
-    if (i + 1 >= argc)
-    {
-      usage();
-      return 2;
-    }
-    const std::string value = argv[++i];
-    if (arg == "--people")
-      people_counts = parseList(value);
-    else if (arg == "--frames")
-      frames = std::atoi(value.c_str());
-    else if (arg == "--appearance-weight")
-      params.appearance_weight = std::atof(value.c_str());
-    else if (arg == "--weak-classifiers")
-      params.adaboost_weak_classifiers = std::atoi(value.c_str());
-    else if (arg == "--selectors")
-      params.adaboost_selectors = std::atoi(value.c_str());
-    else
-    {
-      usage();
-      return 2;
-    }
+    if (count < 1 || count != std::floor(count))
+      command_line.usageError("--people needs whole numbers of at least 1, got '" + people_text + "'");
+    people_counts.push_back(static_cast<int>(count));
   }
   const int warmup = static_cast<int>(kRate);
   if (frames <= warmup || people_counts.empty())
