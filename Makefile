@@ -76,8 +76,9 @@ lint: deps
 
 .PHONY: lint-only
 lint-only:
-	@echo "flake8 (setup.cfg)"
+	@echo "flake8 (setup.cfg) and clang-format (.clang-format)"
 	"$(VENV)/bin/python" -m flake8 && echo "flake8: no problems"
+	find src include test \( -name '*.cpp' -o -name '*.h' \) -print0 | xargs -0 clang-format --dry-run --Werror && echo "clang-format: no problems"
 
 unit: deps
 	@export PATH="$(VENV)/bin:/usr/bin:$$PATH" PYTHONDONTWRITEBYTECODE=1

@@ -36,7 +36,8 @@ bool buildCellIndex(const std::vector<Eigen::Vector3f>& points, float cell, Cell
   const Eigen::Vector3f extent = (hi - lo) * index.inv_cell;
   const double cells = (double(extent.x()) + 1) * (double(extent.y()) + 1) * (double(extent.z()) + 1);
   // A sparse cloud spread over a huge volume would need a huge grid: use the hash fallback.
-  if (!(cells < 4.0e6) || cells > 64.0 * double(points.size()) + 1e5) return false;
+  if (!(cells < 4.0e6) || cells > 64.0 * double(points.size()) + 1e5)
+    return false;
   index.nx = int(extent.x()) + 1;
   index.ny = int(extent.y()) + 1;
   index.nz = int(extent.z()) + 1;
@@ -51,10 +52,12 @@ bool buildCellIndex(const std::vector<Eigen::Vector3f>& points, float cell, Cell
     index.cell_of_point[i] = c;
     ++index.cell_start[c + 1];
   }
-  for (std::size_t c = 0; c < n_cells; ++c) index.cell_start[c + 1] += index.cell_start[c];
+  for (std::size_t c = 0; c < n_cells; ++c)
+    index.cell_start[c + 1] += index.cell_start[c];
   index.sorted_points.resize(points.size());
   std::vector<int> fill(index.cell_start.begin(), index.cell_start.end() - 1);
-  for (std::size_t i = 0; i < points.size(); ++i) index.sorted_points[fill[index.cell_of_point[i]]++] = int(i);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    index.sorted_points[fill[index.cell_of_point[i]]++] = int(i);
   return true;
 }
 
@@ -63,7 +66,8 @@ std::vector<std::vector<int>> finish(std::vector<std::vector<int>> clusters, int
   std::vector<std::vector<int>> kept;
   for (auto& c : clusters)
   {
-    if (int(c.size()) < min_size || int(c.size()) > max_size) continue;
+    if (int(c.size()) < min_size || int(c.size()) > max_size)
+      continue;
     std::sort(c.begin(), c.end());
     kept.push_back(std::move(c));
   }
@@ -92,7 +96,8 @@ std::vector<std::vector<int>> clusterWithHash(const std::vector<Eigen::Vector3f>
   std::vector<std::vector<int>> clusters;
   for (std::size_t seed = 0; seed < points.size(); ++seed)
   {
-    if (visited[seed]) continue;
+    if (visited[seed])
+      continue;
     std::vector<int> cluster{int(seed)};
     visited[seed] = 1;
     for (std::size_t head = 0; head < cluster.size(); ++head)
@@ -104,7 +109,8 @@ std::vector<std::vector<int>> clusterWithHash(const std::vector<Eigen::Vector3f>
           for (int dx = -1; dx <= 1; ++dx)
           {
             const auto it = cells.find(key(c.x() + dx, c.y() + dy, c.z() + dz));
-            if (it == cells.end()) continue;
+            if (it == cells.end())
+              continue;
             for (int j : it->second)
               if (!visited[j] && (points[j] - points[i]).squaredNorm() <= tol2)
               {
@@ -123,7 +129,8 @@ class DisjointSets
 public:
   explicit DisjointSets(std::size_t n) : parent_(n), size_(n, 1)
   {
-    for (std::size_t i = 0; i < n; ++i) parent_[i] = int(i);
+    for (std::size_t i = 0; i < n; ++i)
+      parent_[i] = int(i);
   }
   int find(int i)
   {
@@ -138,8 +145,10 @@ public:
   {
     a = find(a);
     b = find(b);
-    if (a == b) return;
-    if (size_[a] < size_[b]) std::swap(a, b);
+    if (a == b)
+      return;
+    if (size_[a] < size_[b])
+      std::swap(a, b);
     parent_[b] = a;
     size_[a] += size_[b];
   }
@@ -153,9 +162,11 @@ private:
 std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3f>& points, float tolerance,
                                                 int min_size, int max_size)
 {
-  if (points.empty() || !(tolerance > 0.0f)) return {};
+  if (points.empty() || !(tolerance > 0.0f))
+    return {};
   CellIndex index;
-  if (!buildCellIndex(points, tolerance, index)) return finish(clusterWithHash(points, tolerance), min_size, max_size);
+  if (!buildCellIndex(points, tolerance, index))
+    return finish(clusterWithHash(points, tolerance), min_size, max_size);
 
   // The points copied in cell order, so each cell's points are contiguous in memory.
   const std::size_t n = points.size();
@@ -172,14 +183,15 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
   // Every pair of points closer than the tolerance lies in one cell or in two adjacent ones:
   // each cell is paired with itself and with the 13 neighbours "after" it, so each pair of
   // cells is visited once, for all the points they hold.
-  static const int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
-                                      {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
+  static const int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
+                                      {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
                                       {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
   // Within one cell (same range twice) each pair once; between two cells all pairs. The close
   // partners are collected without a branch (a quarter of the tests succeed, at random), then
   // joined.
   std::vector<int> close(n);
-  auto linkRanges = [&](int a_begin, int a_end, int b_begin, int b_end) {
+  auto linkRanges = [&](int a_begin, int a_end, int b_begin, int b_end)
+  {
     const bool same_cell = a_begin == b_begin;
     for (int a = a_begin; a < a_end; ++a)
     {
@@ -191,7 +203,8 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
         close[found] = b;
         found += dx * dx + dy * dy + dz * dz <= tol2;
       }
-      for (int k = 0; k < found; ++k) sets.unite(a, close[k]);
+      for (int k = 0; k < found; ++k)
+        sets.unite(a, close[k]);
     }
   };
   const int nx = index.nx, ny = index.ny, nz = index.nz;
@@ -201,15 +214,18 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
       {
         const int cell = index.cellOf(cx, cy, cz);
         const int begin = index.cell_start[cell], end = index.cell_start[cell + 1];
-        if (begin == end) continue;
+        if (begin == end)
+          continue;
         linkRanges(begin, end, begin, end);
         for (const auto& d : kForward)
         {
           const int x = cx + d[0], y = cy + d[1], z = cz + d[2];
-          if (x < 0 || y < 0 || x >= nx || y >= ny || z >= nz) continue;
+          if (x < 0 || y < 0 || x >= nx || y >= ny || z >= nz)
+            continue;
           const int other = index.cellOf(x, y, z);
           const int other_begin = index.cell_start[other], other_end = index.cell_start[other + 1];
-          if (other_begin != other_end) linkRanges(begin, end, other_begin, other_end);
+          if (other_begin != other_end)
+            linkRanges(begin, end, other_begin, other_end);
         }
       }
 

@@ -19,7 +19,8 @@ GroundFrame::GroundFrame(const GroundPlane& plane)
   forward = up.cross(lateral).normalized();
 }
 
-PersonCluster makePersonCluster(const std::vector<FloorPoint>& points, std::vector<int> indices, const GroundFrame& frame)
+PersonCluster makePersonCluster(const std::vector<FloorPoint>& points, std::vector<int> indices,
+                                const GroundFrame& frame)
 {
   PersonCluster c;
   c.indices = std::move(indices);
@@ -76,19 +77,23 @@ std::vector<int> headsOf(const std::vector<FloorPoint>& points, const PersonClus
       bucket_point[b] = i;
     }
   }
-  if (n_bins < 2) return {};
+  if (n_bins < 2)
+    return {};
 
   // Local maxima, kept sorted by decreasing height; a plateau counts once, at its middle.
   std::vector<int> maxima;  // bucket indices
-  auto insertSorted = [&](int value_bucket, int stored_bucket) {
+  auto insertSorted = [&](int value_bucket, int stored_bucket)
+  {
     std::size_t t = 0;
-    while (t < maxima.size() && buckets[value_bucket] < buckets[maxima[t]]) ++t;
+    while (t < maxima.size() && buckets[value_bucket] < buckets[maxima[t]])
+      ++t;
     maxima.insert(maxima.begin() + t, stored_bucket);
   };
   const int size = int(n_bins);
   int left = buckets[0];
   int offset = 0;
-  if (buckets[0] > buckets[1]) maxima.push_back(0);
+  if (buckets[0] > buckets[1])
+    maxima.push_back(0);
   int i = 1;
   while (i < size - 1)
   {
@@ -114,21 +119,25 @@ std::vector<int> headsOf(const std::vector<FloorPoint>& points, const PersonClus
       ++i;
     }
   }
-  if (buckets[size - 1] > left) insertSorted(size - 1, std::min(size - 1, i - int(offset / 2.0f + 0.5f)));
+  if (buckets[size - 1] > left)
+    insertSorted(size - 1, std::min(size - 1, i - int(offset / 2.0f + 0.5f)));
 
   // Drop maxima too close on the floor to any higher maximum (PCL compares with all of them).
   std::vector<int> heads;
   for (std::size_t m = 0; m < maxima.size(); ++m)
   {
     const int p = bucket_point[maxima[m]];
-    if (p < 0) continue;
+    if (p < 0)
+      continue;
     bool good = true;
     for (std::size_t k = 0; k < m && good; ++k)
     {
       const int q = bucket_point[maxima[k]];
-      if (q >= 0 && (points[p].floor - points[q].floor).norm() < min_distance) good = false;
+      if (q >= 0 && (points[p].floor - points[q].floor).norm() < min_distance)
+        good = false;
     }
-    if (good) heads.push_back(p);
+    if (good)
+      heads.push_back(p);
   }
   return heads;
 }
@@ -151,7 +160,8 @@ void splitAmongHeads(const std::vector<FloorPoint>& points, const PersonCluster&
     }
   }
   for (auto& m : members)
-    if (int(m.size()) > params.min_points) out.push_back(makePersonCluster(points, std::move(m), frame));
+    if (int(m.size()) > params.min_points)
+      out.push_back(makePersonCluster(points, std::move(m), frame));
 }
 
 // PCL's mergeClustersCloseInFloorCoordinates (one level: i absorbs its unused close followers).
@@ -162,13 +172,15 @@ std::vector<PersonCluster> mergeCloseOnFloor(const std::vector<FloorPoint>& poin
   std::vector<std::vector<std::size_t>> connected(n);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j)
-      if ((clusters[i].floor_position - clusters[j].floor_position).norm() < merge_distance) connected[i].push_back(j);
+      if ((clusters[i].floor_position - clusters[j].floor_position).norm() < merge_distance)
+        connected[i].push_back(j);
 
   std::vector<char> used(n, 0);
   std::vector<PersonCluster> out;
   for (std::size_t i = 0; i < n; ++i)
   {
-    if (used[i]) continue;
+    if (used[i])
+      continue;
     used[i] = 1;
     if (connected[i].empty())
     {
@@ -178,7 +190,8 @@ std::vector<PersonCluster> mergeCloseOnFloor(const std::vector<FloorPoint>& poin
     std::vector<int> indices = clusters[i].indices;
     for (std::size_t j : connected[i])
     {
-      if (used[j]) continue;
+      if (used[j])
+        continue;
       used[j] = 1;
       indices.insert(indices.end(), clusters[j].indices.begin(), clusters[j].indices.end());
     }
@@ -195,9 +208,11 @@ std::vector<PersonCluster> headBasedSubclustering(const std::vector<FloorPoint>&
   std::vector<PersonCluster> person_clusters;
   for (const auto& indices : clusters)
   {
-    if (indices.empty()) continue;
+    if (indices.empty())
+      continue;
     PersonCluster c = makePersonCluster(points, indices, frame);
-    if (c.height <= params.max_height) person_clusters.push_back(std::move(c));
+    if (c.height <= params.max_height)
+      person_clusters.push_back(std::move(c));
   }
   person_clusters = mergeCloseOnFloor(points, std::move(person_clusters), frame, params.merge_distance);
 
@@ -205,7 +220,8 @@ std::vector<PersonCluster> headBasedSubclustering(const std::vector<FloorPoint>&
   const int min_points_to_split = int(float(params.min_points) * 1.5f);
   for (auto& c : person_clusters)
   {
-    if (!(c.height > params.min_height && c.height < params.max_height)) continue;
+    if (!(c.height > params.min_height && c.height < params.max_height))
+      continue;
     if (c.size() > min_points_to_split)
     {
       const std::vector<int> heads = headsOf(points, c, params.bin_size, params.heads_minimum_distance);

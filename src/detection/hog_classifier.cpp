@@ -48,14 +48,13 @@ cv::Mat pclResize(const cv::Mat& source, const cv::Rect& box, int width, int hei
     c.ceil_col = cc >= 0 && cc < source.cols ? cc : -1;
   }
   auto row = [&](int r) { return r >= 0 && r < source.rows ? source.ptr<unsigned char>(r) : nullptr; };
-  auto pixel = [](const unsigned char* row_ptr, int col) {
-    return row_ptr && col >= 0 ? row_ptr + 3 * col : kBlack;
-  };
+  auto pixel = [](const unsigned char* row_ptr, int col) { return row_ptr && col >= 0 ? row_ptr + 3 * col : kBlack; };
   for (int i = 0; i < height; i++)
   {
     const float a0 = inv1 * float(i);
     const int c1 = int(std::ceil(a0)), f1 = int(std::floor(a0));
-    if (f1 < 0 || c1 < 0 || f1 >= box.height || c1 >= box.height) continue;
+    if (f1 < 0 || c1 < 0 || f1 >= box.height || c1 >= box.height)
+      continue;
     const float w1 = a0 - float(f1);
     const unsigned char* row_c1 = row(c1 + box.y);
     const unsigned char* row_f1 = row(f1 + box.y);
@@ -63,7 +62,8 @@ cv::Mat pclResize(const cv::Mat& source, const cv::Rect& box, int width, int hei
     for (int j = 0; j < width; j++)
     {
       const Column& c = columns[j];
-      if (!c.valid) continue;
+      if (!c.valid)
+        continue;
       const float w2 = c.w2;
       const unsigned char* g1 = pixel(row_c1, c.floor_col);
       const unsigned char* g3 = pixel(row_f1, c.floor_col);
@@ -95,7 +95,8 @@ std::vector<AreaTap> areaTaps(int offset, int length, int out_length, int limit)
     for (int j = int(std::floor(a)); j < int(std::ceil(b)); ++j)
     {
       const double w = (std::min(b, j + 1.0) - std::max(a, double(j))) / scale;
-      if (w > 1e-7) taps.push_back({o, std::clamp(offset + j, 0, limit - 1), float(w)});
+      if (w > 1e-7)
+        taps.push_back({o, std::clamp(offset + j, 0, limit - 1), float(w)});
     }
   }
   return taps;
@@ -111,7 +112,8 @@ void completeBySymmetry(cv::Mat& source, cv::Rect& window)
   // Column x mirrors to 2 * axis - 1 - x: the window's first column to its last.
   const int axis = window.x + window.width / 2;
   const bool cut = window.x < 0 || window.x + window.width > source.cols;
-  if (!cut || axis < 0 || axis >= source.cols) return;
+  if (!cut || axis < 0 || axis >= source.cols)
+    return;
   const int first = std::min(window.x, 0), last = std::max(window.x + window.width, source.cols);
   cv::Mat completed(source.rows, last - first, source.type());
   for (int x = first; x < last; ++x)
@@ -147,7 +149,8 @@ cv::Mat areaResize(const cv::Mat& source, const cv::Rect& box, int width, int he
     {
       const unsigned char* src = source.ptr<unsigned char>(rows[r].src) + first_col * 3;
       const float w = rows[r].weight;
-      for (int k = 0; k < span; ++k) acc[k] += w * float(src[k]);
+      for (int k = 0; k < span; ++k)
+        acc[k] += w * float(src[k]);
     }
     std::fill(out_row.begin(), out_row.end(), 0.0f);
     for (const AreaTap& t : cols)
@@ -159,7 +162,8 @@ cv::Mat areaResize(const cv::Mat& source, const cv::Rect& box, int width, int he
       o[2] += t.weight * a[2];
     }
     unsigned char* out = output.ptr<unsigned char>(y);
-    for (int k = 0; k < width * 3; ++k) out[k] = cv::saturate_cast<unsigned char>(out_row[k]);
+    for (int k = 0; k < width * 3; ++k)
+      out[k] = cv::saturate_cast<unsigned char>(out_row[k]);
   }
   return output;
 }
@@ -183,7 +187,8 @@ cv::Rect rotateRect(const cv::Rect& r, ImageRotation rotation, int width, int he
 int pclHogDescriptorSize(int window_width, int window_height)
 {
   const int cells_x = window_width / kPclHogCell - 2, cells_y = window_height / kPclHogCell - 2;
-  if (cells_x <= 0 || cells_y <= 0) return 0;
+  if (cells_x <= 0 || cells_y <= 0)
+    return 0;
   return cells_x * cells_y * kPclHogOrientations * 4;
 }
 
@@ -201,9 +206,9 @@ PclSvmModel loadPclSvmYaml(const std::string& path)
     if (model.window_width < 3 * kPclHogCell || model.window_height < 3 * kPclHogCell ||
         model.window_width % kPclHogCell || model.window_height % kPclHogCell)
       throw std::runtime_error(path + " line " + std::to_string(line) + ": the window must be a multiple of " +
-                               std::to_string(kPclHogCell) + " pixels and at least " +
-                               std::to_string(3 * kPclHogCell) + " each way, got " +
-                               std::to_string(model.window_width) + "x" + std::to_string(model.window_height));
+                               std::to_string(kPclHogCell) + " pixels and at least " + std::to_string(3 * kPclHogCell) +
+                               " each way, got " + std::to_string(model.window_width) + "x" +
+                               std::to_string(model.window_height));
     const int expected = pclHogDescriptorSize(model.window_width, model.window_height);
     if (int(weights.size()) != expected)
       throw std::runtime_error(path + " line " + std::to_string(yaml.line("weights")) + ": `weights` has " +
@@ -303,8 +308,10 @@ double HogClassifier::score(const cv::Mat& bgr, const Eigen::Vector2f& top_px, c
   const float pixel_height = bottom.y() - top.y();
   const ImageBox upright = personWindow(pixel_height, centre.x(), centre.y(), window_width_, window_height_);
   const ImageBox in_image = unrotateBox(upright, rotation, bgr.cols, bgr.rows);
-  if (window) *window = in_image;
-  if (!(pixel_height > 0.0f) || upright.empty()) return std::numeric_limits<double>::quiet_NaN();
+  if (window)
+    *window = in_image;
+  if (!(pixel_height > 0.0f) || upright.empty())
+    return std::numeric_limits<double>::quiet_NaN();
   return scoreWindow(prepareWindow(bgr, in_image, rotation));
 }
 
@@ -314,14 +321,16 @@ cv::Mat HogClassifier::prepareWindow(const cv::Mat& bgr, const ImageBox& box, Im
   // for OpenCV's detector (a black border reads as a strong edge to it).
   const cv::Rect wanted(box.x, box.y, box.width, box.height);
   const cv::Rect inside = wanted & cv::Rect(0, 0, bgr.cols, bgr.rows);
-  if (inside.area() == 0) return cv::Mat(window_height_, window_width_, CV_8UC3, cv::Scalar::all(0));
+  if (inside.area() == 0)
+    return cv::Mat(window_height_, window_width_, CV_8UC3, cv::Scalar::all(0));
   cv::Mat source = bgr(inside);
   cv::Rect window(wanted.x - inside.x, wanted.y - inside.y, wanted.width, wanted.height);
   if (rotation != ImageRotation::kNone)
   {
     cv::Mat turned;
-    cv::rotate(source, turned,
-               rotation == ImageRotation::kCounterClockwise90 ? cv::ROTATE_90_COUNTERCLOCKWISE : cv::ROTATE_90_CLOCKWISE);
+    cv::rotate(
+        source, turned,
+        rotation == ImageRotation::kCounterClockwise90 ? cv::ROTATE_90_COUNTERCLOCKWISE : cv::ROTATE_90_CLOCKWISE);
     window = rotateRect(window, rotation, source.cols, source.rows);
     source = turned;
   }
@@ -334,11 +343,13 @@ cv::Mat HogClassifier::prepareWindow(const cv::Mat& bgr, const ImageBox& box, Im
 
 double HogClassifier::scoreWindow(const cv::Mat& prepared) const
 {
-  if (usesPclSvm()) return scorePclWindow(prepared);
+  if (usesPclSvm())
+    return scorePclWindow(prepared);
   std::vector<float> descriptor;
   opencv_hog_.compute(prepared, descriptor);
   double s = opencv_weights_.back();
-  for (std::size_t i = 0; i < descriptor.size(); ++i) s += double(descriptor[i]) * opencv_weights_[i];
+  for (std::size_t i = 0; i < descriptor.size(); ++i)
+    s += double(descriptor[i]) * opencv_weights_[i];
   return s;
 }
 
@@ -361,7 +372,8 @@ double HogClassifier::scorePclWindow(const cv::Mat& prepared) const
   pcl::people::HOG hog;
   hog.compute(image.data(), h, w, 3, kPclHogCell, kPclHogOrientations, true, descriptor.data());
   double confidence = 0.0;
-  for (std::size_t i = 0; i < descriptor.size(); ++i) confidence += pcl_svm_.weights[i] * descriptor[i];
+  for (std::size_t i = 0; i < descriptor.size(); ++i)
+    confidence += pcl_svm_.weights[i] * descriptor[i];
   return confidence - pcl_svm_.bias;
 }
 }  // namespace rgbd_people_tracking

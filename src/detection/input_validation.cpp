@@ -14,12 +14,12 @@ InputProblem problem(const std::string& kind, const Parts&... parts)
 {
   std::ostringstream detail;
   (detail << ... << parts);
-  return InputProblem{ kind, detail.str() };
+  return InputProblem{kind, detail.str()};
 }
 
 const char* fieldTypeName(uint8_t datatype)
 {
-  static const char* names[] = { "unknown", "INT8", "UINT8", "INT16", "UINT16", "INT32", "UINT32", "FLOAT32", "FLOAT64" };
+  static const char* names[] = {"unknown", "INT8", "UINT8", "INT16", "UINT16", "INT32", "UINT32", "FLOAT32", "FLOAT64"};
   return datatype <= 8 ? names[datatype] : names[0];
 }
 }  // namespace
@@ -73,7 +73,7 @@ InputCheck checkCloudLayout(const CloudLayout& c, uint64_t max_points)
   if (c.is_bigendian != hostIsBigEndian())
     return problem("cloud byte order", "is_bigendian is ", c.is_bigendian ? "true" : "false",
                    ", the host's byte order is the other");
-  bool has_xyz[3] = { false, false, false };
+  bool has_xyz[3] = {false, false, false};
   for (const CloudFieldLayout& f : c.fields)
   {
     const uint32_t size = fieldTypeSize(f.datatype);
@@ -81,8 +81,8 @@ InputCheck checkCloudLayout(const CloudLayout& c, uint64_t max_points)
       return problem("cloud field datatype", "field '", f.name, "' has unknown datatype ", int(f.datatype));
     const uint64_t end = uint64_t(f.offset) + uint64_t(size) * f.count;
     if (end > c.point_step)
-      return problem("cloud field outside point", "field '", f.name, "' (offset ", f.offset, ", ", f.count, " x ",
-                     size, " bytes) ends at byte ", end, ", past point_step ", c.point_step);
+      return problem("cloud field outside point", "field '", f.name, "' (offset ", f.offset, ", ", f.count, " x ", size,
+                     " bytes) ends at byte ", end, ", past point_step ", c.point_step);
     const bool coordinate = f.name.size() == 1 && f.name[0] >= 'x' && f.name[0] <= 'z';
     if (coordinate)
     {
@@ -132,8 +132,8 @@ InputCheck checkCameraInfo(const CameraInfoLayout& info, uint64_t max_pixels)
   if (!(fx > 0.0 && fy > 0.0 && fx < 1e5 && fy < 1e5))
     return problem("camera_info focal length", "fx ", fx, ", fy ", fy, " (must be in (0, 1e5) px)");
   if (cx < 0.0 || cx > info.width || cy < 0.0 || cy > info.height)
-    return problem("camera_info principal point", "cx ", cx, ", cy ", cy, " outside the ", info.width, "x",
-                   info.height, " image");
+    return problem("camera_info principal point", "cx ", cx, ", cy ", cy, " outside the ", info.width, "x", info.height,
+                   " image");
   if (info.K[3] != 0.0 || info.K[6] != 0.0 || info.K[7] != 0.0 || info.K[8] != 1.0)
     return problem("camera_info K", "K is not of the form [fx s cx; 0 fy cy; 0 0 1]");
   return std::nullopt;
@@ -175,7 +175,7 @@ bool RefusalLog::refuse(const std::string& input, const std::string& kind, doubl
   std::lock_guard<std::mutex> lock(mutex_);
   ++total_;
   ++by_input_[input];
-  return kinds_.allow({ input, kind }, report_interval_, now, suppressed);
+  return kinds_.allow({input, kind}, report_interval_, now, suppressed);
 }
 
 std::map<std::string, long> RefusalLog::refusalsByInput() const

@@ -43,14 +43,16 @@ bool isBlack(const cv::Mat& bgr)
     const unsigned char* p = bgr.ptr<unsigned char>(r);
     const int n = bgr.cols * bgr.channels();
     for (int i = 0; i < n; ++i)
-      if (p[i]) return false;
+      if (p[i])
+        return false;
   }
   return true;
 }
 
 bool project(const CameraIntrinsics& k, const Eigen::Vector3f& p, Eigen::Vector2f& px)
 {
-  if (!(p.z() > 1e-3f)) return false;
+  if (!(p.z() > 1e-3f))
+    return false;
   px = Eigen::Vector2f(float(k.fx * p.x() / p.z() + k.cx), float(k.fy * p.y() / p.z() + k.cy));
   return px.allFinite();
 }
@@ -72,7 +74,8 @@ bool floatsInView(const PersonCluster& cluster, const std::vector<FloorPoint>& p
                   const std::vector<Eigen::Vector3f>& floor_points, const GroundFrame& frame)
 {
   const float distance = cluster.floor_position.norm();  // the sensor stands at floor (0, 0)
-  if (!(distance > kStripFar)) return false;
+  if (!(distance > kStripFar))
+    return false;
   const Eigen::Vector2f along = cluster.floor_position / distance;
   const Eigen::Vector2f across(-along.y(), along.x());
   float leg_min = std::numeric_limits<float>::max(), leg_max = std::numeric_limits<float>::lowest();
@@ -83,7 +86,8 @@ bool floatsInView(const PersonCluster& cluster, const std::vector<FloorPoint>& p
       leg_min = std::min(leg_min, x);
       leg_max = std::max(leg_max, x);
     }
-  if (leg_max - leg_min >= kMinLegsWidth) return false;
+  if (leg_max - leg_min >= kMinLegsWidth)
+    return false;
   const float centre_across = across.dot(cluster.floor_position);
   int seen = 0;
   for (const Eigen::Vector3f& p : floor_points)
@@ -126,15 +130,18 @@ std::vector<float> colourHistogram(const Cloud& voxels, const std::vector<int>& 
     }
     // A cloud without colour: look the points up in the image instead.
     Eigen::Vector2f px;
-    if (!project(intrinsics, p.getVector3fMap(), px)) continue;
+    if (!project(intrinsics, p.getVector3fMap(), px))
+      continue;
     const int u = int(std::lround(px.x())), v = int(std::lround(px.y()));
-    if (u < 0 || v < 0 || u >= bgr.cols || v >= bgr.rows) continue;
+    if (u < 0 || v < 0 || u >= bgr.cols || v >= bgr.rows)
+      continue;
     const cv::Vec3b c = bgr.at<cv::Vec3b>(v, u);
     add(c[2], c[1], c[0]);
     total += 1.0f;
   }
   if (total > 0.0f)
-    for (float& h : hist) h /= total;
+    for (float& h : hist)
+      h /= total;
   return hist;
 }
 
@@ -162,7 +169,8 @@ PersonDetection truncatedDetection(const TruncatedPerson& person, const std::vec
   {
     Eigen::Vector2f px;
     const Eigen::Vector3f& q = points[i].position;
-    if (!project(intrinsics, q, px)) continue;
+    if (!project(intrinsics, q, px))
+      continue;
     const float half_voxel_px = 0.5f * voxel_size * float(intrinsics.fx) / q.z();
     left = std::min(left, px.x() - half_voxel_px);
     right = std::max(right, px.x() + half_voxel_px);
@@ -170,8 +178,9 @@ PersonDetection truncatedDetection(const TruncatedPerson& person, const std::vec
   }
   Eigen::Vector2f feet_px;
   const float bottom_row = project(intrinsics, d.bottom, feet_px) ? std::max(feet_px.y(), lowest_row) : lowest_row;
-  const cv::Rect box = cv::Rect(int(std::lround(left)), 0, int(std::lround(right - left)), int(std::lround(bottom_row))) &
-                       cv::Rect(0, 0, intrinsics.width, intrinsics.height);
+  const cv::Rect box =
+      cv::Rect(int(std::lround(left)), 0, int(std::lround(right - left)), int(std::lround(bottom_row))) &
+      cv::Rect(0, 0, intrinsics.width, intrinsics.height);
   d.box.x = box.x;
   d.box.y = box.y;
   d.box.width = box.width;
@@ -183,8 +192,9 @@ PersonDetection truncatedDetection(const TruncatedPerson& person, const std::vec
 // those without evidence left out unless `keep_rejected`; `taken` marks their points.
 std::vector<TruncatedPerson> findTruncatedPeople(const std::vector<FloorPoint>& points,
                                                  const std::vector<std::vector<int>>& clusters,
-                                                 const CameraIntrinsics& intrinsics, const TruncatedPersonParams& params,
-                                                 bool keep_rejected, std::vector<char>& taken)
+                                                 const CameraIntrinsics& intrinsics,
+                                                 const TruncatedPersonParams& params, bool keep_rejected,
+                                                 std::vector<char>& taken)
 {
   std::vector<TruncatedPerson> people;
   for (const std::vector<int>& cluster : clusters)
@@ -193,7 +203,8 @@ std::vector<TruncatedPerson> findTruncatedPeople(const std::vector<FloorPoint>& 
         if (verdict.person && (keep_rejected || truncatedPersonEvidence(verdict.found.score) > 0.0f))
           people.push_back(std::move(verdict.found));
   for (const TruncatedPerson& person : people)
-    for (int i : person.indices) taken[i] = 1;
+    for (int i : person.indices)
+      taken[i] = 1;
   return people;
 }
 // The stages of PeopleDetector::detect, in the order it runs them.
@@ -203,7 +214,8 @@ std::pair<DetectionStatus, std::string> inputProblem(const Cloud& voxels, const 
                                                      const CameraIntrinsics& intrinsics, const GroundPlane& ground,
                                                      const PeopleDetectorParams& params)
 {
-  if (!ground.valid()) return {DetectionStatus::kInvalidGround, "the ground plane has a zero or non-finite normal"};
+  if (!ground.valid())
+    return {DetectionStatus::kInvalidGround, "the ground plane has a zero or non-finite normal"};
   if (ground.sensorHeight() < kMinSensorHeight)
     return {DetectionStatus::kInvalidGround, "the ground plane passes through the sensor"};
   if (!(intrinsics.fx > 0 && intrinsics.fy > 0 && std::isfinite(intrinsics.cx) && std::isfinite(intrinsics.cy) &&
@@ -219,8 +231,10 @@ std::pair<DetectionStatus, std::string> inputProblem(const Cloud& voxels, const 
         params.histogram_bins_per_channel >= 1 && params.histogram_bins_per_channel <= 64))
     return {DetectionStatus::kInvalidParameters,
             "voxel_size and cluster_tolerance must be > 0, histogram_bins_per_channel in 1..64"};
-  if (voxels.empty()) return {DetectionStatus::kEmptyCloud, "the cloud is empty"};
-  if (isBlack(bgr)) return {DetectionStatus::kNoColour, "the RGB image is all black (a cloud without colour?)"};
+  if (voxels.empty())
+    return {DetectionStatus::kEmptyCloud, "the cloud is empty"};
+  if (isBlack(bgr))
+    return {DetectionStatus::kNoColour, "the RGB image is all black (a cloud without colour?)"};
   return {DetectionStatus::kOk, ""};
 }
 
@@ -246,7 +260,8 @@ GroundSplit splitAtGround(const Cloud& voxels, const GroundPlane& ground, float 
   for (std::size_t i = 0; i < voxels.size(); ++i)
   {
     const PointT& p = voxels.points[i];
-    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) continue;
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)))
+      continue;
     ++split.finite;
     const Eigen::Vector3f q(p.x, p.y, p.z);
     const float h = split.up.dot(q) + split.offset;
@@ -262,9 +277,11 @@ GroundSplit splitAtGround(const Cloud& voxels, const GroundPlane& ground, float 
 // refit too far from the given plane is refused.
 GroundPlane refinedGround(const GroundPlane& ground, const GroundSplit& split, const PeopleDetectorParams& params)
 {
-  if (!params.refine_ground || float(split.floor_points.size()) < 300.0f * 0.06f / params.voxel_size) return ground;
+  if (!params.refine_ground || float(split.floor_points.size()) < 300.0f * 0.06f / params.voxel_size)
+    return ground;
   GroundPlane refit;
-  if (!fitPlaneLeastSquares(split.floor_points, refit)) return ground;
+  if (!fitPlaneLeastSquares(split.floor_points, refit))
+    return ground;
   const float refit_height = refit.coefficients[3] / refit.coefficients.head<3>().norm();
   if (angleDeg(refit.upNormal(), split.up) <= params.max_ground_change_deg &&
       std::fabs(refit_height - split.offset) <= params.max_ground_change_m)
@@ -313,11 +330,14 @@ std::vector<PersonCluster> personCandidates(const std::vector<FloorPoint>& point
   std::vector<PersonCluster> candidates;
   for (PersonCluster& c : headBasedSubclustering(points, clusters, frame, sub))
   {
-    const int taken = int(std::count_if(c.indices.begin(), c.indices.end(), [&](int i) { return in_truncated[i] != 0; }));
-    if (2 * taken >= c.size() && touchesTopBorder(points, c.indices, intrinsics, truncated_params)) continue;
+    const int taken =
+        int(std::count_if(c.indices.begin(), c.indices.end(), [&](int i) { return in_truncated[i] != 0; }));
+    if (2 * taken >= c.size() && touchesTopBorder(points, c.indices, intrinsics, truncated_params))
+      continue;
     const bool tall_enough = c.height > params.min_height && c.height < params.max_height;
     const bool wide_enough = c.width() >= params.min_width && c.width() <= params.max_width;
-    if (!tall_enough || !wide_enough) continue;
+    if (!tall_enough || !wide_enough)
+      continue;
     if (params.reject_floating && floatsInView(c, points, floor_points, frame))
     {
       ++r.floating;
@@ -343,13 +363,15 @@ std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<Floo
   {
     const Eigen::Vector3f& q = points[index].position;
     Eigen::Vector2f q_px;
-    if (!project(intrinsics, q, q_px)) continue;
+    if (!project(intrinsics, q, q_px))
+      continue;
     const float half_voxel_px = 0.5f * voxel_size * float(intrinsics.fx) / q.z();
     const Eigen::Vector2f q_r = rotatePixel(q_px, rotation, bgr.cols, bgr.rows);
     left = std::min(left, q_r.x() - half_voxel_px);
     right = std::max(right, q_r.x() + half_voxel_px);
   }
-  if (!(right > left)) return std::nullopt;
+  if (!(right > left))
+    return std::nullopt;
   // A person partly hidden or cut by the image edge projects narrower than a person is: then the
   // box takes a person's usual width (a quarter of the height) centred under the head.
   const float pixel_height = bottom_r.y() - top_r.y();
@@ -383,12 +405,15 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
       !project(intrinsics, c.centre, centre_px))
     return std::nullopt;
   const double confidence = classifier.score(bgr, top_px, bottom_px, centre_px, rotation);
-  if (!std::isfinite(confidence)) return std::nullopt;
-  if (!params.keep_rejected && !(confidence > params.confidence_threshold)) return std::nullopt;
+  if (!std::isfinite(confidence))
+    return std::nullopt;
+  if (!params.keep_rejected && !(confidence > params.confidence_threshold))
+    return std::nullopt;
   bool box_inside = false;
   const std::optional<cv::Rect> box =
       personBox(c, points, top_px, bottom_px, intrinsics, rotation, bgr, params.voxel_size, &box_inside);
-  if (!box) return std::nullopt;
+  if (!box)
+    return std::nullopt;
   PersonDetection d;
   d.centroid = c.centre;
   d.top = c.top;
@@ -413,21 +438,30 @@ const char* toString(DetectionStatus status)
 {
   switch (status)
   {
-    case DetectionStatus::kOk: return "ok";
-    case DetectionStatus::kEmptyCloud: return "empty cloud";
-    case DetectionStatus::kNoFinitePoints: return "no finite points";
-    case DetectionStatus::kNotOrganized: return "cloud not organized";
-    case DetectionStatus::kNoColour: return "no colour";
-    case DetectionStatus::kImageMismatch: return "image mismatch";
-    case DetectionStatus::kInvalidIntrinsics: return "invalid intrinsics";
-    case DetectionStatus::kInvalidGround: return "invalid ground plane";
-    case DetectionStatus::kInvalidParameters: return "invalid parameters";
+    case DetectionStatus::kOk:
+      return "ok";
+    case DetectionStatus::kEmptyCloud:
+      return "empty cloud";
+    case DetectionStatus::kNoFinitePoints:
+      return "no finite points";
+    case DetectionStatus::kNotOrganized:
+      return "cloud not organized";
+    case DetectionStatus::kNoColour:
+      return "no colour";
+    case DetectionStatus::kImageMismatch:
+      return "image mismatch";
+    case DetectionStatus::kInvalidIntrinsics:
+      return "invalid intrinsics";
+    case DetectionStatus::kInvalidGround:
+      return "invalid ground plane";
+    case DetectionStatus::kInvalidParameters:
+      return "invalid parameters";
   }
   return "unknown";
 }
 
 PeopleDetector::PeopleDetector(const PeopleDetectorParams& params)
-  : params_(params), classifier_(std::make_unique<HogClassifier>(params.svm_file))
+    : params_(params), classifier_(std::make_unique<HogClassifier>(params.svm_file))
 {
 }
 
@@ -453,18 +487,21 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   r = DetectionReport();
   r.ground = ground;
   r.input_points = int(voxels.size());
-  auto fail = [&](DetectionStatus status, const std::string& reason) {
+  auto fail = [&](DetectionStatus status, const std::string& reason)
+  {
     r.status = status;
     r.reason = reason;
     t.total_ms = msSince(start);
     return std::vector<PersonDetection>();
   };
   const auto [status, reason] = inputProblem(voxels, bgr, intrinsics, ground, params_);
-  if (status != DetectionStatus::kOk) return fail(status, reason);
+  if (status != DetectionStatus::kOk)
+    return fail(status, reason);
 
   Clock::time_point stage = Clock::now();
   const GroundSplit split = splitAtGround(voxels, ground, params_.ground_threshold);
-  if (split.finite == 0) return fail(DetectionStatus::kNoFinitePoints, "every point of the cloud is NaN or infinite");
+  if (split.finite == 0)
+    return fail(DetectionStatus::kNoFinitePoints, "every point of the cloud is NaN or infinite");
   r.ground = refinedGround(ground, split, params_);
   const GroundFrame frame(r.ground);
   const std::vector<FloorPoint> points = pointsAboveFloor(voxels, split.kept, frame);
@@ -474,8 +511,8 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   stage = Clock::now();
   std::vector<Eigen::Vector3f> positions(points.size());
   std::transform(points.begin(), points.end(), positions.begin(), [](const FloorPoint& p) { return p.position; });
-  const std::vector<std::vector<int>> clusters = euclideanClusters(
-      positions, params_.cluster_tolerance, params_.min_cluster_points, params_.max_cluster_points);
+  const std::vector<std::vector<int>> clusters =
+      euclideanClusters(positions, params_.cluster_tolerance, params_.min_cluster_points, params_.max_cluster_points);
   r.clusters = int(clusters.size());
   t.clustering_ms = msSince(stage);
 
@@ -519,8 +556,7 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   return detections;
 }
 
-std::vector<PersonDetection> PeopleDetector::detectOrganized(const Cloud& organized,
-                                                             const CameraIntrinsics& intrinsics,
+std::vector<PersonDetection> PeopleDetector::detectOrganized(const Cloud& organized, const CameraIntrinsics& intrinsics,
                                                              const GroundPlane& ground,
                                                              const VoxelFilterParams& voxel_params,
                                                              DetectionTimings* timings, DetectionReport* report) const
@@ -530,7 +566,8 @@ std::vector<PersonDetection> PeopleDetector::detectOrganized(const Cloud& organi
   DetectionTimings& t = timings ? *timings : local_timings;
   DetectionReport local_report;
   DetectionReport& r = report ? *report : local_report;
-  auto fail = [&](DetectionStatus status, const std::string& reason) {
+  auto fail = [&](DetectionStatus status, const std::string& reason)
+  {
     t = DetectionTimings();
     r = DetectionReport();
     r.status = status;
@@ -540,11 +577,12 @@ std::vector<PersonDetection> PeopleDetector::detectOrganized(const Cloud& organi
     t.total_ms = msSince(start);
     return std::vector<PersonDetection>();
   };
-  if (organized.empty()) return fail(DetectionStatus::kEmptyCloud, "the cloud is empty");
+  if (organized.empty())
+    return fail(DetectionStatus::kEmptyCloud, "the cloud is empty");
   if (organized.height <= 1 || std::size_t(organized.width) * organized.height != organized.size())
-    return fail(DetectionStatus::kNotOrganized,
-                "the cloud is not organized (" + sizeText(organized.width, organized.height) +
-                    "); the image is taken from an organized cloud's colours");
+    return fail(DetectionStatus::kNotOrganized, "the cloud is not organized (" +
+                                                    sizeText(organized.width, organized.height) +
+                                                    "); the image is taken from an organized cloud's colours");
   if (int(organized.width) != intrinsics.width || int(organized.height) != intrinsics.height)
     return fail(DetectionStatus::kImageMismatch, "the cloud is " + sizeText(organized.width, organized.height) +
                                                      " but the camera info is for " +
@@ -576,7 +614,8 @@ std::vector<PersonDetection> PeopleDetector::detectOrganized(const Cloud& organi
 cv::Mat imageFromOrganizedCloud(const Cloud& organized)
 {
   cv::Mat bgr(int(organized.height), int(organized.width), CV_8UC3);
-  if (organized.size() != std::size_t(organized.width) * organized.height) return cv::Mat();
+  if (organized.size() != std::size_t(organized.width) * organized.height)
+    return cv::Mat();
   for (int v = 0; v < bgr.rows; ++v)
   {
     const PointT* p = &organized.points[std::size_t(v) * organized.width];

@@ -10,11 +10,11 @@ namespace
 {
 // The trunk band: points this high over the floor and up (legs and hips below).
 constexpr float kTrunkBottom = 0.75f;
-constexpr float kSliceHeight = 0.12f;   // two voxels: the width is measured per slice
+constexpr float kSliceHeight = 0.12f;  // two voxels: the width is measured per slice
 constexpr int kMinSlicePoints = 3;
 constexpr int kMinTrunkSlices = 2;
-constexpr int kMinProfileBins = 4;      // across-view bins of the trunk's front profile
-constexpr float kMinFill = 0.75f;       // share of the profile's bins holding points (a door frame's gap)
+constexpr int kMinProfileBins = 4;  // across-view bins of the trunk's front profile
+constexpr float kMinFill = 0.75f;   // share of the profile's bins holding points (a door frame's gap)
 constexpr int kMaxSplits = 3;
 constexpr float kMinRidge = 0.05f;  // m: where two people touch lies this much behind both their fronts
 // Where the trunk's axis lies behind its nearest point: a trunk with arms is about 0.6 m wide and
@@ -23,12 +23,18 @@ constexpr float kMinRidge = 0.05f;  // m: where two people touch lies this much 
 constexpr float kTrunkGirth = 0.85f;
 constexpr float kMinAxisBehind = 0.08f, kMaxAxisBehind = 0.32f;
 constexpr float kTypicalNonPlanarMargin = 0.3f;  // below max_planar_share for score 1
-constexpr float kLineTolerance = 0.01f;  // m, plus the depth noise
+constexpr float kLineTolerance = 0.01f;          // m, plus the depth noise
 constexpr int kLines = 2;
 
-float voxelPixels(const CameraIntrinsics& k, float voxel_size, float z) { return voxel_size * float(k.fy) / z; }
+float voxelPixels(const CameraIntrinsics& k, float voxel_size, float z)
+{
+  return voxel_size * float(k.fy) / z;
+}
 
-float rowOf(const CameraIntrinsics& k, const Eigen::Vector3f& p) { return float(k.fy * p.y() / p.z() + k.cy); }
+float rowOf(const CameraIntrinsics& k, const Eigen::Vector3f& p)
+{
+  return float(k.fy * p.y() / p.z() + k.cy);
+}
 
 // Floor coordinates of a cluster relative to the line of sight through its mean: across the view
 // and along it (distance from the sensor).
@@ -38,7 +44,8 @@ struct SightAxes
   SightAxes(const std::vector<FloorPoint>& points, const std::vector<int>& indices)
   {
     Eigen::Vector2f mean = Eigen::Vector2f::Zero();
-    for (int i : indices) mean += points[i].floor;
+    for (int i : indices)
+      mean += points[i].floor;
     mean /= float(indices.size());
     along = mean.norm() > 1e-3f ? Eigen::Vector2f(mean.normalized()) : Eigen::Vector2f(0.0f, 1.0f);
     across = Eigen::Vector2f(-along.y(), along.x());
@@ -79,7 +86,8 @@ void splitWide(const std::vector<FloorPoint>& points, const std::vector<int>& in
   float best_rise = kMinRidge;
   for (int b = margin; b < bins - margin; ++b)
   {
-    if (front[b] == std::numeric_limits<float>::max()) continue;
+    if (front[b] == std::numeric_limits<float>::max())
+      continue;
     const float left = *std::min_element(front.begin(), front.begin() + b);
     const float right = *std::min_element(front.begin() + b + 1, front.end());
     const float rise = front[b] - std::max(left, right);
@@ -96,16 +104,19 @@ void splitWide(const std::vector<FloorPoint>& points, const std::vector<int>& in
   }
   const float cut = lo + (float(best) + 0.5f) * params.voxel_size;
   std::vector<int> left, right;
-  for (int i : indices) (axes.acrossOf(points[i]) < cut ? left : right).push_back(i);
+  for (int i : indices)
+    (axes.acrossOf(points[i]) < cut ? left : right).push_back(i);
   for (const std::vector<int>* side : {&left, &right})
-    if (!side->empty()) splitWide(points, *side, params, depth + 1, pieces);
+    if (!side->empty())
+      splitWide(points, *side, params, depth + 1, pieces);
 }
 
 // Share of the points (floor coordinates) within `tolerance` of one or two straight lines, the
 // lines drawn through pairs of `seeds`: near 1 for a wall, a door frame or a cabinet (vertical flat
 // faces, a corner is two), well below for a trunk with arms (rounded surfaces, a different outline
 // at each height).
-float shareOnTwoLines(const std::vector<Eigen::Vector2f>& pts, const std::vector<Eigen::Vector2f>& seeds, float tolerance)
+float shareOnTwoLines(const std::vector<Eigen::Vector2f>& pts, const std::vector<Eigen::Vector2f>& seeds,
+                      float tolerance)
 {
   std::vector<char> taken(pts.size(), 0);
   int on_lines = 0;
@@ -118,12 +129,14 @@ float shareOnTwoLines(const std::vector<Eigen::Vector2f>& pts, const std::vector
       for (std::size_t j = i + 1; j < seeds.size(); ++j)
       {
         const Eigen::Vector2f dir = seeds[j] - seeds[i];
-        if (dir.norm() < 1e-3f) continue;
+        if (dir.norm() < 1e-3f)
+          continue;
         const Eigen::Vector2f normal = Eigen::Vector2f(-dir.y(), dir.x()).normalized();
         const float offset = normal.dot(seeds[i]);
         int inliers = 0;
         for (std::size_t k = 0; k < pts.size(); ++k)
-          if (!taken[k] && std::fabs(normal.dot(pts[k]) - offset) <= tolerance) ++inliers;
+          if (!taken[k] && std::fabs(normal.dot(pts[k]) - offset) <= tolerance)
+            ++inliers;
         if (inliers > best)
         {
           best = inliers;
@@ -131,9 +144,11 @@ float shareOnTwoLines(const std::vector<Eigen::Vector2f>& pts, const std::vector
           best_offset = offset;
         }
       }
-    if (best == 0) break;
+    if (best == 0)
+      break;
     for (std::size_t k = 0; k < pts.size(); ++k)
-      if (!taken[k] && std::fabs(best_normal.dot(pts[k]) - best_offset) <= tolerance) taken[k] = 1;
+      if (!taken[k] && std::fabs(best_normal.dot(pts[k]) - best_offset) <= tolerance)
+        taken[k] = 1;
     on_lines += best;
   }
   return pts.empty() ? 1.0f : float(on_lines) / float(pts.size());
@@ -145,7 +160,8 @@ TruncatedPersonVerdict judge(const std::vector<FloorPoint>& points, const std::v
   TruncatedPersonVerdict v;
   TruncatedPerson& t = v.found;
   t.indices = indices;
-  auto reject = [&](const std::string& why) {
+  auto reject = [&](const std::string& why)
+  {
     v.reason = why;
     return v;
   };
@@ -165,8 +181,10 @@ TruncatedPersonVerdict judge(const std::vector<FloorPoint>& points, const std::v
         column + 0.75f * voxel_px >= float(k.width - 1) - params.border_margin_px)
       cut_by_side = true;
   }
-  if (t.top_height < params.min_visible_top) return reject("too low to hold a trunk");
-  if (t.top_height > params.max_visible_top) return reject("too tall");
+  if (t.top_height < params.min_visible_top)
+    return reject("too low to hold a trunk");
+  if (t.top_height > params.max_visible_top)
+    return reject("too tall");
   if (t.lowest > params.max_feet_height && !runs_out_of_bottom)
     return reject("neither on the floor nor running out of the image's bottom");
 
@@ -180,7 +198,8 @@ TruncatedPersonVerdict judge(const std::vector<FloorPoint>& points, const std::v
   for (int i : indices)
   {
     const FloorPoint& p = points[i];
-    if (p.height < band_bottom) continue;
+    if (p.height < band_bottom)
+      continue;
     const int s = std::clamp(int((p.height - band_bottom) / kSliceHeight), 0, slices - 1);
     const float a = axes.acrossOf(p);
     slice_lo[s] = std::min(slice_lo[s], a);
@@ -191,16 +210,21 @@ TruncatedPersonVerdict judge(const std::vector<FloorPoint>& points, const std::v
   }
   std::vector<float> widths;
   for (int s = 0; s < slices; ++s)
-    if (slice_count[s] >= kMinSlicePoints) widths.push_back(slice_hi[s] - slice_lo[s] + params.voxel_size);
-  if (int(widths.size()) < kMinTrunkSlices) return reject("too little trunk in view");
+    if (slice_count[s] >= kMinSlicePoints)
+      widths.push_back(slice_hi[s] - slice_lo[s] + params.voxel_size);
+  if (int(widths.size()) < kMinTrunkSlices)
+    return reject("too little trunk in view");
   std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
   t.width = widths[widths.size() / 2];
-  if (t.width < params.min_width) return reject("narrower than a trunk");
-  if (t.width > params.max_width) return reject("wider than a trunk");
+  if (t.width < params.min_width)
+    return reject("narrower than a trunk");
+  if (t.width > params.max_width)
+    return reject("wider than a trunk");
 
   // The trunk's front: the nearest point of each across-view bin.
   const int bins = int(std::floor((hi - lo) / params.voxel_size)) + 1;
-  if (bins < kMinProfileBins) return reject("too few columns for a depth profile");
+  if (bins < kMinProfileBins)
+    return reject("too few columns for a depth profile");
   std::vector<float> front(bins, std::numeric_limits<float>::max());
   std::vector<Eigen::Vector2f> seeds(bins), band;
   for (int i : indices)
@@ -216,11 +240,14 @@ TruncatedPersonVerdict judge(const std::vector<FloorPoint>& points, const std::v
     }
   int filled = 0;
   for (float& f : front)
-    if (f < std::numeric_limits<float>::max()) ++filled;
-  if (float(filled) < kMinFill * float(bins)) return reject("gaps across the trunk (posts, a frame)");
+    if (f < std::numeric_limits<float>::max())
+      ++filled;
+  if (float(filled) < kMinFill * float(bins))
+    return reject("gaps across the trunk (posts, a frame)");
   std::vector<Eigen::Vector2f> filled_seeds;
   for (int b = 0; b < bins; ++b)
-    if (front[b] < std::numeric_limits<float>::max()) filled_seeds.push_back(seeds[b]);
+    if (front[b] < std::numeric_limits<float>::max())
+      filled_seeds.push_back(seeds[b]);
   const int nearest = int(std::min_element(front.begin(), front.end()) - front.begin());
   const float range = axes.alongOf(points[indices[0]]);
   const float tolerance = kLineTolerance + 1.425e-3f * range * range;
@@ -245,7 +272,8 @@ bool touchesTopBorder(const std::vector<FloorPoint>& points, const std::vector<i
   for (int i : indices)
   {
     const Eigen::Vector3f& p = points[i].position;
-    if (!(p.z() > 1e-3f)) continue;
+    if (!(p.z() > 1e-3f))
+      continue;
     if (rowOf(intrinsics, p) - 0.75f * voxelPixels(intrinsics, params.voxel_size, p.z()) <= params.border_margin_px)
       return true;
   }
@@ -258,11 +286,13 @@ std::vector<TruncatedPersonVerdict> checkTruncatedPeople(const std::vector<Floor
                                                          const TruncatedPersonParams& params)
 {
   std::vector<TruncatedPersonVerdict> verdicts;
-  if (cluster.empty()) return verdicts;
+  if (cluster.empty())
+    return verdicts;
   std::vector<std::vector<int>> pieces;
   splitWide(points, cluster, params, 0, pieces);
   for (const std::vector<int>& piece : pieces)
-    if (touchesTopBorder(points, piece, intrinsics, params)) verdicts.push_back(judge(points, piece, intrinsics, params));
+    if (touchesTopBorder(points, piece, intrinsics, params))
+      verdicts.push_back(judge(points, piece, intrinsics, params));
   return verdicts;
 }
 }  // namespace rgbd_people_tracking

@@ -52,10 +52,11 @@ class VoxelTable
 {
 public:
   VoxelTable(std::vector<std::uint64_t>& keys, std::vector<std::int32_t>& slots, std::vector<VoxelSum>& voxels)
-    : keys_(keys), slots_(slots), voxels_(voxels)
+      : keys_(keys), slots_(slots), voxels_(voxels)
   {
     bits_ = 14;
-    while ((std::size_t(1) << bits_) < keys_.size()) ++bits_;
+    while ((std::size_t(1) << bits_) < keys_.size())
+      ++bits_;
     if (keys_.size() != (std::size_t(1) << bits_))
     {
       keys_.assign(std::size_t(1) << bits_, kEmptyKey);
@@ -70,12 +71,14 @@ public:
   // Out of line: the hot loop of filter() stays small enough to keep its sums in registers.
   __attribute__((noinline)) std::int32_t find(std::uint64_t key)
   {
-    if (voxels_.size() * 2 >= keys_.size()) grow();
+    if (voxels_.size() * 2 >= keys_.size())
+      grow();
     const std::size_t mask = keys_.size() - 1;
     std::size_t slot = hashSlot(key, bits_);
     while (keys_[slot] != kEmptyKey)
     {
-      if (keys_[slot] == key) return slots_[slot];
+      if (keys_[slot] == key)
+        return slots_[slot];
       slot = (slot + 1) & mask;
     }
     keys_[slot] = key;
@@ -95,9 +98,11 @@ private:
     const std::size_t mask = keys_.size() - 1;
     for (std::size_t s = 0; s < old_keys.size(); ++s)
     {
-      if (old_keys[s] == kEmptyKey) continue;
+      if (old_keys[s] == kEmptyKey)
+        continue;
       std::size_t slot = hashSlot(old_keys[s], bits_);
-      while (keys_[slot] != kEmptyKey) slot = (slot + 1) & mask;
+      while (keys_[slot] != kEmptyKey)
+        slot = (slot + 1) & mask;
       keys_[slot] = old_keys[s];
       slots_[slot] = old_slots[s];
     }
@@ -194,20 +199,22 @@ void VoxelFilter::filter(const Cloud& input, Cloud& output, cv::Mat* bgr) const
     else
       bgr->release();
   }
-  accumulate(rows, width, organized, [&](std::size_t v) {
-    const PointT* row = input.points.data() + v * width;
-    if (fill_image)
-    {
-      unsigned char* out = bgr->ptr<unsigned char>(int(v));
-      for (std::size_t u = 0; u < width; ++u, out += 3)
-      {
-        out[0] = row[u].b;
-        out[1] = row[u].g;
-        out[2] = row[u].r;
-      }
-    }
-    return CloudRow{ row };
-  });
+  accumulate(rows, width, organized,
+             [&](std::size_t v)
+             {
+               const PointT* row = input.points.data() + v * width;
+               if (fill_image)
+               {
+                 unsigned char* out = bgr->ptr<unsigned char>(int(v));
+                 for (std::size_t u = 0; u < width; ++u, out += 3)
+                 {
+                   out[0] = row[u].b;
+                   out[1] = row[u].g;
+                   out[2] = row[u].r;
+                 }
+               }
+               return CloudRow{row};
+             });
   writeVoxels(output);
   output.header = input.header;
 }
@@ -216,7 +223,8 @@ void VoxelFilter::filterDepthImage(const cv::Mat& depth, const CameraIntrinsics&
                                    Cloud& output) const
 {
   const std::string problem = depthImageProblem(depth, intrinsics, bgr);
-  if (!problem.empty()) throw std::invalid_argument("voxel filter: " + problem);
+  if (!problem.empty())
+    throw std::invalid_argument("voxel filter: " + problem);
   const std::size_t width = std::size_t(depth.cols), rows = std::size_t(depth.rows);
   const unsigned char* black = nullptr;
   if (bgr.empty())
@@ -234,22 +242,27 @@ void VoxelFilter::filterDepthImage(const cv::Mat& depth, const CameraIntrinsics&
   const float center_x = float(intrinsics.cx), center_y = float(intrinsics.cy);
   auto colours = [&](std::size_t v) { return black ? black : bgr.ptr<unsigned char>(int(k * v)); };
   if (millimetres)
-    accumulate(rows, width, true, [&](std::size_t v) {
-      return DepthRow<std::uint16_t>{ depth.ptr<std::uint16_t>(int(v)), colours(v), bgr_stride, center_x,
-                                      float(int(v)) - center_y, constant_x, constant_y };
-    });
+    accumulate(rows, width, true,
+               [&](std::size_t v)
+               {
+                 return DepthRow<std::uint16_t>{depth.ptr<std::uint16_t>(int(v)), colours(v), bgr_stride, center_x,
+                                                float(int(v)) - center_y,         constant_x, constant_y};
+               });
   else
-    accumulate(rows, width, true, [&](std::size_t v) {
-      return DepthRow<float>{ depth.ptr<float>(int(v)), colours(v), bgr_stride, center_x, float(int(v)) - center_y,
-                              constant_x, constant_y };
-    });
+    accumulate(rows, width, true,
+               [&](std::size_t v)
+               {
+                 return DepthRow<float>{depth.ptr<float>(int(v)), colours(v), bgr_stride, center_x,
+                                        float(int(v)) - center_y, constant_x, constant_y};
+               });
   writeVoxels(output);
   output.header = pcl::PCLHeader();
 }
 
 std::string depthImageProblem(const cv::Mat& depth, const CameraIntrinsics& intrinsics, const cv::Mat& bgr)
 {
-  if (depth.empty()) return "the depth image is empty";
+  if (depth.empty())
+    return "the depth image is empty";
   if (depth.type() != CV_16UC1 && depth.type() != CV_32FC1)
     return "the depth image must be 16UC1 (mm) or 32FC1 (m), got OpenCV type " + std::to_string(depth.type());
   if (!(std::isfinite(intrinsics.fx) && intrinsics.fx > 0.0 && std::isfinite(intrinsics.fy) && intrinsics.fy > 0.0 &&
@@ -258,8 +271,8 @@ std::string depthImageProblem(const cv::Mat& depth, const CameraIntrinsics& intr
   if (intrinsics.width != depth.cols || intrinsics.height != depth.rows)
     return "the depth image is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
            ", its intrinsics are for " + std::to_string(intrinsics.width) + "x" + std::to_string(intrinsics.height);
-  const bool whole_multiple = bgr.cols >= depth.cols && bgr.cols % depth.cols == 0 &&
-                              bgr.rows == bgr.cols / depth.cols * depth.rows;
+  const bool whole_multiple =
+      bgr.cols >= depth.cols && bgr.cols % depth.cols == 0 && bgr.rows == bgr.cols / depth.cols * depth.rows;
   if (!bgr.empty() && (bgr.type() != CV_8UC3 || !whole_multiple))
     return "the RGB image must be CV_8UC3 and the depth image's size or a whole multiple of it (registered), got " +
            std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " of OpenCV type " + std::to_string(bgr.type()) +
@@ -315,7 +328,8 @@ void VoxelFilter::accumulate(std::size_t rows, std::size_t width, bool organized
     {
       const float z = row.z(u);
       // NaN fails both comparisons, so this also drops points without depth.
-      if (!(z >= min_depth && z <= max_depth)) continue;
+      if (!(z >= min_depth && z <= max_depth))
+        continue;
       const float x = row.x(u), y = row.y(u);
       const float fx = x * inv, fy = y * inv, fz = z * inv;
       const bool same_voxel = fx >= lo_x && fx < hi_x && fy >= lo_y && fy < hi_y && fz >= lo_z && fz < hi_z;
@@ -357,7 +371,8 @@ void VoxelFilter::accumulate(std::size_t rows, std::size_t width, bool organized
       row.addColour(u, sr, sg, sb);
       ++sn;
     }
-    if (current >= 0) addTo(voxels[current], sx, sy, sz, sr, sg, sb, sn);
+    if (current >= 0)
+      addTo(voxels[current], sx, sy, sz, sr, sg, sb, sn);
   }
 }
 

@@ -40,9 +40,8 @@ YamlFile YamlFile::read(const std::string& path)
   }
   catch (const YAML::ParserException& e)
   {
-    const std::string what = e.msg.find("end of sequence flow") != std::string::npos
-                                 ? "a [list is never closed with ]"
-                                 : e.msg;
+    const std::string what =
+        e.msg.find("end of sequence flow") != std::string::npos ? "a [list is never closed with ]" : e.msg;
     throw std::runtime_error(path + " line " + std::to_string(e.mark.line + 1) + ": " + what);
   }
   if (file.root_.IsNull())

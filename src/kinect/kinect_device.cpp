@@ -34,10 +34,10 @@ freenect_frame_mode chooseDepthMode(bool* registered)
 }  // namespace
 
 KinectDevice::KinectDevice(KinectDeviceOptions options, DepthHandler depth_handler, VideoHandler video_handler)
-  : options_(std::move(options))
-  , depth_handler_(std::move(depth_handler))
-  , video_handler_(std::move(video_handler))
-  , millimetres_(static_cast<std::size_t>(kWidth) * kHeight)
+    : options_(std::move(options)),
+      depth_handler_(std::move(depth_handler)),
+      video_handler_(std::move(video_handler)),
+      millimetres_(static_cast<std::size_t>(kWidth) * kHeight)
 {
 }
 
@@ -96,7 +96,7 @@ std::string KinectDevice::processEvents(int timeout_ms)
 {
   if (!context_)
     return "the Kinect is not open";
-  timeval timeout{ timeout_ms / 1000, (timeout_ms % 1000) * 1000 };
+  timeval timeout{timeout_ms / 1000, (timeout_ms % 1000) * 1000};
   if (freenect_process_events_timeout(context_, &timeout) < 0)
     return "libfreenect lost the Kinect (unplugged, a USB error, or the end of a fakenect recording)";
   return "";

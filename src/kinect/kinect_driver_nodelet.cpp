@@ -74,9 +74,9 @@ private:
     info.height = KinectDevice::kHeight;
     info.distortion_model = "plumb_bob";
     info.D.assign(5, 0.0);
-    info.K = { fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0 };
-    info.R = { 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0 };
-    info.P = { fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0 };
+    info.K = {fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0};
+    info.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+    info.P = {fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0};
     return info;
   }
 
@@ -163,7 +163,7 @@ private:
   sensor_msgs::CameraInfo info_;
   ros::Publisher rgb_pub_, rgb_info_pub_, depth_pub_, depth_info_pub_;
   ros::WallTime last_frame_;  // set and read on the device thread only
-  std::atomic<bool> running_{ true };
+  std::atomic<bool> running_{true};
   std::thread worker_;
 };
 }  // namespace rgbd_people_tracking

@@ -8,10 +8,7 @@ namespace rgbd_people_tracking
 {
 class PeopleDetectorNodelet : public nodelet::Nodelet
 {
-  void onInit() override
-  {
-    detector_ = std::make_unique<PeopleDetectorRos>(getNodeHandle(), getPrivateNodeHandle());
-  }
+  void onInit() override { detector_ = std::make_unique<PeopleDetectorRos>(getNodeHandle(), getPrivateNodeHandle()); }
   std::unique_ptr<PeopleDetectorRos> detector_;
 };
 }  // namespace rgbd_people_tracking

@@ -81,17 +81,18 @@ RosCloudConstPtr waitForCloud(ros::NodeHandle& nh)
   RosCloudConstPtr cloud;
   const std::string topic = nh.resolveName("depth_registered/points");
   const boost::function<void(const ros::MessageEvent<const sensor_msgs::PointCloud2>&)> receive =
-      [&](const ros::MessageEvent<const sensor_msgs::PointCloud2>& event) {
-        if (cloud || !guard.accept(*event.getConstMessage(), topic, event.getPublisherName()))
-          return;
-        RosCloudPtr converted(new Cloud);
-        pcl::fromROSMsg(*event.getConstMessage(), *converted);
-        if (converted->isOrganized() && !converted->empty())
-          cloud = converted;
-        else
-          ROS_WARN("ground_initialization: the cloud on %s from %s is empty or not organized; waiting for another",
-                   topic.c_str(), event.getPublisherName().c_str());
-      };
+      [&](const ros::MessageEvent<const sensor_msgs::PointCloud2>& event)
+  {
+    if (cloud || !guard.accept(*event.getConstMessage(), topic, event.getPublisherName()))
+      return;
+    RosCloudPtr converted(new Cloud);
+    pcl::fromROSMsg(*event.getConstMessage(), *converted);
+    if (converted->isOrganized() && !converted->empty())
+      cloud = converted;
+    else
+      ROS_WARN("ground_initialization: the cloud on %s from %s is empty or not organized; waiting for another",
+               topic.c_str(), event.getPublisherName().c_str());
+  };
   const ros::Subscriber subscriber = wait_nh.subscribe<sensor_msgs::PointCloud2>(topic, 1, receive);
   ros::WallTime waiting_since = ros::WallTime::now();
   while (ros::ok() && !cloud)
@@ -235,7 +236,7 @@ private:
 };
 
 GroundInitialization::GroundInitialization(ros::NodeHandle nh, ros::NodeHandle pnh)
-  : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_)
+    : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_)
 {
   const ParamReader params(pnh_);
   mode_ = params.getString("mode", "auto");
@@ -255,9 +256,9 @@ GroundInitialization::GroundInitialization(ros::NodeHandle nh, ros::NodeHandle p
   estimator_params_.max_tilt_deg = params.getDouble("max_tilt_deg", estimator_params_.max_tilt_deg, 1.0, 89.0);
   up_axis_given_ = pnh_.hasParam("up_axis");
   const std::string up_axis = params.getString("up_axis", "-y");
-  const std::map<std::string, Eigen::Vector3f> axes = { { "x", Eigen::Vector3f::UnitX() },  { "-x", -Eigen::Vector3f::UnitX() },
-                                                        { "y", Eigen::Vector3f::UnitY() },  { "-y", -Eigen::Vector3f::UnitY() },
-                                                        { "z", Eigen::Vector3f::UnitZ() },  { "-z", -Eigen::Vector3f::UnitZ() } };
+  const std::map<std::string, Eigen::Vector3f> axes = {
+      {"x", Eigen::Vector3f::UnitX()},   {"-x", -Eigen::Vector3f::UnitX()}, {"y", Eigen::Vector3f::UnitY()},
+      {"-y", -Eigen::Vector3f::UnitY()}, {"z", Eigen::Vector3f::UnitZ()},   {"-z", -Eigen::Vector3f::UnitZ()}};
   if (axes.count(up_axis))
     estimator_params_.up_prior = axes.at(up_axis);
   else
@@ -274,7 +275,10 @@ GroundInitialization::GroundInitialization(ros::NodeHandle nh, ros::NodeHandle p
   pub_ = pnh_.advertise<GroundPlaneStamped>("output", 1, true);
 }
 
-bool isPrior(const FoundPlane& found) { return found.source.rfind("prior", 0) == 0; }
+bool isPrior(const FoundPlane& found)
+{
+  return found.source.rfind("prior", 0) == 0;
+}
 
 // The height: ~sensor_height, else the camera's height over the base frame's floor from tf. The
 // plane: tf's when the base frame is linked, else one from ~sensor_height and an explicit ~up_axis.
@@ -285,8 +289,7 @@ GroundInitialization::FloorPrior GroundInitialization::floorPrior(const std::str
   prior.height = static_cast<float>(sensor_height_);
   const bool plane_from_parameters = sensor_height_ >= 0.0 && up_axis_given_;
   std::string error;
-  if (!plane_from_parameters &&
-      tf_buffer_.canTransform(camera_frame, base_frame_, stamp, ros::Duration(1.0), &error))
+  if (!plane_from_parameters && tf_buffer_.canTransform(camera_frame, base_frame_, stamp, ros::Duration(1.0), &error))
   {
     const GroundPlane from_tf =
         groundPlaneFromTransform(tf2::transformToEigen(tf_buffer_.lookupTransform(camera_frame, base_frame_, stamp)));
@@ -297,12 +300,12 @@ GroundInitialization::FloorPrior GroundInitialization::floorPrior(const std::str
       ROS_INFO("ground_initialization: sensor height prior from tf (%s -> %s): %.2f m", base_frame_.c_str(),
                camera_frame.c_str(), height);
     }
-    prior.plane = FoundPlane{ from_tf, camera_frame, "prior from tf (" + base_frame_ + ")" };
+    prior.plane = FoundPlane{from_tf, camera_frame, "prior from tf (" + base_frame_ + ")"};
   }
   else if (plane_from_parameters)
-    prior.plane = FoundPlane{ GroundPlane(Eigen::Vector4f(estimator_params_.up_prior.x(), estimator_params_.up_prior.y(),
-                                                          estimator_params_.up_prior.z(), prior.height)),
-                              camera_frame, "prior from ~sensor_height and ~up_axis" };
+    prior.plane = FoundPlane{GroundPlane(Eigen::Vector4f(estimator_params_.up_prior.x(), estimator_params_.up_prior.y(),
+                                                         estimator_params_.up_prior.z(), prior.height)),
+                             camera_frame, "prior from ~sensor_height and ~up_axis"};
   return prior;
 }
 
@@ -333,7 +336,7 @@ bool GroundInitialization::estimate(const Cloud& cloud, FoundPlane& found, std::
   {
     ROS_INFO("ground_initialization: floor estimated from %d points, %.2f m below the sensor%s", inliers,
              plane.coefficients[3], params.height_prior >= 0.0f ? " (agrees with the sensor-height prior)" : "");
-    found = FoundPlane{ plane, cloud.header.frame_id, "estimated" };
+    found = FoundPlane{plane, cloud.header.frame_id, "estimated"};
     return true;
   }
   std::ostringstream why;
@@ -491,11 +494,12 @@ void GroundInitialization::checkFixedFrame(const FoundPlane& found)
   const double tilt_deg = std::acos(std::clamp(fixed_from_floor.linear()(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
   const double floor_z = fixed_from_floor.translation().z();
   if (tilt_deg > 10.0 || std::abs(floor_z) > 0.3)
-    ROS_ERROR("ground_initialization: the fixed frame '%s' has no floor in it: the floor found in '%s' is %.0f deg "
-              "from its z = 0 plane and %.2f m off it, so detections and tracks would not stand on the floor. "
-              "For a camera on a tripod use tracking.launch fixed_camera:=true (a floor frame from this plane); on a "
-              "robot, fixed_frame must be a frame with z up on the floor (odom, map)",
-              fixed_frame_.c_str(), found.frame_id.c_str(), tilt_deg, floor_z);
+    ROS_ERROR(
+        "ground_initialization: the fixed frame '%s' has no floor in it: the floor found in '%s' is %.0f deg "
+        "from its z = 0 plane and %.2f m off it, so detections and tracks would not stand on the floor. "
+        "For a camera on a tripod use tracking.launch fixed_camera:=true (a floor frame from this plane); on a "
+        "robot, fixed_frame must be a frame with z up on the floor (odom, map)",
+        fixed_frame_.c_str(), found.frame_id.c_str(), tilt_deg, floor_z);
 }
 
 FoundPlane GroundInitialization::currentPlane()
@@ -525,8 +529,8 @@ bool GroundInitialization::reestimate(std_srvs::Trigger::Request&, std_srvs::Tri
   const FoundPlane current = currentPlane();
   // An estimated plane is worth more than the prior: a view without floor does not replace it.
   std::string no_floor;
-  response.success = cloud && estimate(*cloud, found, &no_floor) &&
-                     (!isPrior(found) || current.source.empty() || isPrior(current));
+  response.success =
+      cloud && estimate(*cloud, found, &no_floor) && (!isPrior(found) || current.source.empty() || isPrior(current));
   if (response.success && isPrior(found))
     no_floor += "; publishing the " + found.source + " instead";
   if (!no_floor.empty())
@@ -534,7 +538,8 @@ bool GroundInitialization::reestimate(std_srvs::Trigger::Request&, std_srvs::Tri
   if (response.success)
   {
     accept(found);
-    response.message = "new ground plane " + planeText(found.plane) + " in '" + found.frame_id + "' (" + found.source + ")";
+    response.message =
+        "new ground plane " + planeText(found.plane) + " in '" + found.frame_id + "' (" + found.source + ")";
   }
   else
     response.message = (no_floor.empty() ? std::string("no cloud") : no_floor) + "; the previous plane stays";
@@ -545,8 +550,8 @@ bool GroundInitialization::republish(std_srvs::Trigger::Request&, std_srvs::Trig
 {
   const FoundPlane current = currentPlane();
   response.success = !current.source.empty();
-  response.message =
-      response.success ? "re-published " + planeText(current.plane) + " (" + current.source + ")" : "no ground plane yet";
+  response.message = response.success ? "re-published " + planeText(current.plane) + " (" + current.source + ")"
+                                      : "no ground plane yet";
   if (response.success)
     publish();
   return true;
@@ -559,8 +564,8 @@ void GroundInitialization::stayUp()
   const double republish_period = ParamReader(pnh_).getDouble("republish_period", 5.0, 0.0, 3600.0);
   ros::WallTimer republish_timer;
   if (republish_period > 0.0)
-    republish_timer = nh_.createWallTimer(ros::WallDuration(republish_period),
-                                          [this](const ros::WallTimerEvent&) { publish(); });
+    republish_timer =
+        nh_.createWallTimer(ros::WallDuration(republish_period), [this](const ros::WallTimerEvent&) { publish(); });
   ros::AsyncSpinner spinner(1);  // services and the timer, while this thread retries a missing plane
   spinner.start();
   // Until there is a plane better than the prior (~reestimate may find one meanwhile).
@@ -607,7 +612,7 @@ int GroundInitialization::exitWhenDelivered()
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "ground_initialization");
-  GroundInitialization node{ ros::NodeHandle(), ros::NodeHandle("~") };
+  GroundInitialization node{ros::NodeHandle(), ros::NodeHandle("~")};
   const bool found = node.initialize();
   if (node.keepAlive())
   {
@@ -616,4 +621,3 @@ int main(int argc, char** argv)
   }
   return found ? node.exitWhenDelivered() : 1;
 }
-

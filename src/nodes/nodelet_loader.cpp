@@ -22,9 +22,15 @@ namespace
 {
 volatile std::sig_atomic_t stop_requested = 0;
 
-void requestStop(int) { stop_requested = 1; }
+void requestStop(int)
+{
+  stop_requested = 1;
+}
 
-bool running() { return !stop_requested && ros::ok(); }
+bool running()
+{
+  return !stop_requested && ros::ok();
+}
 
 std::string randomSuffix()
 {
@@ -73,8 +79,9 @@ int main(int argc, char** argv)
   }
   if (positional.size() < 2 || !(heartbeat_timeout > 1.0))
   {
-    ROS_FATAL("usage: nodelet_loader TYPE MANAGER [--heartbeat-timeout S (> 1: the manager beats every second)] "
-              "[ARGS...]");
+    ROS_FATAL(
+        "usage: nodelet_loader TYPE MANAGER [--heartbeat-timeout S (> 1: the manager beats every second)] "
+        "[ARGS...]");
     return 2;
   }
   const std::string type = positional[0], manager = positional[1];
@@ -95,8 +102,10 @@ int main(int argc, char** argv)
     {
       if (running())
       {
-        ROS_ERROR_THROTTLE(10.0, "nodelet_loader: %s could not load %s (%s); trying again every second (see the "
-                                 "manager's log)", manager.c_str(), name.c_str(), type.c_str());
+        ROS_ERROR_THROTTLE(10.0,
+                           "nodelet_loader: %s could not load %s (%s); trying again every second (see the "
+                           "manager's log)",
+                           manager.c_str(), name.c_str(), type.c_str());
         ros::WallDuration(1.0).sleep();
       }
       continue;
@@ -115,8 +124,10 @@ int main(int argc, char** argv)
       bond.waitUntilBroken(ros::WallDuration(1.0));
       break;
     }
-    ROS_WARN("nodelet_loader: lost the bond with %s (the manager died or hung); loading %s again as soon as the "
-             "manager is back", manager.c_str(), name.c_str());
+    ROS_WARN(
+        "nodelet_loader: lost the bond with %s (the manager died or hung); loading %s again as soon as the "
+        "manager is back",
+        manager.c_str(), name.c_str());
   }
   spinner.stop();
   ros::shutdown();

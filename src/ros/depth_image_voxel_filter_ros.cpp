@@ -32,11 +32,11 @@ InputCheck depthFrameProblem(const sensor_msgs::Image& depth, const sensor_msgs:
                              const sensor_msgs::Image& rgb)
 {
   if (depth.encoding != enc::TYPE_16UC1 && depth.encoding != enc::MONO16 && depth.encoding != enc::TYPE_32FC1)
-    return InputProblem{"depth encoding", "the depth image's encoding is '" + depth.encoding +
-                                              "', not 16UC1 (mm) or 32FC1 (m)"};
+    return InputProblem{"depth encoding",
+                        "the depth image's encoding is '" + depth.encoding + "', not 16UC1 (mm) or 32FC1 (m)"};
   if (bool(depth.is_bigendian) != hostIsBigEndian())
-    return InputProblem{"depth byte order", std::string("the depth image is ") + (depth.is_bigendian ? "big" : "little") +
-                                                "-endian, this host is not"};
+    return InputProblem{"depth byte order", std::string("the depth image is ") +
+                                                (depth.is_bigendian ? "big" : "little") + "-endian, this host is not"};
   if (info.width != depth.width || info.height != depth.height)
     return InputProblem{"depth camera_info size", "the camera_info is for " + std::to_string(info.width) + "x" +
                                                       std::to_string(info.height) + ", the depth image is " +
@@ -44,17 +44,18 @@ InputCheck depthFrameProblem(const sensor_msgs::Image& depth, const sensor_msgs:
   const CameraIntrinsics k = depthIntrinsics(info);
   if (!(std::isfinite(k.fx) && k.fx > 0.0 && std::isfinite(k.fy) && k.fy > 0.0 && std::isfinite(k.cx) &&
         std::isfinite(k.cy)))
-    return InputProblem{"depth camera_info P", "the camera_info's P has no finite positive fx, fy (or no finite cx, cy)"};
-  if (rgb.encoding != enc::BGR8 && rgb.encoding != enc::RGB8 && rgb.encoding != enc::BGRA8 && rgb.encoding != enc::RGBA8 &&
-      rgb.encoding != enc::MONO8)
-    return InputProblem{"rgb encoding", "the RGB image's encoding is '" + rgb.encoding +
-                                            "', not bgr8, rgb8, bgra8, rgba8 or mono8"};
+    return InputProblem{"depth camera_info P",
+                        "the camera_info's P has no finite positive fx, fy (or no finite cx, cy)"};
+  if (rgb.encoding != enc::BGR8 && rgb.encoding != enc::RGB8 && rgb.encoding != enc::BGRA8 &&
+      rgb.encoding != enc::RGBA8 && rgb.encoding != enc::MONO8)
+    return InputProblem{"rgb encoding",
+                        "the RGB image's encoding is '" + rgb.encoding + "', not bgr8, rgb8, bgra8, rgba8 or mono8"};
   // The RGB image's size against the depth image's is the core's check (depthImageProblem).
   return std::nullopt;
 }
 
 DepthImageVoxelFilterRos::DepthImageVoxelFilterRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
-  : nh_(nh), private_nh_(private_nh)
+    : nh_(nh), private_nh_(private_nh)
 {
   reconfigure_ = std::make_unique<VoxelFilterReconfigure>(private_nh_, filter_, mutex_, "depth_image_voxel_filter");
   guard_ = loadInputGuard(private_nh_);
@@ -75,7 +76,7 @@ DepthImageVoxelFilterRos::DepthImageVoxelFilterRos(ros::NodeHandle nh, ros::Node
   watchInput(info_sub_, "sensor_msgs/CameraInfo");
   watchInput(rgb_sub_, "sensor_msgs/Image");
   sync_ = std::make_unique<message_filters::Synchronizer<SyncPolicy>>(SyncPolicy(queue_size), depth_sub_, info_sub_,
-                                                                       rgb_sub_);
+                                                                      rgb_sub_);
   sync_->registerCallback(&DepthImageVoxelFilterRos::imagesCallback, this);
 }
 
@@ -85,7 +86,8 @@ void DepthImageVoxelFilterRos::watchInput(message_filters::Subscriber<Message>& 
   // Each input on its own: the synchronized callback alone could not tell which one is missing.
   const std::string topic = subscriber.getTopic();
   guard_->watch(topic, type);
-  subscriber.registerCallback([guard = guard_, topic](const boost::shared_ptr<const Message>&) { guard->received(topic); });
+  subscriber.registerCallback([guard = guard_, topic](const boost::shared_ptr<const Message>&)
+                              { guard->received(topic); });
 }
 
 void DepthImageVoxelFilterRos::imagesCallback(const ImageEvent& depth_event, const CameraInfoEvent& info_event,
@@ -135,8 +137,10 @@ void DepthImageVoxelFilterRos::imagesCallback(const ImageEvent& depth_event, con
   ROS_DEBUG_NAMED("zero_copy", "depth_image_voxel_filter: publish cloud %p stamp %lu",
                   static_cast<const void*>(output.get()), static_cast<unsigned long>(output->header.stamp));
   if (output->empty())
-    throttle_.warn("no_depth_in_range", 5.0, "depth_image_voxel_filter: no depth within %.1f to %.1f m in the image "
-                   "on %s", filter_.params().min_depth, filter_.params().max_depth, depth_sub_.getTopic().c_str());
+    throttle_.warn("no_depth_in_range", 5.0,
+                   "depth_image_voxel_filter: no depth within %.1f to %.1f m in the image "
+                   "on %s",
+                   filter_.params().min_depth, filter_.params().max_depth, depth_sub_.getTopic().c_str());
   output_pub_.publish(output);
 }
 }  // namespace rgbd_people_tracking

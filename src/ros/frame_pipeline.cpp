@@ -18,7 +18,10 @@ namespace rgbd_people_tracking
 {
 namespace
 {
-ros::Time stampOf(const RosCloudConstPtr& cloud) { return pcl_conversions::fromPCL(cloud->header.stamp); }
+ros::Time stampOf(const RosCloudConstPtr& cloud)
+{
+  return pcl_conversions::fromPCL(cloud->header.stamp);
+}
 
 std::string format(const char* pattern, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* pattern, ...)
@@ -59,7 +62,7 @@ std::vector<AssembledFrame> FrameAssembler::pairWaiting()
   {
     if (const sensor_msgs::ImageConstPtr image = imageFor(*it))
     {
-      ready.push_back({ *it, image, camera_info_ });
+      ready.push_back({*it, image, camera_info_});
       it = waiting_.erase(it);
     }
     else if (!images_.empty() && (newest_image - stampOf(*it)).toSec() > max_image_delay_)
@@ -131,13 +134,13 @@ DetectedFrame detectFrame(const PeopleDetector& detector, const AssembledFrame& 
   const ros::Time stamp = stampOf(frame.cloud);
   if (image.width != info.width || image.height != info.height)
   {
-    result.problem = FrameProblem{ "image_size", format("image %ux%u disagrees with camera_info %ux%u; skipping",
-                                                        image.width, image.height, info.width, info.height) };
+    result.problem = FrameProblem{"image_size", format("image %ux%u disagrees with camera_info %ux%u; skipping",
+                                                       image.width, image.height, info.width, info.height)};
     return result;
   }
   if (info.K[0] <= 0.0 || info.K[4] <= 0.0)
   {
-    result.problem = FrameProblem{ "no_focal_length", "camera_info has no focal length; skipping" };
+    result.problem = FrameProblem{"no_focal_length", "camera_info has no focal length; skipping"};
     return result;
   }
   cv_bridge::CvImageConstPtr bgr;
@@ -147,8 +150,8 @@ DetectedFrame detectFrame(const PeopleDetector& detector, const AssembledFrame& 
   }
   catch (const cv_bridge::Exception& e)
   {
-    result.problem = FrameProblem{ "image_encoding", format("cannot convert the image (%s) to bgr8: %s",
-                                                            image.encoding.c_str(), e.what()) };
+    result.problem = FrameProblem{
+        "image_encoding", format("cannot convert the image (%s) to bgr8: %s", image.encoding.c_str(), e.what())};
     return result;
   }
   Eigen::Isometry3d fixed_from_sensor;
@@ -158,7 +161,7 @@ DetectedFrame detectFrame(const PeopleDetector& detector, const AssembledFrame& 
   }
   catch (const tf2::TransformException& e)
   {
-    result.problem = FrameProblem{ "no_transform", e.what() };
+    result.problem = FrameProblem{"no_transform", e.what()};
     return result;
   }
   const Eigen::Vector3d up_in_fixed = fixed_from_sensor.linear() * ground.upNormal().cast<double>();
@@ -166,12 +169,12 @@ DetectedFrame detectFrame(const PeopleDetector& detector, const AssembledFrame& 
   if (tilt_deg > max_fixed_frame_tilt_deg)
   {
     result.problem = FrameProblem{
-      "fixed_frame_not_level",
-      format("the fixed frame '%s' has no floor in it: its z axis is %.0f deg from the floor's up direction (more "
-             "than %.0f), so detections and tracks would not stand on the floor; publishing none. For a camera on a "
-             "tripod use tracking.launch fixed_camera:=true (a floor frame from the ground plane); otherwise set "
-             "fixed_frame to a frame with z up on the floor (odom, map)",
-             fixed_frame.c_str(), tilt_deg, max_fixed_frame_tilt_deg) };
+        "fixed_frame_not_level",
+        format("the fixed frame '%s' has no floor in it: its z axis is %.0f deg from the floor's up direction (more "
+               "than %.0f), so detections and tracks would not stand on the floor; publishing none. For a camera on a "
+               "tripod use tracking.launch fixed_camera:=true (a floor frame from the ground plane); otherwise set "
+               "fixed_frame to a frame with z up on the floor (odom, map)",
+               fixed_frame.c_str(), tilt_deg, max_fixed_frame_tilt_deg)};
     return result;
   }
   const CameraIntrinsics intrinsics = intrinsicsFromCameraInfo(info);
@@ -179,8 +182,8 @@ DetectedFrame detectFrame(const PeopleDetector& detector, const AssembledFrame& 
   const std::vector<PersonDetection> people =
       detector.detect(cloud, bgr->image, intrinsics, ground, &result.timings, &report);
   if (report.status != DetectionStatus::kOk)
-    result.problem = FrameProblem{ "no_detection", format("no detection in the cloud (frame '%s'): %s",
-                                                          cloud.header.frame_id.c_str(), report.reason.c_str()) };
+    result.problem = FrameProblem{"no_detection", format("no detection in the cloud (frame '%s'): %s",
+                                                         cloud.header.frame_id.c_str(), report.reason.c_str())};
   std_msgs::Header header;
   header.stamp = stamp;
   header.frame_id = cloud.header.frame_id;
@@ -203,9 +206,10 @@ TrackedFrame trackFrame(Tracker& tracker, const DetectionArray& detections, cons
   }
   catch (const tf2::TransformException& e)
   {
-    result.problem = FrameProblem{ "no_transform", format("no transform %s -> %s, so no predicted boxes for unseen "
-                                                          "people: %s", detections.header.frame_id.c_str(),
-                                                          detections.sensor_frame.c_str(), e.what()) };
+    result.problem = FrameProblem{
+        "no_transform", format("no transform %s -> %s, so no predicted boxes for unseen "
+                               "people: %s",
+                               detections.header.frame_id.c_str(), detections.sensor_frame.c_str(), e.what())};
   }
   const long resets_before = tracker.statistics().resets;
   const long processed_before = tracker.statistics().frames_processed;
@@ -283,11 +287,11 @@ std::vector<TracksFileRow> tracksFileRows(const TrackArray& tracks, size_t frame
     if (!track.has_box || track.box.width == 0 || track.box.height == 0 || track.state == Track::NEW)
       continue;
     std::string line = std::to_string(frame) + "," + std::to_string(track.id);
-    for (const double value : { double(track.box.x_offset), double(track.box.y_offset), double(track.box.width),
-                                double(track.box.height), shortestFloat32(track.confidence), track.position.x,
-                                track.position.y, track.position.z })
+    for (const double value :
+         {double(track.box.x_offset), double(track.box.y_offset), double(track.box.width), double(track.box.height),
+          shortestFloat32(track.confidence), track.position.x, track.position.y, track.position.z})
       line += "," + pythonFloatRepr(value);
-    rows.push_back({ frame, track.id, line + "\n" });
+    rows.push_back({frame, track.id, line + "\n"});
   }
   return rows;
 }

@@ -19,7 +19,7 @@ CloudLayout cloudLayoutFromMsg(const sensor_msgs::PointCloud2& cloud)
   layout.is_bigendian = cloud.is_bigendian;
   layout.data_size = cloud.data.size();
   for (const sensor_msgs::PointField& f : cloud.fields)
-    layout.fields.push_back(CloudFieldLayout{ f.name, f.offset, f.datatype, f.count });
+    layout.fields.push_back(CloudFieldLayout{f.name, f.offset, f.datatype, f.count});
   return layout;
 }
 
@@ -61,7 +61,10 @@ std::string senderOf(const ros::M_string& connection_header)
 }
 
 InputGuard::InputGuard(std::string stage, uint64_t max_points, uint64_t max_image_pixels, double input_timeout)
-  : stage_(std::move(stage)), max_points_(max_points), max_image_pixels_(max_image_pixels), input_timeout_(input_timeout)
+    : stage_(std::move(stage)),
+      max_points_(max_points),
+      max_image_pixels_(max_image_pixels),
+      input_timeout_(input_timeout)
 {
 }
 
@@ -125,14 +128,16 @@ std::vector<diagnostic_msgs::DiagnosticStatus> InputGuard::checkInputs()
     }
     else
     {
-      status.level = input.messages == 0 ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::STALE;
-      status.message = silence + (input.messages == 0 ? "" : " (it had " + std::to_string(input.messages) + " messages)");
+      status.level =
+          input.messages == 0 ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::STALE;
+      status.message =
+          silence + (input.messages == 0 ? "" : " (it had " + std::to_string(input.messages) + " messages)");
       if (input.last_warning.isZero() || (now - input.last_warning).toSec() >= kSilentInputWarningPeriod)
       {
         input.last_warning = now;
         ROS_WARN("%s: %s%s; published topics of type %s: %s", stage_.c_str(), silence.c_str(),
-                 input.messages == 0 ? " since it started listening" : ", after it had data",
-                 input.type.c_str(), publishedTopicsOfType(input.type, stage_).c_str());
+                 input.messages == 0 ? " since it started listening" : ", after it had data", input.type.c_str(),
+                 publishedTopicsOfType(input.type, stage_).c_str());
       }
     }
     diagnostic_msgs::KeyValue messages;
@@ -206,14 +211,16 @@ diagnostic_msgs::DiagnosticStatus InputGuard::diagnostics()
 void InputGuard::publishDiagnostics(ros::NodeHandle nh)
 {
   diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
-  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-    diagnostic_msgs::DiagnosticArray array;
-    array.header.stamp = ros::Time::now();
-    array.status.push_back(diagnostics());
-    for (diagnostic_msgs::DiagnosticStatus& input : checkInputs())
-      array.status.push_back(std::move(input));
-    diagnostics_pub_.publish(array);
-  });
+  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0),
+                                          [this](const ros::WallTimerEvent&)
+                                          {
+                                            diagnostic_msgs::DiagnosticArray array;
+                                            array.header.stamp = ros::Time::now();
+                                            array.status.push_back(diagnostics());
+                                            for (diagnostic_msgs::DiagnosticStatus& input : checkInputs())
+                                              array.status.push_back(std::move(input));
+                                            diagnostics_pub_.publish(array);
+                                          });
 }
 
 namespace
@@ -226,7 +233,9 @@ class CheckedCloudHelper : public ros::SubscriptionCallbackHelperT<const CloudEv
 {
 public:
   CheckedCloudHelper(const Callback& callback, std::shared_ptr<InputGuard> guard, std::string topic)
-    : ros::SubscriptionCallbackHelperT<const CloudEvent&>(callback), guard_(std::move(guard)), topic_(std::move(topic))
+      : ros::SubscriptionCallbackHelperT<const CloudEvent&>(callback),
+        guard_(std::move(guard)),
+        topic_(std::move(topic))
   {
   }
 
@@ -241,7 +250,7 @@ public:
     }
     catch (const std::exception& e)
     {
-      guard_->refuse(topic_, sender, InputProblem{ "cloud truncated message", e.what() });
+      guard_->refuse(topic_, sender, InputProblem{"cloud truncated message", e.what()});
       return ros::VoidConstPtr();
     }
     if (!guard_->accept(message, topic_, sender))

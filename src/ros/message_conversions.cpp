@@ -49,8 +49,8 @@ CameraIntrinsics intrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info)
 
 GroundPlane groundPlaneFromMsg(const GroundPlaneStamped& msg)
 {
-  return GroundPlane(Eigen::Vector4f(msg.coefficients[0], msg.coefficients[1], msg.coefficients[2],
-                                     msg.coefficients[3]));
+  return GroundPlane(
+      Eigen::Vector4f(msg.coefficients[0], msg.coefficients[1], msg.coefficients[2], msg.coefficients[3]));
 }
 
 GroundPlane groundPlaneFromTransform(const Eigen::Isometry3d& sensor_from_base)
@@ -69,7 +69,7 @@ DetectionArray makeDetectionArray(const std::vector<PersonDetection>& people, co
   array.header.stamp = sensor_header.stamp;
   array.header.frame_id = fixed_frame;
   array.sensor_frame = sensor_header.frame_id;
-  array.intrinsics = { intrinsics.fx, 0, intrinsics.cx, 0, intrinsics.fy, intrinsics.cy, 0, 0, 1 };
+  array.intrinsics = {intrinsics.fx, 0, intrinsics.cx, 0, intrinsics.fy, intrinsics.cy, 0, 0, 1};
   array.image_width = static_cast<uint32_t>(std::max(0, intrinsics.width));
   array.image_height = static_cast<uint32_t>(std::max(0, intrinsics.height));
   for (int i = 0; i < 4; ++i)
@@ -112,8 +112,8 @@ std::vector<TrackerDetection> trackerDetectionsFromMsg(const DetectionArray& arr
     t.confidence = d.confidence;
     t.evidence = d.evidence;
     t.color_histogram = d.color_histogram;
-    t.box = ImageBox{ static_cast<int>(d.box.x_offset), static_cast<int>(d.box.y_offset),
-                      static_cast<int>(d.box.width), static_cast<int>(d.box.height) };
+    t.box = ImageBox{static_cast<int>(d.box.x_offset), static_cast<int>(d.box.y_offset), static_cast<int>(d.box.width),
+                     static_cast<int>(d.box.height)};
     t.fully_visible = d.fully_visible;
     t.truncated = d.truncated;
     out.push_back(std::move(t));
@@ -162,10 +162,11 @@ ImageBox projectPersonBox(const Eigen::Vector2d& floor_position, double height,
   const double w = upright ? breadth : length, h = upright ? length : breadth;
   if (centre.x() < 0 || centre.y() < 0 || centre.x() >= k.width || centre.y() >= k.height)
     return ImageBox();
-  const int x0 = std::max(0, int(std::lround(centre.x() - w / 2))), y0 = std::max(0, int(std::lround(centre.y() - h / 2)));
+  const int x0 = std::max(0, int(std::lround(centre.x() - w / 2))),
+            y0 = std::max(0, int(std::lround(centre.y() - h / 2)));
   const int x1 = std::min(k.width, int(std::lround(centre.x() + w / 2)));
   const int y1 = std::min(k.height, int(std::lround(centre.y() + h / 2)));
-  return x1 > x0 && y1 > y0 ? ImageBox{ x0, y0, x1 - x0, y1 - y0 } : ImageBox();
+  return x1 > x0 && y1 > y0 ? ImageBox{x0, y0, x1 - x0, y1 - y0} : ImageBox();
 }
 
 TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const DetectionArray& frame,
@@ -182,9 +183,8 @@ TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const Detect
     if (t.has_box || t.state == Track::NEW || !sensor_from_fixed || k.fx <= 0.0 ||
         t.time_since_detection > predicted_box_timeout)
       continue;
-    const ImageBox box =
-        projectPersonBox(Eigen::Vector2d(t.position.x, t.position.y), t.height > 0.5f ? t.height : 1.7,
-                         *sensor_from_fixed, k);
+    const ImageBox box = projectPersonBox(Eigen::Vector2d(t.position.x, t.position.y), t.height > 0.5f ? t.height : 1.7,
+                                          *sensor_from_fixed, k);
     if (box.empty())
       continue;
     t.has_box = true;

@@ -8,7 +8,10 @@
 
 namespace rgbd_people_tracking
 {
-bool RosParamSource::has(const std::string& name) const { return nh_.hasParam(name); }
+bool RosParamSource::has(const std::string& name) const
+{
+  return nh_.hasParam(name);
+}
 
 bool RosParamSource::getDouble(const std::string& name, double& value) const
 {
@@ -21,8 +24,14 @@ bool RosParamSource::getDouble(const std::string& name, double& value) const
   return true;
 }
 
-bool RosParamSource::getInt(const std::string& name, int& value) const { return nh_.getParam(name, value); }
-bool RosParamSource::getBool(const std::string& name, bool& value) const { return nh_.getParam(name, value); }
+bool RosParamSource::getInt(const std::string& name, int& value) const
+{
+  return nh_.getParam(name, value);
+}
+bool RosParamSource::getBool(const std::string& name, bool& value) const
+{
+  return nh_.getParam(name, value);
+}
 bool RosParamSource::getString(const std::string& name, std::string& value) const
 {
   return nh_.getParam(name, value);
@@ -62,7 +71,10 @@ YamlParamSource::YamlParamSource(const std::string& path) : path_(path)
 
 YamlParamSource::~YamlParamSource() = default;
 
-bool YamlParamSource::has(const std::string& name) const { return root_->IsMap() && (*root_)[name]; }
+bool YamlParamSource::has(const std::string& name) const
+{
+  return root_->IsMap() && (*root_)[name];
+}
 
 template <typename T>
 static bool yamlScalar(const YAML::Node& root, const std::string& name, T& value)
@@ -84,8 +96,14 @@ bool YamlParamSource::getDouble(const std::string& name, double& value) const
 {
   return yamlScalar(*root_, name, value);
 }
-bool YamlParamSource::getInt(const std::string& name, int& value) const { return yamlScalar(*root_, name, value); }
-bool YamlParamSource::getBool(const std::string& name, bool& value) const { return yamlScalar(*root_, name, value); }
+bool YamlParamSource::getInt(const std::string& name, int& value) const
+{
+  return yamlScalar(*root_, name, value);
+}
+bool YamlParamSource::getBool(const std::string& name, bool& value) const
+{
+  return yamlScalar(*root_, name, value);
+}
 bool YamlParamSource::getString(const std::string& name, std::string& value) const
 {
   return yamlScalar(*root_, name, value);
@@ -107,14 +125,14 @@ bool YamlParamSource::getDoubleList(const std::string& name, std::vector<double>
 }
 
 ParamReader::ParamReader(const ParamSource& source, Reporter report)
-  : source_(source), report_(report ? report : [](const std::string& m) { ROS_ERROR("%s", m.c_str()); })
+    : source_(source), report_(report ? report : [](const std::string& m) { ROS_ERROR("%s", m.c_str()); })
 {
 }
 
 ParamReader::ParamReader(const ros::NodeHandle& private_nh)
-  : owned_(std::make_shared<RosParamSource>(private_nh))
-  , source_(*owned_)
-  , report_([](const std::string& m) { ROS_ERROR("%s", m.c_str()); })
+    : owned_(std::make_shared<RosParamSource>(private_nh)),
+      source_(*owned_),
+      report_([](const std::string& m) { ROS_ERROR("%s", m.c_str()); })
 {
 }
 

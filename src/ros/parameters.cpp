@@ -55,7 +55,10 @@ const ParamTable<InputLimitParams>& inputLimitParamTable()
   return table;
 }
 
-InputLimitParams loadInputLimitParams(const ParamReader& params) { return loadParams(inputLimitParamTable(), params); }
+InputLimitParams loadInputLimitParams(const ParamReader& params)
+{
+  return loadParams(inputLimitParamTable(), params);
+}
 uint64_t loadMaxCloudPoints(const ParamReader& params)
 {
   return static_cast<uint64_t>(loadInputLimitParams(params).max_points);
@@ -64,7 +67,10 @@ uint64_t loadMaxImagePixels(const ParamReader& params)
 {
   return static_cast<uint64_t>(loadInputLimitParams(params).max_image_pixels);
 }
-double loadInputTimeout(const ParamReader& params) { return loadInputLimitParams(params).input_timeout; }
+double loadInputTimeout(const ParamReader& params)
+{
+  return loadInputLimitParams(params).input_timeout;
+}
 
 const ParamTable<VoxelFilterParams>& voxelFilterParamTable()
 {
@@ -102,7 +108,8 @@ VoxelFilterParams loadVoxelFilterParams(const ParamReader& params)
 const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
 {
   using P = PeopleDetectorNodeParams;
-  static const ParamTable<P> table = [] {
+  static const ParamTable<P> table = []
+  {
     ParamTable<P> t = {
         param<P>("fixed_frame", &P::fixed_frame, 0, 0, kStartup,
                  "detections are published in this frame (tf at the cloud's stamp)"),
@@ -115,8 +122,11 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
             [](P& p, const ParamValue& v) { p.ground_plane = std::get<std::vector<double>>(v); })),
         doubleList<P>(
             "sensor_height_range", 2, 0.0, 20.0, "m: a ground plane putting the sensor outside [min, max] is refused",
-            [](const P& p) { return ParamValue(std::vector<double>{p.min_sensor_height, p.max_sensor_height}); },
-            [](P& p, const ParamValue& v) {
+            [](const P& p) {
+              return ParamValue(std::vector<double>{p.min_sensor_height, p.max_sensor_height});
+            },
+            [](P& p, const ParamValue& v)
+            {
               const auto& range = std::get<std::vector<double>>(v);
               p.min_sensor_height = static_cast<float>(range.at(0));
               p.max_sensor_height = static_cast<float>(range.at(1));
@@ -166,9 +176,8 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
     };
     for (ParamEntry<P>& entry : t)
       if (entry.name == "confidence_threshold")
-        entry.default_from = [](const P& p) {
-          return ParamValue(double(p.svm_file.empty() ? kDefaultOpenCvHogThreshold : kDefaultPclSvmThreshold));
-        };
+        entry.default_from = [](const P& p)
+        { return ParamValue(double(p.svm_file.empty() ? kDefaultOpenCvHogThreshold : kDefaultPclSvmThreshold)); };
     return t;
   }();
   return table;
@@ -186,8 +195,9 @@ std::string peopleDetectorProblem(const PeopleDetectorParams& p)
 PeopleDetectorNodeParams loadPeopleDetectorNodeParams(const ParamReader& params, float voxel_size)
 {
   if (params.has("voxel_size"))
-    params.complain("people_detector: ~voxel_size is not read: the detector takes the voxel filter's voxel_size "
-                    "(see its voxel_filter parameter)");
+    params.complain(
+        "people_detector: ~voxel_size is not read: the detector takes the voxel filter's voxel_size "
+        "(see its voxel_filter parameter)");
   PeopleDetectorNodeParams p = loadParams(peopleDetectorParamTable(), params);
   p.voxel_size = voxel_size;
   const PeopleDetectorNodeParams defaults;
@@ -247,7 +257,8 @@ const ParamTable<TrackerNodeParams>& trackerParamTable()
                "squared Mahalanobis gate (chi-square, 2 dof, 99 %) for detection-track association"),
       param<P>("max_association_distance", &P::max_association_distance, 0.01, 100.0, kLive,
                "m: a track never takes a detection farther than this"),
-      param<P>("motion_weight", &P::motion_weight, 0.0, 10.0, kLive, "weight of the motion term in the joint likelihood"),
+      param<P>("motion_weight", &P::motion_weight, 0.0, 10.0, kLive,
+               "weight of the motion term in the joint likelihood"),
       param<P>("appearance_weight", &P::appearance_weight, 0.0, 10.0, kLive,
                "weight of the appearance (online AdaBoost) term"),
       param<P>("detector_weight", &P::detector_weight, 0.0, 10.0, kLive, "weight of the detector-confidence term"),
@@ -264,8 +275,10 @@ const ParamTable<TrackerNodeParams>& trackerParamTable()
                "m: no new track this close to an existing one"),
       param<P>("detections_to_confirm", &P::detections_to_confirm, 1, 1000, kStartup,
                "associated detections before a track leaves New"),
-      param<P>("new_track_timeout", &P::new_track_timeout, 0.01, 600.0, kStartup, "s: a New track unseen this long is dropped"),
-      param<P>("occluded_after", &P::occluded_after, 0.0, 600.0, kStartup, "s unseen before a Visible track is Occluded"),
+      param<P>("new_track_timeout", &P::new_track_timeout, 0.01, 600.0, kStartup,
+               "s: a New track unseen this long is dropped"),
+      param<P>("occluded_after", &P::occluded_after, 0.0, 600.0, kStartup,
+               "s unseen before a Visible track is Occluded"),
       param<P>("delete_after", &P::delete_after, 0.1, 3600.0, kLive,
                "s unseen before a track is deleted: a person hidden this long (behind a cabinet) keeps the id"),
       param<P>("max_detection_delay", &P::max_detection_delay, 0.0, 60.0, kStartup,

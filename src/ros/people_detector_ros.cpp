@@ -12,7 +12,7 @@
 namespace rgbd_people_tracking
 {
 PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
-  : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_)
+    : nh_(nh), private_nh_(private_nh), tf_listener_(tf_buffer_)
 {
   const ParamReader params(private_nh_);
   params_ = loadPeopleDetectorNodeParams(params, VoxelFilterParams().voxel_size);
@@ -50,12 +50,11 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
 
   reconfigure_ = std::make_unique<ReconfigureForwarder<PeopleDetectorConfig, PeopleDetectorNodeParams>>(
       private_nh_, peopleDetectorParamTable(), params_,
-      [this](const PeopleDetectorNodeParams& requested, const PeopleDetectorNodeParams& previous) {
-        return reconfigure(requested, previous);
-      },
+      [this](const PeopleDetectorNodeParams& requested, const PeopleDetectorNodeParams& previous)
+      { return reconfigure(requested, previous); },
       "people_detector");
-  voxel_filter_sub_ = nh_.subscribe(params_.voxel_filter + "/parameter_updates", 1,
-                                    &PeopleDetectorRos::voxelFilterCallback, this);
+  voxel_filter_sub_ =
+      nh_.subscribe(params_.voxel_filter + "/parameter_updates", 1, &PeopleDetectorRos::voxelFilterCallback, this);
 
   assembler_.emplace(max_image_delay_);
   // Relative names (launch/detection_module.launch remaps `detections` to /detector/output).
@@ -73,16 +72,21 @@ PeopleDetectorRos::PeopleDetectorRos(ros::NodeHandle nh, ros::NodeHandle private
 
   tf_filter_ = std::make_unique<tf2_ros::MessageFilter<Cloud>>(tf_buffer_, fixed_frame_, 5, nh_);
   tf_filter_->registerCallback(boost::bind(&PeopleDetectorRos::cloudCallback, this, boost::placeholders::_1));
-  tf_filter_->registerFailureCallback([this](const RosCloudConstPtr& cloud, tf2_ros::filter_failure_reasons::FilterFailureReason) {
-    throttle_.warn("no_transform", 5.0, "people_detector: no transform from '%s' to the fixed frame '%s' at the "
-                   "cloud's stamp %.3f; dropping the cloud", cloud->header.frame_id.c_str(), fixed_frame_.c_str(),
-                   pcl_conversions::fromPCL(cloud->header.stamp).toSec());
-  });
+  tf_filter_->registerFailureCallback(
+      [this](const RosCloudConstPtr& cloud, tf2_ros::filter_failure_reasons::FilterFailureReason)
+      {
+        throttle_.warn("no_transform", 5.0,
+                       "people_detector: no transform from '%s' to the fixed frame '%s' at the "
+                       "cloud's stamp %.3f; dropping the cloud",
+                       cloud->header.frame_id.c_str(), fixed_frame_.c_str(),
+                       pcl_conversions::fromPCL(cloud->header.stamp).toSec());
+      });
   const std::string cloud_topic = nh_.resolveName("voxel_grid/output");
   input_guard_->watch(cloud_topic, "sensor_msgs/PointCloud2");
   cloud_sub_ = subscribeCheckedCloud(
       nh_, cloud_topic, 2,
-      [this, cloud_topic](const ros::MessageEvent<const Cloud>& event) {
+      [this, cloud_topic](const ros::MessageEvent<const Cloud>& event)
+      {
         input_guard_->received(cloud_topic);
         tf_filter_->add(event);
       },
@@ -112,10 +116,13 @@ float PeopleDetectorRos::initialVoxelSize() const
   // Before the voxel filter's server has published its config: what its parameters say.
   const std::string filter = nh_.resolveName(params_.voxel_filter);
   double size = 0.0;
-  if (!nh_.getParam(params_.voxel_filter + "/voxel_size", size) && !nh_.getParam(params_.voxel_filter + "/leaf_size", size))
+  if (!nh_.getParam(params_.voxel_filter + "/voxel_size", size) &&
+      !nh_.getParam(params_.voxel_filter + "/leaf_size", size))
   {
-    ROS_INFO("people_detector: %s has no voxel_size (nor leaf_size) parameter yet; starting with %.3f m until its "
-             "dynamic_reconfigure server tells", filter.c_str(), params_.voxel_size);
+    ROS_INFO(
+        "people_detector: %s has no voxel_size (nor leaf_size) parameter yet; starting with %.3f m until its "
+        "dynamic_reconfigure server tells",
+        filter.c_str(), params_.voxel_size);
     return params_.voxel_size;
   }
   if (!(size > 0.0) || !std::isfinite(size))
@@ -141,8 +148,10 @@ void PeopleDetectorRos::voxelFilterCallback(const dynamic_reconfigure::Config& c
     return;
   if (!(size > 0.0) || !std::isfinite(size))
   {
-    throttle_.error("voxel_size", 5.0, "people_detector: the voxel filter %s reports a voxel size of %g; keeping "
-                    "%.3f m", voxel_filter_sub_.getTopic().c_str(), size, params_.voxel_size);
+    throttle_.error("voxel_size", 5.0,
+                    "people_detector: the voxel filter %s reports a voxel size of %g; keeping "
+                    "%.3f m",
+                    voxel_filter_sub_.getTopic().c_str(), size, params_.voxel_size);
     return;
   }
   {
@@ -187,8 +196,8 @@ void PeopleDetectorRos::cameraInfoCallback(const ros::MessageEvent<const sensor_
 bool PeopleDetectorRos::acceptGround(const GroundPlane& plane, const std::string& plane_frame, const std::string& input,
                                      const std::string& sender)
 {
-  InputCheck problem = checkGroundPlane(plane.coefficients, ground_guard_.min_sensor_height,
-                                        ground_guard_.max_sensor_height);
+  InputCheck problem =
+      checkGroundPlane(plane.coefficients, ground_guard_.min_sensor_height, ground_guard_.max_sensor_height);
   if (!problem && ground_source_ != "tf" && !plane_frame.empty() &&
       tf_buffer_.canTransform(plane_frame, base_frame_, ros::Time(0)))
   {
@@ -245,15 +254,19 @@ std::optional<GroundPlane> PeopleDetectorRos::currentGround(const std::string& s
     }
     catch (const tf2::TransformException& e)
     {
-      throttle_.warn("no_ground_transform", 5.0, "people_detector: ground_source is tf but %s -> %s is unavailable: "
-                     "%s", base_frame_.c_str(), sensor_frame.c_str(), e.what());
+      throttle_.warn("no_ground_transform", 5.0,
+                     "people_detector: ground_source is tf but %s -> %s is unavailable: "
+                     "%s",
+                     base_frame_.c_str(), sensor_frame.c_str(), e.what());
       return std::nullopt;
     }
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (ground_ && !ground_frame_.empty() && ground_frame_ != sensor_frame)
-    throttle_.warn("ground_frame", 30.0, "people_detector: the ground plane is in '%s' but clouds are in '%s'; "
-                   "using it as is", ground_frame_.c_str(), sensor_frame.c_str());
+    throttle_.warn("ground_frame", 30.0,
+                   "people_detector: the ground plane is in '%s' but clouds are in '%s'; "
+                   "using it as is",
+                   ground_frame_.c_str(), sensor_frame.c_str());
   return ground_;
 }
 
@@ -274,9 +287,10 @@ void PeopleDetectorRos::cloudCallback(const RosCloudConstPtr& cloud)
     throttle_.warn("no_camera_info", 5.0, "people_detector: waiting for camera_info on %s",
                    info_sub_.getTopic().c_str());
   if (dropped > 0)
-    throttle_.warn("no_image", 5.0, "people_detector: no RGB image on %s within %.3f s of %zu cloud(s) on %s; "
-                   "dropped them", image_sub_.getTopic().c_str(), max_image_delay_, dropped,
-                   cloud_sub_.getTopic().c_str());
+    throttle_.warn("no_image", 5.0,
+                   "people_detector: no RGB image on %s within %.3f s of %zu cloud(s) on %s; "
+                   "dropped them",
+                   image_sub_.getTopic().c_str(), max_image_delay_, dropped, cloud_sub_.getTopic().c_str());
   processFrames(ready);
 }
 
@@ -311,7 +325,7 @@ void PeopleDetectorRos::processFrame(const AssembledFrame& frame)
   // A fixed frame with no floor in it refuses every cloud: an error, counted on /diagnostics.
   if (detected.problem && detected.problem->kind == "fixed_frame_not_level")
     input_guard_->refuse(cloud_sub_.getTopic(), "tf " + fixed_frame_ + " -> " + cloud->header.frame_id,
-                         InputProblem{ detected.problem->kind, detected.problem->message });
+                         InputProblem{detected.problem->kind, detected.problem->message});
   else if (detected.problem)
     throttle_.warn(detected.problem->kind, 5.0, "people_detector: %s (cloud on %s, image on %s, camera_info on %s)",
                    detected.problem->message.c_str(), cloud_sub_.getTopic().c_str(), image_sub_.getTopic().c_str(),

@@ -15,12 +15,30 @@ std_msgs::ColorRGBA colorForId(uint32_t id)
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(hue))
   {
-    case 0: r = 1; g = x; break;
-    case 1: r = x; g = 1; break;
-    case 2: g = 1; b = x; break;
-    case 3: g = x; b = 1; break;
-    case 4: r = x; b = 1; break;
-    default: r = 1; b = x; break;
+    case 0:
+      r = 1;
+      g = x;
+      break;
+    case 1:
+      r = x;
+      g = 1;
+      break;
+    case 2:
+      g = 1;
+      b = x;
+      break;
+    case 3:
+      g = x;
+      b = 1;
+      break;
+    case 4:
+      r = x;
+      b = 1;
+      break;
+    default:
+      r = 1;
+      b = x;
+      break;
   }
   std_msgs::ColorRGBA c;
   c.r = r;
@@ -112,8 +130,8 @@ void drawTracks(cv::Mat& bgr, const TrackArray& tracks, const std::string& image
     const int thickness = t.box_predicted || t.state == Track::OCCLUDED ? 1 : 3;
     const cv::Rect box(t.box.x_offset, t.box.y_offset, t.box.width, t.box.height);
     cv::rectangle(bgr, box, color, thickness);
-    cv::putText(bgr, std::to_string(t.id), cv::Point(box.x + 2, std::max(12, box.y - 4)), cv::FONT_HERSHEY_SIMPLEX,
-                0.6, color, 2);
+    cv::putText(bgr, std::to_string(t.id), cv::Point(box.x + 2, std::max(12, box.y - 4)), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+                color, 2);
   }
 }
 }  // namespace rgbd_people_tracking

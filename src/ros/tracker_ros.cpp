@@ -22,7 +22,8 @@ constexpr double kWarningPeriod = 5.0;  // s between two warnings of one kind (r
 // one kind cannot hide another; a reset is always told.
 Tracker::WarningHandler throttledWarnings(LogThrottle& throttle)
 {
-  return [&throttle](TrackerWarning kind, const std::string& warning) {
+  return [&throttle](TrackerWarning kind, const std::string& warning)
+  {
     const char* name = trackerWarningName(kind);
     throttle.warn(name, kind == TrackerWarning::Reset ? 0.0 : kWarningPeriod, "tracker (%s): %s", name,
                   warning.c_str());
@@ -54,12 +55,12 @@ bool setParamWithoutWaiting(const ros::NodeHandle& nh, const std::string& key, c
 }  // namespace
 
 TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
-  : nh_(nh)
-  , private_nh_(private_nh)
-  , tf_listener_(tf_buffer_)
-  , input_guard_(private_nh.getNamespace(), kDefaultMaxCloudPoints, loadMaxImagePixels(ParamReader(private_nh)),
-                 loadInputTimeout(ParamReader(private_nh)))
-  , tracker_(TrackerParams())
+    : nh_(nh),
+      private_nh_(private_nh),
+      tf_listener_(tf_buffer_),
+      input_guard_(private_nh.getNamespace(), kDefaultMaxCloudPoints, loadMaxImagePixels(ParamReader(private_nh)),
+                   loadInputTimeout(ParamReader(private_nh))),
+      tracker_(TrackerParams())
 {
   const TrackerNodeParams loaded = loadTrackerNodeParams(ParamReader(private_nh_));
   tracker_.setParams(loaded);
@@ -73,9 +74,8 @@ TrackerRos::TrackerRos(ros::NodeHandle nh, ros::NodeHandle private_nh)
 
   reconfigure_ = std::make_unique<ReconfigureForwarder<TrackerConfig, TrackerNodeParams>>(
       private_nh_, trackerParamTable(), loaded,
-      [this](const TrackerNodeParams& requested, const TrackerNodeParams& previous) {
-        return reconfigure(requested, previous);
-      },
+      [this](const TrackerNodeParams& requested, const TrackerNodeParams& previous)
+      { return reconfigure(requested, previous); },
       "tracker");
 
   started_ = ros::WallTime::now();
@@ -121,8 +121,7 @@ void TrackerRos::restoreAfterRestart()
   std::ostringstream report;
   report << "restarted at " << wallClockText(started_);
   if (alive_at > 0.0 && started_.toSec() >= alive_at)
-    report << " after an outage of about " << std::fixed << std::setprecision(1) << started_.toSec() - alive_at
-           << " s";
+    report << " after an outage of about " << std::fixed << std::setprecision(1) << started_.toSec() - alive_at << " s";
   report << ": " << live_tracks << " tracks from before are gone, ids continue from " << saved_next_track_id_;
   restart_report_ = report.str();
   ROS_WARN("tracker %s", restart_report_.c_str());
@@ -191,7 +190,8 @@ void TrackerRos::publishDiagnostics(const ros::WallTimerEvent&)
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
   const ros::WallTime now = ros::WallTime::now();
-  setParamWithoutWaiting(private_nh_, "restart_state/alive_at", now.toSec());  // a successor tells from it how long the outage was
+  setParamWithoutWaiting(private_nh_, "restart_state/alive_at",
+                         now.toSec());  // a successor tells from it how long the outage was
 
   diagnostic_msgs::DiagnosticStatus self;
   self.name = "rgbd_people_tracking: tracker";
@@ -277,9 +277,10 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
   input_guard_.received(detections_sub_.getTopic());
   if (detections->header.frame_id != fixed_frame_)
   {
-    throttle_.warn("wrong_frame", 5.0, "tracker: detections from '%s' are in frame '%s', not the fixed frame '%s'; "
-                   "ignoring them", detections->sensor_frame.c_str(), detections->header.frame_id.c_str(),
-                   fixed_frame_.c_str());
+    throttle_.warn("wrong_frame", 5.0,
+                   "tracker: detections from '%s' are in frame '%s', not the fixed frame '%s'; "
+                   "ignoring them",
+                   detections->sensor_frame.c_str(), detections->header.frame_id.c_str(), fixed_frame_.c_str());
     return;
   }
   TrackedFrame tracked;

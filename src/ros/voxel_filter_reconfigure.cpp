@@ -12,7 +12,8 @@ VoxelFilterReconfigure::VoxelFilterReconfigure(ros::NodeHandle private_nh, Voxel
     std::lock_guard<std::mutex> lock(mutex);
     filter.setParams(loaded);
   }
-  auto apply = [&filter, &mutex, log_name](const VoxelFilterParams& requested, const VoxelFilterParams& previous) {
+  auto apply = [&filter, &mutex, log_name](const VoxelFilterParams& requested, const VoxelFilterParams& previous)
+  {
     const std::string problem = voxelFilterProblem(requested);
     if (!problem.empty())
     {

@@ -31,8 +31,10 @@ void VoxelFilterRos::cloudCallback(const ros::MessageEvent<const sensor_msgs::Po
   for (const sensor_msgs::PointField& f : message->fields)
     has_rgb = has_rgb || f.name == "rgb" || f.name == "rgba";
   if (!has_rgb)
-    throttle_.warn("no_rgb", 30.0, "voxel_filter: the cloud on %s has no rgb field; the voxels are black (the "
-                   "detector takes colours from the RGB image)", cloud_sub_.getTopic().c_str());
+    throttle_.warn("no_rgb", 30.0,
+                   "voxel_filter: the cloud on %s has no rgb field; the voxels are black (the "
+                   "detector takes colours from the RGB image)",
+                   cloud_sub_.getTopic().c_str());
   Cloud converted;
   pcl::fromROSMsg(*message, converted);
   const Cloud* cloud = &converted;
@@ -40,8 +42,10 @@ void VoxelFilterRos::cloudCallback(const ros::MessageEvent<const sensor_msgs::Po
     throttle_.warn("empty", 5.0, "voxel_filter: received an empty cloud on %s (frame '%s'); publishing an empty one",
                    cloud_sub_.getTopic().c_str(), message->header.frame_id.c_str());
   else if (!cloud->isOrganized())
-    throttle_.warn("unorganized", 30.0, "voxel_filter: the cloud on %s is not organized (%ux%u); filtering it "
-                   "anyway, more slowly", cloud_sub_.getTopic().c_str(), cloud->width, cloud->height);
+    throttle_.warn("unorganized", 30.0,
+                   "voxel_filter: the cloud on %s is not organized (%ux%u); filtering it "
+                   "anyway, more slowly",
+                   cloud_sub_.getTopic().c_str(), cloud->width, cloud->height);
   RosCloudPtr output(new Cloud);
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -27,7 +27,8 @@ const char* const kAbout =
 
 double median(std::vector<double> v)
 {
-  if (v.empty()) return 0.0;
+  if (v.empty())
+    return 0.0;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
@@ -42,18 +43,18 @@ int main(int argc, char** argv)
   int repeat = 1;
   bool portrait = false, show_all = false;
   CommandLine command_line("detect_cloud", kUsage, kAbout);
-  command_line.options.add_options()
-    ("ground", po::value(&ground_text)->value_name("a,b,c,d"),
-     "floor plane a*x + b*y + c*z + d = 0 in the cloud's frame (default: estimated from the cloud by RANSAC)")
-    ("svm", po::value(&svm_path)->value_name("FILE"),
-     "PCL-format linear SVM yaml (default: OpenCV's built-in people detector)")
-    ("threshold", po::value(&threshold)->value_name("T"),
-     "HOG confidence a person needs (default: -1.0 with OpenCV's detector, -1.5 with a PCL SVM)")
-    ("repeat", po::value(&repeat)->value_name("N")->default_value(1), "runs to time (1 to 100000)")
-    ("intrinsics", po::value(&intrinsics_text)->value_name("fx,fy,cx,cy"),
-     "of the RGB camera (default: Kinect v1, fx = fy = 525 at 640x480, scaled)")
-    ("portrait", po::bool_switch(&portrait), "the sensor is mounted on its side (image rotated 90 degrees)")
-    ("all", po::bool_switch(&show_all), "also list the candidates below the threshold");
+  command_line.options.add_options()(
+      "ground", po::value(&ground_text)->value_name("a,b,c,d"),
+      "floor plane a*x + b*y + c*z + d = 0 in the cloud's frame (default: estimated from the cloud by RANSAC)")(
+      "svm", po::value(&svm_path)->value_name("FILE"),
+      "PCL-format linear SVM yaml (default: OpenCV's built-in people detector)")(
+      "threshold", po::value(&threshold)->value_name("T"),
+      "HOG confidence a person needs (default: -1.0 with OpenCV's detector, -1.5 with a PCL SVM)")(
+      "repeat", po::value(&repeat)->value_name("N")->default_value(1), "runs to time (1 to 100000)")(
+      "intrinsics", po::value(&intrinsics_text)->value_name("fx,fy,cx,cy"),
+      "of the RGB camera (default: Kinect v1, fx = fy = 525 at 640x480, scaled)")(
+      "portrait", po::bool_switch(&portrait), "the sensor is mounted on its side (image rotated 90 degrees)")(
+      "all", po::bool_switch(&show_all), "also list the candidates below the threshold");
   command_line.positional("cloud", &cloud_path);
   const po::variables_map given = command_line.parse(argc, argv);
   if (cloud_path.empty())
@@ -108,7 +109,8 @@ int main(int argc, char** argv)
     {
       // Landscape: up is -y in the optical frame. Portrait: +x or -x, whichever floor fits better.
       std::vector<Eigen::Vector3f> up_priors{Eigen::Vector3f(0, -1, 0)};
-      if (portrait) up_priors = {Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(-1, 0, 0)};
+      if (portrait)
+        up_priors = {Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(-1, 0, 0)};
       int inliers = 0;
       for (const Eigen::Vector3f& up : up_priors)
       {
@@ -136,8 +138,9 @@ int main(int argc, char** argv)
     params.svm_file = svm_path;
     params.portrait = portrait;
     params.keep_rejected = true;  // filtered below, so --all can show them
-    params.confidence_threshold =
-        std::isfinite(threshold) ? float(threshold) : (svm_path.empty() ? kDefaultOpenCvHogThreshold : kDefaultPclSvmThreshold);
+    params.confidence_threshold = std::isfinite(threshold)
+                                      ? float(threshold)
+                                      : (svm_path.empty() ? kDefaultOpenCvHogThreshold : kDefaultPclSvmThreshold);
     const PeopleDetector detector(params);
     std::cout << "classifier: " << detector.classifier().name() << (svm_path.empty() ? "" : " (" + svm_path + ")")
               << ", threshold " << params.confidence_threshold << "\n";
@@ -161,19 +164,21 @@ int main(int argc, char** argv)
       std::cerr << "detect_cloud: " << cloud_path << ": " << report.reason << "\n";
       return 1;
     }
-    const auto accepted = std::count_if(people.begin(), people.end(), [&](const PersonDetection& p) {
-      return p.confidence > params.confidence_threshold;
-    });
+    const auto accepted =
+        std::count_if(people.begin(), people.end(),
+                      [&](const PersonDetection& p) { return p.confidence > params.confidence_threshold; });
     std::cout << accepted << (accepted == 1 ? " person" : " people") << " (" << report.candidates << " candidates from "
               << report.clusters << " clusters";
-    if (report.floating > 0) std::cout << ", " << report.floating << " without legs in plain view dropped";
+    if (report.floating > 0)
+      std::cout << ", " << report.floating << " without legs in plain view dropped";
     std::cout << ")\n";
     std::cout << "#   x       y       z      height  confidence  box x,y,w,h        visible\n";
     int shown = 0;
     for (const PersonDetection& p : people)
     {
       const bool above = p.confidence > params.confidence_threshold;
-      if (!above && !show_all) continue;
+      if (!above && !show_all)
+        continue;
       std::ostringstream box;
       box << p.box.x << "," << p.box.y << "," << p.box.width << "," << p.box.height;
       std::cout << std::left << std::setw(4) << (above ? std::to_string(++shown) : std::string("-")) << std::right

@@ -64,22 +64,23 @@ int main(int argc, char** argv)
   bool depth_images = false;
   double rate = 10.0, fx = 525.0, fy = 525.0, cx = 319.5, cy = 239.5;
   CommandLine command_line("pcd_to_bag", kUsage, kAbout);
-  command_line.options.add_options()
-    ("ground", po::value(&ground_text)->value_name("a,b,c,d")->required(),
-     "the floor a*x + b*y + c*z + d = 0 in the camera frame (required; for five_people.pcd: "
-     "-0.0103586,0.997011,0.0765573,-1.26614)")
-    ("frames", po::value(&frames)->value_name("N")->default_value(30), "how many frames")
-    ("rate", po::value(&rate)->value_name("HZ")->default_value(10.0), "frames per second of the stamps")
-    ("camera", po::value(&camera)->value_name("NS")->default_value("camera"), "sensor namespace of the topics")
-    ("fx", po::value(&fx)->value_name("F")->default_value(525.0), "focal length x of the RGB camera (Kinect v1 VGA)")
-    ("fy", po::value(&fy)->value_name("F")->default_value(525.0), "focal length y of the RGB camera")
-    ("cx", po::value(&cx)->value_name("C")->default_value(319.5), "principal point x of the RGB camera")
-    ("cy", po::value(&cy)->value_name("C")->default_value(239.5), "principal point y of the RGB camera")
-    ("depth-images", po::bool_switch(&depth_images),
-     "write the registered depth image (each pixel's z) as <ns>/depth_registered/image_raw and "
-     "<ns>/depth_registered/camera_info instead of the cloud (depth_images:=true)")
-    ("depth-encoding", po::value(&depth_encoding)->value_name("E")->default_value(sensor_msgs::image_encodings::TYPE_16UC1),
-     "16UC1 (millimetres, as Kinect drivers publish) or 32FC1 (metres)");
+  command_line.options.add_options()(
+      "ground", po::value(&ground_text)->value_name("a,b,c,d")->required(),
+      "the floor a*x + b*y + c*z + d = 0 in the camera frame (required; for five_people.pcd: "
+      "-0.0103586,0.997011,0.0765573,-1.26614)")("frames", po::value(&frames)->value_name("N")->default_value(30),
+                                                 "how many frames")(
+      "rate", po::value(&rate)->value_name("HZ")->default_value(10.0), "frames per second of the stamps")(
+      "camera", po::value(&camera)->value_name("NS")->default_value("camera"), "sensor namespace of the topics")(
+      "fx", po::value(&fx)->value_name("F")->default_value(525.0), "focal length x of the RGB camera (Kinect v1 VGA)")(
+      "fy", po::value(&fy)->value_name("F")->default_value(525.0), "focal length y of the RGB camera")(
+      "cx", po::value(&cx)->value_name("C")->default_value(319.5), "principal point x of the RGB camera")(
+      "cy", po::value(&cy)->value_name("C")->default_value(239.5), "principal point y of the RGB camera")(
+      "depth-images", po::bool_switch(&depth_images),
+      "write the registered depth image (each pixel's z) as <ns>/depth_registered/image_raw and "
+      "<ns>/depth_registered/camera_info instead of the cloud (depth_images:=true)")(
+      "depth-encoding",
+      po::value(&depth_encoding)->value_name("E")->default_value(sensor_msgs::image_encodings::TYPE_16UC1),
+      "16UC1 (millimetres, as Kinect drivers publish) or 32FC1 (metres)");
   command_line.positional("cloud", &pcd_path);
   command_line.positional("bag", &bag_path);
   command_line.parse(argc, argv);
@@ -119,9 +120,9 @@ int main(int argc, char** argv)
   info.height = cloud.height;
   info.distortion_model = "plumb_bob";
   info.D.assign(5, 0.0);
-  info.K = { fx, 0, cx, 0, fy, cy, 0, 0, 1 };
-  info.R = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-  info.P = { fx, 0, cx, 0, 0, fy, cy, 0, 0, 0, 1, 0 };
+  info.K = {fx, 0, cx, 0, fy, cy, 0, 0, 1};
+  info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info.P = {fx, 0, cx, 0, 0, fy, cy, 0, 0, 0, 1, 0};
 
   rosbag::Bag bag;
   try
@@ -169,7 +170,6 @@ int main(int argc, char** argv)
     }
   }
   bag.close();
-  std::cout << "pcd_to_bag: " << frames << " frames of " << pcd_path << " at " << rate << " Hz in " << bag_path
-            << "\n";
+  std::cout << "pcd_to_bag: " << frames << " frames of " << pcd_path << " at " << rate << " Hz in " << bag_path << "\n";
   return 0;
 }

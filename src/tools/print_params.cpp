@@ -28,12 +28,12 @@ struct Stage
 std::vector<Stage> stages()
 {
   return {
-      {"voxel_filter", "Voxel filter (`rgbd_people_tracking/voxel_filter`, `depth_image_voxel_filter`; config/voxel_filter.yaml)",
+      {"voxel_filter",
+       "Voxel filter (`rgbd_people_tracking/voxel_filter`, `depth_image_voxel_filter`; config/voxel_filter.yaml)",
        describeParams(voxelFilterParamTable())},
       {"people_detector", "People detector (`rgbd_people_tracking/people_detector`; config/people_detector.yaml)",
        describeParams(peopleDetectorParamTable())},
-      {"tracker", "Tracker (`rgbd_people_tracking/tracker`; config/tracker.yaml)",
-       describeParams(trackerParamTable())},
+      {"tracker", "Tracker (`rgbd_people_tracking/tracker`; config/tracker.yaml)", describeParams(trackerParamTable())},
       {"input_limits", "Input checks of every stage (listed in the yaml of each stage that reads that input)",
        describeParams(inputLimitParamTable())},
   };
@@ -68,7 +68,10 @@ const char* typeName(const ParamValue& value)
   }
 }
 
-bool isNumber(const ParamValue& value) { return value.index() <= 1 || value.index() == 4; }
+bool isNumber(const ParamValue& value)
+{
+  return value.index() <= 1 || value.index() == 4;
+}
 
 void printJson(const std::vector<Stage>& all)
 {
@@ -115,7 +118,8 @@ void printMarkdown(const std::vector<Stage>& all)
                "voxel size of voxel_filter.yaml.\n";
   for (const Stage& stage : all)
   {
-    std::cout << "\n## " << stage.title << "\n\n| name | default | range | live | description |\n|---|---|---|---|---|\n";
+    std::cout << "\n## " << stage.title
+              << "\n\n| name | default | range | live | description |\n|---|---|---|---|---|\n";
     for (const ParamDescription& p : stage.params)
     {
       std::string range;
@@ -125,8 +129,8 @@ void printMarkdown(const std::vector<Stage>& all)
         text << std::setprecision(10) << "[" << p.spec.min_value << ", " << p.spec.max_value << "]";
         range = text.str();
       }
-      const std::string shown = p.spec.optional && p.default_value.index() == 4 ? "unset"
-                                                                                 : formatParamValue(p.default_value);
+      const std::string shown =
+          p.spec.optional && p.default_value.index() == 4 ? "unset" : formatParamValue(p.default_value);
       std::cout << "| `" << p.spec.name << "` | " << cell(shown) << " | " << range << " | "
                 << (p.spec.tuning == Tuning::kLive ? "live" : "") << " | " << cell(p.spec.doc) << " |\n";
     }
@@ -138,10 +142,10 @@ int main(int argc, char** argv)
 {
   bool markdown = false, json = false;  // --json is the default; --markdown wins when both are given
   CommandLine command_line("print_params", kUsage, kAbout);
-  command_line.options.add_options()
-    ("json", po::bool_switch(&json),
-     "(default) a list per stage: voxel_filter, people_detector, tracker, input_limits")
-    ("markdown", po::bool_switch(&markdown), "the tables of docs/parameters.md");
+  command_line.options.add_options()(
+      "json", po::bool_switch(&json),
+      "(default) a list per stage: voxel_filter, people_detector, tracker, input_limits")(
+      "markdown", po::bool_switch(&markdown), "the tables of docs/parameters.md");
   command_line.parse(argc, argv);
   if (markdown)
     printMarkdown(stages());

@@ -56,7 +56,7 @@ class OverriddenYamlSource : public ParamSource
 {
 public:
   OverriddenYamlSource(const std::string& path, const std::map<std::string, std::string>& overrides)
-    : yaml_(path), overrides_(overrides)
+      : yaml_(path), overrides_(overrides)
   {
   }
   bool has(const std::string& n) const override { return overrides_.count(n) || yaml_.has(n); }
@@ -129,26 +129,26 @@ int main(int argc, char** argv)
   std::vector<std::string> camera_names, settings;
   bool quiet = false;
   CommandLine command_line("track_bag", kUsage, kAbout, kExitStatus);
-  command_line.options.add_options()
-    ("out", po::value(&out_path)->value_name("FILE")->required(),
-     "where to write the tracks (written beside it, then renamed)")
-    ("config",
-     po::value(&config_dir)->value_name("DIR")->default_value(
-         ros::package::getPath("rgbd_people_tracking") + "/config", "the package's config/"),
-     "voxel_filter.yaml, people_detector.yaml, tracker.yaml")
-    ("camera", po::value(&camera_names)->value_name("NS")->composing(),
-     "only this sensor namespace (repeatable; default: every one in the bag)")
-    ("fixed-frame", po::value(&fixed_frame)->value_name("F")->default_value("odom"),
-     "frame of the detections and tracks")
-    ("base-frame", po::value(&base_frame)->value_name("F")->default_value("base_link"),
-     "frame whose z = 0 plane is the floor")
-    ("svm", po::value(&svm_file)->value_name("FILE"), "PCL-format HOG SVM instead of OpenCV's default people detector")
-    ("set", po::value(&settings)->value_name("STAGE.KEY=V")->composing(),
-     "override one parameter of STAGE (voxel_filter, people_detector, tracker); an unknown key or an invalid "
-     "value is an error (exit 2)")
-    ("detections", po::value(&detections_path)->value_name("FILE"),
-     "also write every detection: frame, x, y, height, confidence, evidence, box (4), fully_visible")
-    ("quiet", po::bool_switch(&quiet), "no warnings or progress on stderr");
+  command_line.options.add_options()("out", po::value(&out_path)->value_name("FILE")->required(),
+                                     "where to write the tracks (written beside it, then renamed)")(
+      "config",
+      po::value(&config_dir)
+          ->value_name("DIR")
+          ->default_value(ros::package::getPath("rgbd_people_tracking") + "/config", "the package's config/"),
+      "voxel_filter.yaml, people_detector.yaml, tracker.yaml")(
+      "camera", po::value(&camera_names)->value_name("NS")->composing(),
+      "only this sensor namespace (repeatable; default: every one in the bag)")(
+      "fixed-frame", po::value(&fixed_frame)->value_name("F")->default_value("odom"),
+      "frame of the detections and tracks")(
+      "base-frame", po::value(&base_frame)->value_name("F")->default_value("base_link"),
+      "frame whose z = 0 plane is the floor")("svm", po::value(&svm_file)->value_name("FILE"),
+                                              "PCL-format HOG SVM instead of OpenCV's default people detector")(
+      "set", po::value(&settings)->value_name("STAGE.KEY=V")->composing(),
+      "override one parameter of STAGE (voxel_filter, people_detector, tracker); an unknown key or an invalid "
+      "value is an error (exit 2)")(
+      "detections", po::value(&detections_path)->value_name("FILE"),
+      "also write every detection: frame, x, y, height, confidence, evidence, box (4), fully_visible")(
+      "quiet", po::bool_switch(&quiet), "no warnings or progress on stderr");
   command_line.positional("bag", &bag_path);
   command_line.parse(argc, argv);
   if (bag_path.empty())
@@ -181,7 +181,8 @@ int main(int argc, char** argv)
     // A value out of its range is replaced by the default with a complaint; for a value the user gave
     // with --set that is an error (exit 2), not a run with other settings than asked for.
     std::vector<std::string> complaints;
-    auto complain = [&complaints](const std::string& m) {
+    auto complain = [&complaints](const std::string& m)
+    {
       std::cerr << "track_bag: " << m << "\n";
       complaints.push_back(m);
     };
@@ -255,7 +256,8 @@ int main(int argc, char** argv)
     std::cerr << "track_bag: no <camera>/depth_registered/points topic in " << bag_path << "\n";
     return 1;
   }
-  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{ "/tf", "/tf_static" })))
+  for (const rosbag::MessageInstance& m :
+       rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"})))
   {
     const tf2_msgs::TFMessage::ConstPtr tfm = m.instantiate<tf2_msgs::TFMessage>();
     if (!tfm)
@@ -266,7 +268,7 @@ int main(int argc, char** argv)
 
   std::vector<std::string> topics;
   for (const std::string& ns : sensor_namespaces)
-    for (const char* suffix : { "/depth_registered/points", "/rgb/image_color", "/rgb/camera_info" })
+    for (const char* suffix : {"/depth_registered/points", "/rgb/image_color", "/rgb/camera_info"})
       topics.push_back(ns + suffix);
 
   std::unique_ptr<PeopleDetector> detector;
@@ -281,11 +283,14 @@ int main(int argc, char** argv)
   }
   VoxelFilter voxel_filter(voxel_params);
   Tracker tracker(tracker_params);
-  tracker.setWarningHandler([quiet](TrackerWarning kind, const std::string& w) {
-    if (!quiet)
-      std::cerr << "track_bag: tracker (" << trackerWarningName(kind) << "): " << w << "\n";
-  });
-  auto warn = [quiet](const std::string& stage, const FrameProblem& problem) {
+  tracker.setWarningHandler(
+      [quiet](TrackerWarning kind, const std::string& w)
+      {
+        if (!quiet)
+          std::cerr << "track_bag: tracker (" << trackerWarningName(kind) << "): " << w << "\n";
+      });
+  auto warn = [quiet](const std::string& stage, const FrameProblem& problem)
+  {
     if (!quiet)
       std::cerr << "track_bag: " << stage << " (" << problem.kind << "): " << problem.message << "\n";
   };
@@ -295,7 +300,8 @@ int main(int argc, char** argv)
 
   std::map<std::string, FrameAssembler> assemblers;  // per sensor namespace
   rosbag::View view(bag, rosbag::TopicQuery(topics));
-  const size_t total_images = [&] {
+  const size_t total_images = [&]
+  {
     size_t n = 0;
     for (const rosbag::ConnectionInfo* c : view.getConnections())
       if (topicNamespace(c->topic, "/rgb/image_color").size())
@@ -308,7 +314,8 @@ int main(int argc, char** argv)
   const auto start = std::chrono::steady_clock::now();
 
   // The nodelets' work on one frame (frame_pipeline.h), with the floor from tf (ground:=tf).
-  auto process = [&](const AssembledFrame& frame) {
+  auto process = [&](const AssembledFrame& frame)
+  {
     const ros::Time stamp = pcl_conversions::fromPCL(frame.cloud->header.stamp);
     GroundPlane ground;
     try
@@ -317,7 +324,7 @@ int main(int argc, char** argv)
     }
     catch (const tf2::TransformException& e)
     {
-      warn("people_detector", FrameProblem{ "no_transform", std::string(e.what()) + "; skipping a frame" });
+      warn("people_detector", FrameProblem{"no_transform", std::string(e.what()) + "; skipping a frame"});
       return;
     }
     const DetectedFrame detected = detectFrame(*detector, frame, ground, tf, fixed_frame, max_fixed_frame_tilt_deg);
@@ -338,7 +345,7 @@ int main(int argc, char** argv)
       warn("tracker", *tracked.problem);
     if (tracked.processed)
       for (TracksFileRow& row : tracksFileRows(*tracked.tracks, frame_index))
-        track_rows[{ row.frame, row.id }] = std::move(row.line);
+        track_rows[{row.frame, row.id}] = std::move(row.line);
     ++frames_done;
     if (!quiet && frames_done % 100 == 0)
     {
@@ -378,8 +385,9 @@ int main(int argc, char** argv)
     return 1;
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "track_bag: " << frames_done << " frames from " << sensor_namespaces.size() << " sensor(s), " << track_rows.size()
-            << " track boxes written to " << out_path << " (" << (frames_done ? timings_sum.total_ms / frames_done : 0)
-            << " ms detection per frame, " << s << " s in all)\n";
+  std::cout << "track_bag: " << frames_done << " frames from " << sensor_namespaces.size() << " sensor(s), "
+            << track_rows.size() << " track boxes written to " << out_path << " ("
+            << (frames_done ? timings_sum.total_ms / frames_done : 0) << " ms detection per frame, " << s
+            << " s in all)\n";
   return 0;
 }

@@ -34,10 +34,22 @@ constexpr long long kEligible = -1;  // all bits set, as a vector comparison's "
 typedef double UnalignedDouble2 __attribute__((vector_size(16), aligned(8)));
 typedef long long UnalignedMask2 __attribute__((vector_size(16), aligned(8)));
 
-Double2 load2(const double* p) { return *reinterpret_cast<const UnalignedDouble2*>(p); }
-void store2(double* p, Double2 v) { *reinterpret_cast<UnalignedDouble2*>(p) = v; }
-Mask2 loadMask2(const long long* p) { return *reinterpret_cast<const UnalignedMask2*>(p); }
-void storeMask2(long long* p, Mask2 v) { *reinterpret_cast<UnalignedMask2*>(p) = v; }
+Double2 load2(const double* p)
+{
+  return *reinterpret_cast<const UnalignedDouble2*>(p);
+}
+void store2(double* p, Double2 v)
+{
+  *reinterpret_cast<UnalignedDouble2*>(p) = v;
+}
+Mask2 loadMask2(const long long* p)
+{
+  return *reinterpret_cast<const UnalignedMask2*>(p);
+}
+void storeMask2(long long* p, Mask2 v)
+{
+  *reinterpret_cast<UnalignedMask2*>(p) = v;
+}
 
 // Per lane: mask ? a : b.
 Double2 select(Mask2 mask, Double2 a, Double2 b)
@@ -76,7 +88,8 @@ int countAndScan(double* correct, double* wrong, const double* hit, const double
   const Double2 lambda2 = {lambda, lambda};
   int best = -1;
   Double2 pair_best_wrong = {best_wrong, best_wrong}, pair_best_total = {best_total, best_total};
-  auto count_pair = [&](size_t m) {
+  auto count_pair = [&](size_t m)
+  {
     const Double2 c = load2(correct + m) + lambda2 * load2(hit + m);
     const Double2 w = load2(wrong + m) + lambda2 * load2(miss + m);
     store2(correct + m, c);
@@ -112,7 +125,7 @@ int cubeRoot(int n)
 }  // namespace
 
 HistogramFeatureBank::HistogramFeatureBank(int histogram_size, int feature_count, std::uint32_t seed)
-  : histogram_size_(std::max(histogram_size, 0))
+    : histogram_size_(std::max(histogram_size, 0))
 {
   if (histogram_size_ < 2 || feature_count <= 0)
     return;
@@ -125,7 +138,8 @@ HistogramFeatureBank::HistogramFeatureBank(int histogram_size, int feature_count
     dims_[1] = dims_[2] = 1;
   }
   std::mt19937 random(seed);
-  auto random_box = [&]() {
+  auto random_box = [&]()
+  {
     Box box;
     bool whole = true;
     for (int axis = 0; axis < 3; ++axis)
@@ -190,12 +204,10 @@ bool HistogramFeatureBank::compute(const std::vector<float>& histogram, std::vec
       for (int k = 0; k < d2; ++k)
       {
         const double bin = histogram[(i * d1 + j) * d2 + k] * scale;
-        integral[(i + 1) * s0 + (j + 1) * s1 + (k + 1)] = bin + integral[i * s0 + (j + 1) * s1 + (k + 1)] +
-                                                          integral[(i + 1) * s0 + j * s1 + (k + 1)] +
-                                                          integral[(i + 1) * s0 + (j + 1) * s1 + k] -
-                                                          integral[i * s0 + j * s1 + (k + 1)] -
-                                                          integral[i * s0 + (j + 1) * s1 + k] -
-                                                          integral[(i + 1) * s0 + j * s1 + k] + integral[i * s0 + j * s1 + k];
+        integral[(i + 1) * s0 + (j + 1) * s1 + (k + 1)] =
+            bin + integral[i * s0 + (j + 1) * s1 + (k + 1)] + integral[(i + 1) * s0 + j * s1 + (k + 1)] +
+            integral[(i + 1) * s0 + (j + 1) * s1 + k] - integral[i * s0 + j * s1 + (k + 1)] -
+            integral[i * s0 + (j + 1) * s1 + k] - integral[(i + 1) * s0 + j * s1 + k] + integral[i * s0 + j * s1 + k];
       }
   features.resize(features_.size());
   for (size_t f = 0; f < features_.size(); ++f)
@@ -209,7 +221,7 @@ bool HistogramFeatureBank::compute(const std::vector<float>& histogram, std::vec
 }
 
 OnlineAdaBoost::OnlineAdaBoost(int feature_count, const OnlineAdaBoostParams& params, std::uint32_t seed)
-  : params_(params), feature_count_(std::max(feature_count, 0)), random_(seed)
+    : params_(params), feature_count_(std::max(feature_count, 0)), random_(seed)
 {
   const int pool_size = std::min(std::max(params_.weak_classifiers, 1), std::max(feature_count_, 1));
   const int selectors = std::min(std::max(params_.selectors, 1), pool_size);
@@ -242,7 +254,8 @@ OnlineAdaBoost::OnlineAdaBoost(int feature_count, const OnlineAdaBoostParams& pa
 
 int OnlineAdaBoost::classify(size_t member, double value) const
 {
-  auto log_density = [&](const GaussianColumns& g) {
+  auto log_density = [&](const GaussianColumns& g)
+  {
     return g.count[member] == 0.0
                ? kLogUniformDensity
                : gaussianLogDensity(value, g.mean[member], g.variance[member], g.log_variance[member]);
@@ -301,7 +314,8 @@ void OnlineAdaBoost::update(const float* features, bool positive, double importa
   double* hit = hit_.data();
   double* miss = miss_.data();
   double* age = age_.data();
-  auto log_density = [&](const Columns& g, size_t m, Double2 value) {
+  auto log_density = [&](const Columns& g, size_t m, Double2 value)
+  {
     return select(load2(g.count + m) == zero, uniform,
                   gaussianLogDensity(value, load2(g.mean + m), load2(g.variance + m), load2(g.log_variance + m)));
   };

@@ -48,15 +48,24 @@ const char* trackerWarningName(TrackerWarning kind)
 {
   switch (kind)
   {
-    case TrackerWarning::InvalidFrame: return "invalid_frame";
-    case TrackerWarning::LateFrame: return "late_frame";
-    case TrackerWarning::FutureFrame: return "future_frame";
-    case TrackerWarning::StaleTimeline: return "stale_timeline";
-    case TrackerWarning::TimeJump: return "time_jump";
-    case TrackerWarning::Reset: return "reset";
-    case TrackerWarning::InvalidDetections: return "invalid_detections";
-    case TrackerWarning::TooManyDetections: return "too_many_detections";
-    case TrackerWarning::TooManyTracks: return "too_many_tracks";
+    case TrackerWarning::InvalidFrame:
+      return "invalid_frame";
+    case TrackerWarning::LateFrame:
+      return "late_frame";
+    case TrackerWarning::FutureFrame:
+      return "future_frame";
+    case TrackerWarning::StaleTimeline:
+      return "stale_timeline";
+    case TrackerWarning::TimeJump:
+      return "time_jump";
+    case TrackerWarning::Reset:
+      return "reset";
+    case TrackerWarning::InvalidDetections:
+      return "invalid_detections";
+    case TrackerWarning::TooManyDetections:
+      return "too_many_detections";
+    case TrackerWarning::TooManyTracks:
+      return "too_many_tracks";
   }
   return "unknown";
 }
@@ -108,9 +117,8 @@ struct Tracker::Impl
   };
 
   TrackerParams params;
-  WarningHandler warn = [](TrackerWarning kind, const std::string& message) {
-    std::cerr << "[tracker] " << trackerWarningName(kind) << ": " << message << std::endl;
-  };
+  WarningHandler warn = [](TrackerWarning kind, const std::string& message)
+  { std::cerr << "[tracker] " << trackerWarningName(kind) << ": " << message << std::endl; };
   std::vector<Track> tracks;
   int next_id = 1;
   bool has_time = false;
@@ -120,10 +128,10 @@ struct Tracker::Impl
   // before it: their frames that still continue the old timeline are dropped until they jump back
   // too, so that several sensors of a looping bag cause one reset, not one each.
   std::map<std::string, double> stale_sensor_stamp;
-  std::map<std::string, std::vector<HeldFrame>> held_frames;  // per sensor, in arrival order
+  std::map<std::string, std::vector<HeldFrame>> held_frames;       // per sensor, in arrival order
   double receive_time = std::numeric_limits<double>::quiet_NaN();  // of the frame being admitted
-  std::map<std::string, double> sensor_clock_offset;  // confirmed jumps ahead of the receiving clock
-  HistogramFeatureBank feature_bank;  // built from the first histogram seen
+  std::map<std::string, double> sensor_clock_offset;               // confirmed jumps ahead of the receiving clock
+  HistogramFeatureBank feature_bank;                               // built from the first histogram seen
   Statistics statistics;
 
   explicit Impl(const TrackerParams& p) : params(p) {}
@@ -194,8 +202,8 @@ struct Tracker::Impl
   {
     if (!has_time || stamp >= newest_stamp - params.max_detection_delay)
       return false;
-    warn(TrackerWarning::LateFrame, "dropping a frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: " +
-                                        formatFixed(newest_stamp - stamp) +
+    warn(TrackerWarning::LateFrame, "dropping a frame of '" + sensor_frame + "' at " + formatFixed(stamp) +
+                                        " s: " + formatFixed(newest_stamp - stamp) +
                                         " s older than the newest frame (max_detection_delay " +
                                         formatFixed(params.max_detection_delay) + " s)");
     auto last = sensor_last_stamp.find(sensor_frame);
@@ -209,8 +217,8 @@ struct Tracker::Impl
 
   void dropOutlier(const HeldFrame& frame, const std::string& sensor_frame)
   {
-    warn(frame.kind, "dropping a frame of '" + sensor_frame + "' at " + formatFixed(frame.stamp) + " s: " +
-                         frame.offset + " (max_time_jump " + formatFixed(params.max_time_jump) +
+    warn(frame.kind, "dropping a frame of '" + sensor_frame + "' at " + formatFixed(frame.stamp) +
+                         " s: " + frame.offset + " (max_time_jump " + formatFixed(params.max_time_jump) +
                          " s), a single outlier stamp; " + std::to_string(params.time_jump_frames) +
                          " consecutive frames on a new timeline would be followed");
     ++statistics.frames_dropped;
@@ -255,9 +263,8 @@ struct Tracker::Impl
                                            : newest_stamp;
     held.push_back({stamp, detections, jump == Jump::Back ? TrackerWarning::LateFrame : TrackerWarning::FutureFrame,
                     jump == Jump::Back ? formatFixed(last - stamp) + " s before this sensor's previous frame"
-                                       : formatFixed(stamp - last) +
-                                             (clock ? " s ahead of the clock it was received by"
-                                                    : " s after the newest frame")});
+                                       : formatFixed(stamp - last) + (clock ? " s ahead of the clock it was received by"
+                                                                            : " s after the newest frame")});
     if (static_cast<int>(held.size()) < std::max(params.time_jump_frames, 1))
       return {};
     std::vector<HeldFrame> confirmed = std::move(held);
@@ -281,7 +288,8 @@ struct Tracker::Impl
       const double ahead = (clock ? confirmed.back().stamp : confirmed.front().stamp) - last;
       warn(TrackerWarning::TimeJump, "the stamps of sensor '" + sensor_frame + "' jumped " + formatFixed(ahead) +
                                          (clock ? " s ahead of the clock they are received by (" : " s ahead (") +
-                                         frames + "): following them; tracks unseen longer than delete_after are "
+                                         frames +
+                                         "): following them; tracks unseen longer than delete_after are "
                                          "deleted");
       if (clock)
         sensor_clock_offset[sensor_frame] = ahead + clockOffset(sensor_frame);
@@ -345,8 +353,8 @@ struct Tracker::Impl
     if (!(mass > 0.0))
       return "colour histogram is all zero";
     if (feature_bank.empty())
-      feature_bank = HistogramFeatureBank(static_cast<int>(d.color_histogram.size()),
-                                          params.adaboost_feature_bank_size, params.random_seed);
+      feature_bank = HistogramFeatureBank(static_cast<int>(d.color_histogram.size()), params.adaboost_feature_bank_size,
+                                          params.random_seed);
     if (static_cast<int>(d.color_histogram.size()) != feature_bank.histogramSize())
       return "colour histogram has " + std::to_string(d.color_histogram.size()) + " bins, expected " +
              std::to_string(feature_bank.histogramSize());
@@ -416,8 +424,8 @@ struct Tracker::Impl
       statistics.detections_rejected += rejected + duplicates;
       warn(TrackerWarning::InvalidDetections, "frame of '" + sensor_frame + "' at " + formatFixed(stamp) +
                                                   " s: skipped " + std::to_string(rejected + duplicates) + " of " +
-                                                  std::to_string(detections.size()) + " detections (" +
-                                                  problems.str() + ")");
+                                                  std::to_string(detections.size()) + " detections (" + problems.str() +
+                                                  ")");
     }
     return valid;
   }
@@ -456,9 +464,9 @@ struct Tracker::Impl
     for (size_t j = 0; j < valid.size(); ++j)
       if (!keep[j])
         by_confidence.push_back(j);
-    std::stable_sort(by_confidence.begin(), by_confidence.end(), [&](size_t a, size_t b) {
-      return valid[a].detection->confidence > valid[b].detection->confidence;
-    });
+    std::stable_sort(by_confidence.begin(), by_confidence.end(),
+                     [&](size_t a, size_t b)
+                     { return valid[a].detection->confidence > valid[b].detection->confidence; });
     for (size_t k = 0; k < by_confidence.size() && kept < cap; ++k, ++kept)
       keep[by_confidence[k]] = 1;
     std::vector<ValidDetection> capped;
@@ -480,9 +488,9 @@ struct Tracker::Impl
     if (refused == 0)
       return;
     statistics.tracks_refused += refused;
-    warn(TrackerWarning::TooManyTracks, "frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: " +
-                                            std::to_string(refused) + " new track(s) not started, max_tracks (" +
-                                            std::to_string(params.max_tracks) + ") are alive");
+    warn(TrackerWarning::TooManyTracks,
+         "frame of '" + sensor_frame + "' at " + formatFixed(stamp) + " s: " + std::to_string(refused) +
+             " new track(s) not started, max_tracks (" + std::to_string(params.max_tracks) + ") are alive");
   }
 
   // Track expiry: a track unseen for longer than delete_after (a New one: new_track_timeout) at
@@ -556,7 +564,8 @@ struct Tracker::Impl
   // average over the window, look like one.
   bool confirmable(const Track& track) const
   {
-    return track.detections >= params.detections_to_confirm && meanEvidence(track) >= params.min_mean_evidence_to_confirm;
+    return track.detections >= params.detections_to_confirm &&
+           meanEvidence(track) >= params.min_mean_evidence_to_confirm;
   }
 
   // Whether an associated detection may move a track and keep it alive. New tracks take every
@@ -584,7 +593,8 @@ struct Tracker::Impl
     ++track.detections;
     recordEvidence(track, stamp, d.evidence);
     // A truncated detection's height is only what is in view: the person is at least that tall.
-    track.height = d.truncated ? std::max(track.height, d.height) : track.height + kHeightRate * (d.height - track.height);
+    track.height =
+        d.truncated ? std::max(track.height, d.height) : track.height + kHeightRate * (d.height - track.height);
     track.truncated = d.truncated;
     track.confidence = d.confidence;
     track.associated_in_last_frame = true;
@@ -711,8 +721,7 @@ struct Tracker::Impl
         }
         const double motion = -0.5 * d2 - 0.5 * (t.prediction.log_det_covariance - log_det_r);
         double appearance = 0.0;
-        if (params.appearance_weight > 0.0 && !valid[j].features.empty() && t.classifier &&
-            t.classifier->samples() > 0)
+        if (params.appearance_weight > 0.0 && !valid[j].features.empty() && t.classifier && t.classifier->samples() > 0)
           appearance = logTwiceSigmoid(2.0 * t.classifier->margin(valid[j].features.data()));
         cost(i, j) = -(params.motion_weight * motion + params.appearance_weight * appearance +
                        params.detector_weight * detector_term[j]);
@@ -835,7 +844,10 @@ void Tracker::setParams(const TrackerParams& params)
   }
 }
 
-const TrackerParams& Tracker::params() const { return impl_->params; }
+const TrackerParams& Tracker::params() const
+{
+  return impl_->params;
+}
 
 void Tracker::setWarningHandler(WarningHandler handler)
 {
@@ -851,15 +863,33 @@ void Tracker::processFrame(double stamp, const std::string& sensor_frame,
   impl_->processFrame(stamp, sensor_frame, detections, receive_time);
 }
 
-std::vector<TrackOutput> Tracker::tracks(double stamp) const { return impl_->outputs(stamp); }
+std::vector<TrackOutput> Tracker::tracks(double stamp) const
+{
+  return impl_->outputs(stamp);
+}
 
-std::vector<TrackOutput> Tracker::tracks() const { return impl_->outputs(impl_->newest_stamp); }
+std::vector<TrackOutput> Tracker::tracks() const
+{
+  return impl_->outputs(impl_->newest_stamp);
+}
 
-void Tracker::reset() { impl_->resetState(); }
+void Tracker::reset()
+{
+  impl_->resetState();
+}
 
-int Tracker::nextTrackId() const { return impl_->next_id; }
+int Tracker::nextTrackId() const
+{
+  return impl_->next_id;
+}
 
-void Tracker::setNextTrackId(int id) { impl_->next_id = std::max(impl_->next_id, id); }
+void Tracker::setNextTrackId(int id)
+{
+  impl_->next_id = std::max(impl_->next_id, id);
+}
 
-const Tracker::Statistics& Tracker::statistics() const { return impl_->statistics; }
+const Tracker::Statistics& Tracker::statistics() const
+{
+  return impl_->statistics;
+}
 }  // namespace rgbd_people_tracking

@@ -17,17 +17,19 @@ namespace po = boost::program_options;
 
 struct CommandLine
 {
-  std::string program;      // the tool's name, the prefix of its messages
-  std::string usage;        // "usage: ..." lines
-  std::string about;        // what the tool does, and its positional arguments (after the usage)
-  std::string epilogue;     // after the option list (e.g. exit statuses); may be empty
-  po::options_description options{ "options", 110, 60 };
+  std::string program;   // the tool's name, the prefix of its messages
+  std::string usage;     // "usage: ..." lines
+  std::string about;     // what the tool does, and its positional arguments (after the usage)
+  std::string epilogue;  // after the option list (e.g. exit statuses); may be empty
+  po::options_description options{"options", 110, 60};
   po::options_description positionals;  // hidden: named in `usage` and `about`
   po::positional_options_description positional_order;
 
   CommandLine(std::string program_name, std::string usage_text, std::string about_text, std::string epilogue_text = "")
-    : program(std::move(program_name)), usage(std::move(usage_text)), about(std::move(about_text)),
-      epilogue(std::move(epilogue_text))
+      : program(std::move(program_name)),
+        usage(std::move(usage_text)),
+        about(std::move(about_text)),
+        epilogue(std::move(epilogue_text))
   {
     options.add_options()("help,h", "print this help and exit");
   }
@@ -55,9 +57,9 @@ struct CommandLine
     {
       const std::string arg = argv[i];
       const po::option_description* option =
-          arg.size() > 2 && arg.compare(0, 2, "--") == 0 && arg.find('=') == std::string::npos ?
-              options.find_nothrow(arg.substr(2), false) :
-              nullptr;
+          arg.size() > 2 && arg.compare(0, 2, "--") == 0 && arg.find('=') == std::string::npos
+              ? options.find_nothrow(arg.substr(2), false)
+              : nullptr;
       if (option && option->semantic()->max_tokens() > 0 && i + 1 < argc)
         args.push_back(arg + "=" + argv[++i]);
       else

@@ -11,14 +11,14 @@ struct GroundPlaneEstimatorParams
 {
   // Prior: the sensor's up direction in its own frame (optical frame: -y) and its height.
   Eigen::Vector3f up_prior = Eigen::Vector3f(0.0f, -1.0f, 0.0f);
-  float max_tilt_deg = 30.0f;    // planes tilted more than this from the prior are not the floor
-  float height_prior = -1.0f;    // sensor height above the floor (m); < 0: unknown
-  float max_height_error = 0.5f; // when height_prior >= 0, planes farther than this from it are rejected
+  float max_tilt_deg = 30.0f;      // planes tilted more than this from the prior are not the floor
+  float height_prior = -1.0f;      // sensor height above the floor (m); < 0: unknown
+  float max_height_error = 0.5f;   // when height_prior >= 0, planes farther than this from it are rejected
   float min_sensor_height = 0.1f;  // the floor is at least this far below the sensor (m)
-  float inlier_distance = 0.02f; // RANSAC inlier band (m)
+  float inlier_distance = 0.02f;   // RANSAC inlier band (m)
   int iterations = 300;
-  int max_points = 20000;        // the cloud is subsampled evenly to at most this many points
-  float max_depth = 6.0f;        // farther points are too noisy for the fit (Kinect: 5 cm at 6 m)
+  int max_points = 20000;  // the cloud is subsampled evenly to at most this many points
+  float max_depth = 6.0f;  // farther points are too noisy for the fit (Kinect: 5 cm at 6 m)
   unsigned seed = 42;
 };
 

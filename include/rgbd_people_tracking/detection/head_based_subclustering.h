@@ -41,10 +41,10 @@ struct PersonCluster
   float height = 0.0f;       // highest point over the floor
   float lowest = 0.0f;       // lowest point over the floor
   float min_lateral = 0.0f, max_lateral = 0.0f;
-  Eigen::Vector3f head_centroid = Eigen::Vector3f::Zero();  // mean of the top eighth of the person
-  Eigen::Vector3f bottom = Eigen::Vector3f::Zero();  // head centroid projected onto the floor
-  Eigen::Vector3f top = Eigen::Vector3f::Zero();     // `height` above `bottom`
-  Eigen::Vector3f centre = Eigen::Vector3f::Zero();  // half way between bottom and top
+  Eigen::Vector3f head_centroid = Eigen::Vector3f::Zero();   // mean of the top eighth of the person
+  Eigen::Vector3f bottom = Eigen::Vector3f::Zero();          // head centroid projected onto the floor
+  Eigen::Vector3f top = Eigen::Vector3f::Zero();             // `height` above `bottom`
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();          // half way between bottom and top
   Eigen::Vector2f floor_position = Eigen::Vector2f::Zero();  // of `bottom`
 
   int size() const { return static_cast<int>(indices.size()); }
@@ -59,9 +59,9 @@ struct SubclusteringParams
 {
   float min_height = 1.3f, max_height = 2.3f;
   float heads_minimum_distance = 0.3f;
-  float bin_size = 0.06f;        // height-map bin along the floor (PCL: 0.06 m)
-  int min_points = 30;           // a sub-cluster needs more points than this
-  float merge_distance = 0.4f;   // clusters whose floor positions are closer are merged (PCL: 0.4 m)
+  float bin_size = 0.06f;       // height-map bin along the floor (PCL: 0.06 m)
+  int min_points = 30;          // a sub-cluster needs more points than this
+  float merge_distance = 0.4f;  // clusters whose floor positions are closer are merged (PCL: 0.4 m)
 };
 
 // PCL's HeadBasedSubclustering::subcluster: drops clusters taller than max_height, merges those

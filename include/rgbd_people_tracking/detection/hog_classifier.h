@@ -40,8 +40,7 @@ int pclHogDescriptorSize(int window_width, int window_height);
 // The crop of PCL's PersonClassifier::evaluate, in the pixels of the upright image: the person
 // (`person_pixel_height` tall, centred on `centre_u`, `centre_v`) fills 0.75 of the window height,
 // and the window has the classifier's aspect ratio. Same integer rounding as PCL.
-ImageBox personWindow(float person_pixel_height, float centre_u, float centre_v, int window_width,
-                      int window_height);
+ImageBox personWindow(float person_pixel_height, float centre_u, float centre_v, int window_width, int window_height);
 
 class HogClassifier
 {

@@ -39,13 +39,13 @@ constexpr float kPersonWidthToHeight = 0.25f;
 
 struct PeopleDetectorParams
 {
-  float voxel_size = 0.06f;          // of the input cloud (sets the ground refit and height-map bins)
-  float ground_threshold = 0.12f;    // points closer than this to the floor are removed (m); PCL: 2 voxels
-  bool refine_ground = true;         // refit the plane to the floor points of each frame (as PCL does)
+  float voxel_size = 0.06f;             // of the input cloud (sets the ground refit and height-map bins)
+  float ground_threshold = 0.12f;       // points closer than this to the floor are removed (m); PCL: 2 voxels
+  bool refine_ground = true;            // refit the plane to the floor points of each frame (as PCL does)
   float max_ground_change_deg = 10.0f;  // a refit farther than this from the given plane is refused
   float max_ground_change_m = 0.2f;
-  float cluster_tolerance = 0.12f;   // Euclidean clustering tolerance (m), about twice the voxel size
-  int min_cluster_points = 30;       // at 0.06 m voxels
+  float cluster_tolerance = 0.12f;  // Euclidean clustering tolerance (m), about twice the voxel size
+  int min_cluster_points = 30;      // at 0.06 m voxels
   int max_cluster_points = 5000;
   float min_height = 1.3f, max_height = 2.3f;  // person height over the floor (m)
   float min_width = 0.1f, max_width = 8.0f;    // cluster width across the view (m)
@@ -53,10 +53,10 @@ struct PeopleDetectorParams
   // HOG score needed to be published: kDefaultOpenCvHogThreshold for OpenCV's detector; set
   // kDefaultPclSvmThreshold with a PCL svm_file (the scales differ).
   float confidence_threshold = kDefaultOpenCvHogThreshold;
-  bool portrait = false;             // sensor mounted vertically (image rotated 90 degrees)
-  std::string svm_file;              // PCL-format linear SVM yaml; empty: OpenCV's default people detector
+  bool portrait = false;  // sensor mounted vertically (image rotated 90 degrees)
+  std::string svm_file;   // PCL-format linear SVM yaml; empty: OpenCV's default people detector
   int histogram_bins_per_channel = 4;
-  float max_feet_height = 0.35f;     // fully visible needs a cluster point this close to the floor (m)
+  float max_feet_height = 0.35f;  // fully visible needs a cluster point this close to the floor (m)
   // A cluster without legs (nothing in its lowest 0.6 m wider than a pole) is only a person when
   // something hides its legs. When the floor just in front of its foot point is in plain view
   // instead, nothing does: the cluster floats (coats on a rack, a lamp on a stand) and is dropped.
@@ -64,18 +64,18 @@ struct PeopleDetectorParams
   // Clusters cut by the image's top border (people closer than about 2 m to a Kinect at 1.1 m)
   // become detections flagged `truncated` when their trunk passes truncated_person_check.h.
   bool detect_truncated = true;
-  bool keep_rejected = false;        // also return candidates below the confidence threshold
+  bool keep_rejected = false;  // also return candidates below the confidence threshold
 };
 
 // Why a detect() call found nothing, for the caller's (throttled) log message.
 enum class DetectionStatus
 {
-  kOk,                 // the input was usable (there may still be no people in it)
+  kOk,  // the input was usable (there may still be no people in it)
   kEmptyCloud,
-  kNoFinitePoints,     // every point is NaN/inf or outside the depth range
-  kNotOrganized,       // detectOrganized needs a width x height cloud
-  kNoColour,           // the image (or the cloud's colour) is all black
-  kImageMismatch,      // image missing, not CV_8UC3, or its size disagrees with the intrinsics
+  kNoFinitePoints,  // every point is NaN/inf or outside the depth range
+  kNotOrganized,    // detectOrganized needs a width x height cloud
+  kNoColour,        // the image (or the cloud's colour) is all black
+  kImageMismatch,   // image missing, not CV_8UC3, or its size disagrees with the intrinsics
   kInvalidIntrinsics,
   kInvalidGround,
   kInvalidParameters,  // e.g. a voxel size that is not positive
@@ -85,10 +85,10 @@ const char* toString(DetectionStatus status);
 struct DetectionReport
 {
   DetectionStatus status = DetectionStatus::kOk;
-  std::string reason;   // a sentence for the log; empty when status is kOk
-  GroundPlane ground;   // the plane used (after the per-frame refit); feed it back to track the floor
+  std::string reason;  // a sentence for the log; empty when status is kOk
+  GroundPlane ground;  // the plane used (after the per-frame refit); feed it back to track the floor
   int input_points = 0, no_ground_points = 0, clusters = 0, candidates = 0;
-  int floating = 0;     // person-sized clusters dropped by reject_floating
+  int floating = 0;  // person-sized clusters dropped by reject_floating
 };
 
 class HogClassifier;

@@ -17,11 +17,11 @@ namespace rgbd_people_tracking
 struct TruncatedPersonParams
 {
   float voxel_size = 0.06f;
-  float max_feet_height = 0.35f;   // "stands on the floor": a point this close to it
-  float min_visible_top = 1.05f;   // the part in view must reach this high (the trunk)
+  float max_feet_height = 0.35f;  // "stands on the floor": a point this close to it
+  float min_visible_top = 1.05f;  // the part in view must reach this high (the trunk)
   float max_visible_top = 2.3f;
-  float min_width = 0.22f;         // trunk width across the view (a side view with arms down)
-  float max_width = 0.8f;          // shoulders with swinging arms
+  float min_width = 0.22f;  // trunk width across the view (a side view with arms down)
+  float max_width = 0.8f;   // shoulders with swinging arms
   // Walls, door frames and cabinets are vertical flat faces (a corner is two): seen from above,
   // nearly all their points lie on one or two lines. A trunk with arms is rounded and changes its
   // outline with height: a smaller share does.
@@ -29,19 +29,19 @@ struct TruncatedPersonParams
   // Cut by a side border as well, a wall's end with a door frame's casing (three or four faces)
   // looks less flat: such a cluster needs to be rounder.
   float max_planar_share_at_side = 0.7f;
-  float border_margin_px = 2.0f;   // "touches the border": a point's voxel reaches this close to it
+  float border_margin_px = 2.0f;  // "touches the border": a point's voxel reaches this close to it
 };
 
 // What the check found for one cut cluster.
 struct TruncatedPerson
 {
-  std::vector<int> indices;                    // into the FloorPoint array
+  std::vector<int> indices;                                  // into the FloorPoint array
   Eigen::Vector2f floor_position = Eigen::Vector2f::Zero();  // GroundFrame floor coordinates
-  float top_height = 0.0f;                     // highest visible point over the floor (not the person's height)
-  float lowest = 0.0f;                         // lowest visible point over the floor
-  float width = 0.0f;                          // median trunk width across the view (m)
-  float planar_share = 0.0f;                   // of its trunk's points on one or two lines (see params)
-  float score = 0.0f;                          // 0..1, how person-like the trunk is (width, not planar)
+  float top_height = 0.0f;    // highest visible point over the floor (not the person's height)
+  float lowest = 0.0f;        // lowest visible point over the floor
+  float width = 0.0f;         // median trunk width across the view (m)
+  float planar_share = 0.0f;  // of its trunk's points on one or two lines (see params)
+  float score = 0.0f;         // 0..1, how person-like the trunk is (width, not planar)
 };
 
 // Why a cut cluster is not a truncated person ("" when it is), for tests and debugging.
@@ -66,5 +66,8 @@ std::vector<TruncatedPersonVerdict> checkTruncatedPeople(const std::vector<Floor
 // The evidence (people_detector.h's scale: 0 at the reference threshold, 1 at a typical person)
 // of a truncated person's shape score: a clear trunk (score 0.8 and more) counts like a typical
 // person, the weakest that passes the check (score 0.2) at 0.
-inline float truncatedPersonEvidence(float score) { return (score - 0.2f) / 0.6f; }
+inline float truncatedPersonEvidence(float score)
+{
+  return (score - 0.2f) / 0.6f;
+}
 }  // namespace rgbd_people_tracking

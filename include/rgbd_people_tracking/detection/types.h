@@ -25,9 +25,12 @@ struct CameraIntrinsics
   {
     CameraIntrinsics s = *this;
     const double sx = double(new_width) / width, sy = double(new_height) / height;
-    s.fx *= sx; s.cx = (cx + 0.5) * sx - 0.5;
-    s.fy *= sy; s.cy = (cy + 0.5) * sy - 0.5;
-    s.width = new_width; s.height = new_height;
+    s.fx *= sx;
+    s.cx = (cx + 0.5) * sx - 0.5;
+    s.fy *= sy;
+    s.cy = (cy + 0.5) * sy - 0.5;
+    s.width = new_width;
+    s.height = new_height;
     return s;
   }
 };
@@ -40,10 +43,7 @@ struct GroundPlane
   GroundPlane() = default;
   explicit GroundPlane(const Eigen::Vector4f& c) : coefficients(c) {}
 
-  bool valid() const
-  {
-    return coefficients.allFinite() && coefficients.head<3>().norm() > 1e-6f;
-  }
+  bool valid() const { return coefficients.allFinite() && coefficients.head<3>().norm() > 1e-6f; }
 
   // Signed height above the floor, positive on the sensor's side whatever sign the coefficients
   // carry (the sensor is always above the floor).
@@ -73,9 +73,9 @@ struct PersonDetection
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   Eigen::Vector3f top = Eigen::Vector3f::Zero();     // head top: `height` above `bottom`
   Eigen::Vector3f bottom = Eigen::Vector3f::Zero();  // floor point under the person
-  float height = 0.0f;    // highest point above the floor (m)
-  float distance = 0.0f;  // sensor to centroid (m)
-  ImageBox box;           // the person (top to bottom, half as wide) in the RGB image, clipped to it
+  float height = 0.0f;                               // highest point above the floor (m)
+  float distance = 0.0f;                             // sensor to centroid (m)
+  ImageBox box;             // the person (top to bottom, half as wide) in the RGB image, clipped to it
   float confidence = 0.0f;  // the classifier's own score (scales differ between classifiers)
   float evidence = 0.0f;    // classifier-independent: personEvidence() of the confidence
   bool fully_visible = true;

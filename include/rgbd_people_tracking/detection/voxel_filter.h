@@ -53,9 +53,9 @@ public:
   // the XYZRGB cloud: `depth` is CV_16UC1 (millimetres, 0 = no depth) or CV_32FC1 (metres,
   // NaN/inf = no depth), in the RGB camera's frame with `intrinsics` (its size is the depth
   // image's); `bgr` is the RGB image (CV_8UC3) giving each pixel's colour: the same size, or k
-  // times it (pixel (u, v) takes the colour at (k u, k v)), or empty (black voxels). The pixel's point is the float depth_image_proc's point_cloud_xyzrgb computes,
-  // so this gives the cells and centroids filter() gives on that cloud. The output has an empty
-  // header. Throws std::invalid_argument with depthImageProblem()'s sentence on bad input.
+  // times it (pixel (u, v) takes the colour at (k u, k v)), or empty (black voxels). The pixel's point is the float
+  // depth_image_proc's point_cloud_xyzrgb computes, so this gives the cells and centroids filter() gives on that cloud.
+  // The output has an empty header. Throws std::invalid_argument with depthImageProblem()'s sentence on bad input.
   void filterDepthImage(const cv::Mat& depth, const CameraIntrinsics& intrinsics, const cv::Mat& bgr,
                         Cloud& output) const;
 

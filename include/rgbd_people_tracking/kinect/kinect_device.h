@@ -20,8 +20,8 @@ namespace rgbd_people_tracking
 {
 struct KinectDeviceOptions
 {
-  int index = 0;                  // which Kinect (freenect_open_device's index)
-  DisparityModel disparity;       // for the 11-bit fallback
+  int index = 0;             // which Kinect (freenect_open_device's index)
+  DisparityModel disparity;  // for the 11-bit fallback
 };
 
 class KinectDevice

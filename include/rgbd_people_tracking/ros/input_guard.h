@@ -40,9 +40,7 @@ public:
   // pixels are refused.
   // An input watched with watch() that stays silent `input_timeout` s is reported.
   explicit InputGuard(std::string stage, uint64_t max_points = kDefaultMaxCloudPoints,
-                      uint64_t max_image_pixels = kDefaultMaxImagePixels,
-                      double input_timeout = kDefaultInputTimeout);
-
+                      uint64_t max_image_pixels = kDefaultMaxImagePixels, double input_timeout = kDefaultInputTimeout);
 
   uint64_t maxPoints() const { return max_points_; }
 

@@ -24,8 +24,7 @@ public:
 
   // Logs printf-style at `level` unless throttled, telling how many of the kind were held back.
   template <typename... Args>
-  void log(ros::console::levels::Level level, const std::string& kind, double period, const char* format,
-           Args... args)
+  void log(ros::console::levels::Level level, const std::string& kind, double period, const char* format, Args... args)
   {
     long suppressed = 0;
     if (!allow(kind, period, &suppressed))

@@ -50,9 +50,9 @@ struct PeopleDetectorNodeParams : PeopleDetectorParams, GroundGuardParams
 {
   std::string fixed_frame = "odom";
   std::string base_frame = "base_link";
-  std::string ground_source = "topic";  // topic, tf or parameter
-  std::vector<double> ground_plane;     // [a, b, c, d] with ground_source: parameter
-  double max_image_delay = 0.02;        // s
+  std::string ground_source = "topic";      // topic, tf or parameter
+  std::vector<double> ground_plane;         // [a, b, c, d] with ground_source: parameter
+  double max_image_delay = 0.02;            // s
   std::string voxel_filter = "voxel_grid";  // whose voxel_size (or pcl/VoxelGrid's leaf_size) is followed
 };
 const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable();

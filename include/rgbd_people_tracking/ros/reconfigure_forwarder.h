@@ -27,7 +27,7 @@ public:
   // `table` must outlive this; `stage` prefixes the messages.
   ReconfigureForwarder(ros::NodeHandle private_nh, const ParamTable<P>& table, const P& loaded, Apply apply,
                        const std::string& stage)
-    : table_(table), current_(loaded), apply_(std::move(apply))
+      : table_(table), current_(loaded), apply_(std::move(apply))
   {
     std::set<std::string> served, live;
     for (const auto& description : Config::__getParamDescriptions__())
@@ -36,12 +36,14 @@ public:
       if (entry.tuning == Tuning::kLive)
         live.insert(entry.name);
     if (served != live)
-      ROS_ERROR("%s: cfg/*.cfg and the parameter table disagree on the live parameters; rebuild after editing "
-                "either (test_stage_params.py checks them)", stage.c_str());
+      ROS_ERROR(
+          "%s: cfg/*.cfg and the parameter table disagree on the live parameters; rebuild after editing "
+          "either (test_stage_params.py checks them)",
+          stage.c_str());
     server_ = std::make_unique<dynamic_reconfigure::Server<Config>>(mutex_, private_nh);
     server_->updateConfig(toConfig(current_));
-    server_->setCallback(boost::bind(&ReconfigureForwarder::reconfigure, this, boost::placeholders::_1,
-                                     boost::placeholders::_2));
+    server_->setCallback(
+        boost::bind(&ReconfigureForwarder::reconfigure, this, boost::placeholders::_1, boost::placeholders::_2));
   }
 
 private:

@@ -75,7 +75,7 @@ private:
   ros::WallTime started_;
   std::string restart_report_;
   std::string master_run_id_, master_restart_report_;  // empty unless this tracker continues one that died
-  std::mutex restart_state_mutex_;  // guards the saved_ values (callbacks may run in parallel)
+  std::mutex restart_state_mutex_;                     // guards the saved_ values (callbacks may run in parallel)
   int saved_next_track_id_ = 0;
   size_t saved_live_tracks_ = 0;
   size_t live_tracks_ = 0;  // in the last results (under mutex_)

@@ -17,8 +17,8 @@
 // each selector in turn picks the pool member with the lowest importance-weighted error not taken
 // by an earlier selector, gets alpha = 0.5 ln((1 - e) / e), and passes the sample on with its
 // importance raised if it was misclassified; the worst unselected pool member, once worse than
-// chance, is then replaced by a new random feature. margin(x) = sum alpha_n h_n(x) approximates half the log-odds of "this is the track's
-// person", so probability = sigmoid(2 margin).
+// chance, is then replaced by a new random feature. margin(x) = sum alpha_n h_n(x) approximates half the log-odds of
+// "this is the track's person", so probability = sigmoid(2 margin).
 #pragma once
 
 #include <cstdint>
@@ -85,9 +85,9 @@ public:
   // sample more (the tracker uses it to balance one positive against several negatives).
   void update(const float* features, bool positive, double importance = 1.0);
 
-  double margin(const float* features) const;         // sum alpha h; 0 before any learning
-  double confidence(const float* features) const;     // margin / sum alpha, in [-1, 1]
-  double logProbability(const float* features) const; // log sigmoid(2 margin), <= 0
+  double margin(const float* features) const;          // sum alpha h; 0 before any learning
+  double confidence(const float* features) const;      // margin / sum alpha, in [-1, 1]
+  double logProbability(const float* features) const;  // log sigmoid(2 margin), <= 0
 
   int samples() const { return samples_; }
   int featureOfSelector(int selector) const;  // bank index, -1 when not selected yet

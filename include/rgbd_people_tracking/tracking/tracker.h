@@ -105,61 +105,61 @@ struct TrackerParams
   double measurement_noise = 0.1;           // m, detection position sigma
   double initial_velocity_sigma = 1.0;      // m/s
   // Association
-  double gate_distance = 9.21;              // squared Mahalanobis gate (chi-square 2 dof, 99 %)
-  double max_association_distance = 3.0;    // m: hard cap, so a long-predicted track cannot take a far detection;
-                                            // a person hidden 2 s who turned back comes out 2 to 3 m from the prediction
+  double gate_distance = 9.21;            // squared Mahalanobis gate (chi-square 2 dof, 99 %)
+  double max_association_distance = 3.0;  // m: hard cap, so a long-predicted track cannot take a far detection;
+                                          // a person hidden 2 s who turned back comes out 2 to 3 m from the prediction
   double motion_weight = 1.0;
   double appearance_weight = 1.0;
   double detector_weight = 1.0;
   // Track management
   // Evidence (detection evidence: 0 at the classifier's reference threshold, 1 at a typical person)
-  double min_evidence_new_track = 0.0;      // an unassociated detection needs this to start a New track
-  double min_mean_evidence_to_confirm = 0.25; // mean over the window a New track needs to be confirmed
-  double min_evidence_update = 0.1;         // a confirmed track ignores (coasts through) weaker detections
-  double evidence_window = 1.0;             // s: the detections a track's mean evidence is taken over
-  double min_distance_new_track = 0.2;      // m: no new track this close to an existing one
-  int detections_to_confirm = 3;            // associated detections before a track leaves New
-  double new_track_timeout = 0.5;           // s: a New track unseen this long is dropped
-  double occluded_after = 0.2;              // s unseen before a Visible track is called Occluded
-  double delete_after = 4.0;                // s unseen before a track is deleted (people stay 2.5 s behind a pillar)
-  double max_detection_delay = 0.5;         // s: older detections (relative to the newest) are dropped
+  double min_evidence_new_track = 0.0;         // an unassociated detection needs this to start a New track
+  double min_mean_evidence_to_confirm = 0.25;  // mean over the window a New track needs to be confirmed
+  double min_evidence_update = 0.1;            // a confirmed track ignores (coasts through) weaker detections
+  double evidence_window = 1.0;                // s: the detections a track's mean evidence is taken over
+  double min_distance_new_track = 0.2;         // m: no new track this close to an existing one
+  int detections_to_confirm = 3;               // associated detections before a track leaves New
+  double new_track_timeout = 0.5;              // s: a New track unseen this long is dropped
+  double occluded_after = 0.2;                 // s unseen before a Visible track is called Occluded
+  double delete_after = 4.0;                   // s unseen before a track is deleted (people stay 2.5 s behind a pillar)
+  double max_detection_delay = 0.5;            // s: older detections (relative to the newest) are dropped
   // Time jumps (see above). Keep max_time_jump <= max_detection_delay: a frame ahead by less is
   // followed, and would make the next frames of the other sensors later than max_detection_delay.
   // Offline (no receive time), a stream slower than 1 / max_time_jump Hz needs a larger one.
-  double max_time_jump = 0.5;               // s: a frame farther off the timeline is held as a possible outlier
-  int time_jump_frames = 3;                 // consecutive frames of one sensor on a new timeline that confirm a jump
+  double max_time_jump = 0.5;  // s: a frame farther off the timeline is held as a possible outlier
+  int time_jump_frames = 3;    // consecutive frames of one sensor on a new timeline that confirm a jump
   // Input checks
-  double duplicate_distance = 0.1;          // m: two detections of one frame closer than this are one person
-  double max_abs_coordinate = 1000.0;       // m: detections farther from the origin are absurd
-  double max_person_height = 3.0;           // m: taller (or negative) heights are absurd
-  std::vector<std::string> sensor_frames;   // accepted sensor frames; empty: any non-empty name
+  double duplicate_distance = 0.1;         // m: two detections of one frame closer than this are one person
+  double max_abs_coordinate = 1000.0;      // m: detections farther from the origin are absurd
+  double max_person_height = 3.0;          // m: taller (or negative) heights are absurd
+  std::vector<std::string> sensor_frames;  // accepted sensor frames; empty: any non-empty name
   // Caps against floods (a broken or hostile publisher): cost grows with detections x tracks, and
   // 500 detections a frame made 500 tracks and cut the output to 19 Hz. A camera sees only people
   // not hidden behind others: its 58 degree view is 8 m wide at 8 m, 16 people shoulder to shoulder
   // per row, so 50 leaves room for three loose rows; 100 tracks covers two such views.
-  int max_detections_per_frame = 50;        // more are refused (see "Caps" above)
-  int max_tracks = 100;                     // no new track while this many are alive
+  int max_detections_per_frame = 50;  // more are refused (see "Caps" above)
+  int max_tracks = 100;               // no new track while this many are alive
   // Appearance
-  int adaboost_weak_classifiers = 50;       // pool size per track
-  int adaboost_selectors = 10;              // weak classifiers in each track's strong classifier
-  int adaboost_feature_bank_size = 200;     // histogram features computed once per detection
-  int adaboost_max_negatives = 10;          // other detections of a frame a track learns from
-  unsigned int random_seed = 1;             // features and pools are random but repeatable
+  int adaboost_weak_classifiers = 50;    // pool size per track
+  int adaboost_selectors = 10;           // weak classifiers in each track's strong classifier
+  int adaboost_feature_bank_size = 200;  // histogram features computed once per detection
+  int adaboost_max_negatives = 10;       // other detections of a frame a track learns from
+  unsigned int random_seed = 1;          // features and pools are random but repeatable
 };
 
 // What a warning is about, so that a consumer can throttle each kind on its own (a reset must not
 // be hidden by a late frame logged just before it).
 enum class TrackerWarning
 {
-  InvalidFrame,        // non-finite stamp, no or an unknown sensor frame
-  LateFrame,           // older than max_detection_delay, or a single outlier stamp behind
-  FutureFrame,         // a single outlier stamp ahead of the timeline
-  StaleTimeline,       // after a reset, a frame still on the old timeline
-  TimeJump,            // a confirmed jump ahead, followed
-  Reset,               // a confirmed jump back: the tracker was reset
-  InvalidDetections,   // detections skipped (absurd values, duplicates, bad histograms)
-  TooManyDetections,   // more than max_detections_per_frame
-  TooManyTracks,       // tracks not started because max_tracks are alive
+  InvalidFrame,       // non-finite stamp, no or an unknown sensor frame
+  LateFrame,          // older than max_detection_delay, or a single outlier stamp behind
+  FutureFrame,        // a single outlier stamp ahead of the timeline
+  StaleTimeline,      // after a reset, a frame still on the old timeline
+  TimeJump,           // a confirmed jump ahead, followed
+  Reset,              // a confirmed jump back: the tracker was reset
+  InvalidDetections,  // detections skipped (absurd values, duplicates, bad histograms)
+  TooManyDetections,  // more than max_detections_per_frame
+  TooManyTracks,      // tracks not started because max_tracks are alive
 };
 constexpr int kTrackerWarningKinds = static_cast<int>(TrackerWarning::TooManyTracks) + 1;
 const char* trackerWarningName(TrackerWarning kind);  // "late_frame", ...
@@ -203,13 +203,13 @@ public:
   struct Statistics
   {
     long frames_processed = 0;
-    long frames_dropped = 0;        // older than max_detection_delay, outlier stamps, stale timeline
-    long resets = 0;                // time went backwards (confirmed)
-    long time_jumps_ahead = 0;      // confirmed jumps ahead, followed
-    long detections_rejected = 0;   // invalid or duplicate
+    long frames_dropped = 0;       // older than max_detection_delay, outlier stamps, stale timeline
+    long resets = 0;               // time went backwards (confirmed)
+    long time_jumps_ahead = 0;     // confirmed jumps ahead, followed
+    long detections_rejected = 0;  // invalid or duplicate
     long tracks_created = 0;
-    long detections_capped = 0;     // beyond max_detections_per_frame
-    long tracks_refused = 0;        // not started because of max_tracks
+    long detections_capped = 0;  // beyond max_detections_per_frame
+    long tracks_refused = 0;     // not started because of max_tracks
   };
   const Statistics& statistics() const;
 

@@ -12,18 +12,18 @@ namespace rgbd_people_tracking
 {
 struct TrackerDetection
 {
-  double stamp = 0.0;                              // sensor stamp, s
-  std::string sensor_frame;                        // which sensor saw it
+  double stamp = 0.0;                                  // sensor stamp, s
+  std::string sensor_frame;                            // which sensor saw it
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // floor point in the fixed frame, m
-  double height = 0.0;                             // m
-  double distance = 0.0;                           // from the sensor, m
-  double confidence = 0.0;                         // detector (HOG) score, on its classifier's scale
-  double evidence = 0.0;                           // classifier-independent score: 0 at the classifier's
-                                                   // reference threshold, 1 at a typical person
-  std::vector<float> color_histogram;              // normalized, any length (same for all detections)
-  ImageBox box;                                    // in that sensor's RGB image
+  double height = 0.0;                                 // m
+  double distance = 0.0;                               // from the sensor, m
+  double confidence = 0.0;                             // detector (HOG) score, on its classifier's scale
+  double evidence = 0.0;                               // classifier-independent score: 0 at the classifier's
+                                                       // reference threshold, 1 at a typical person
+  std::vector<float> color_histogram;                  // normalized, any length (same for all detections)
+  ImageBox box;                                        // in that sensor's RGB image
   bool fully_visible = true;
-  bool truncated = false;                          // head above the image: `height` is the visible top
+  bool truncated = false;  // head above the image: `height` is the visible top
 };
 
 enum class TrackState

@@ -37,7 +37,7 @@ public:
   struct MeasurementPrediction
   {
     Measurement mean = Measurement::Zero();
-    MeasurementCovariance covariance = MeasurementCovariance::Identity();  // innovation covariance S
+    MeasurementCovariance covariance = MeasurementCovariance::Identity();   // innovation covariance S
     MeasurementCovariance information = MeasurementCovariance::Identity();  // S^-1
     CrossCovariance cross_covariance = CrossCovariance::Zero();             // state-measurement
     double log_det_covariance = 0.0;

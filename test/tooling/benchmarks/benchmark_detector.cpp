@@ -40,7 +40,8 @@ const char* const kAbout =
 
 double median(std::vector<double> v)
 {
-  if (v.empty()) return 0.0;
+  if (v.empty())
+    return 0.0;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
@@ -104,12 +105,15 @@ struct StageTimes
 // The people of `a` that have a partner in `b` within 0.15 m (centre to centre), and vice versa.
 bool samePeople(const std::vector<Eigen::Vector3f>& a, const std::vector<Eigen::Vector3f>& b)
 {
-  if (a.size() != b.size()) return false;
+  if (a.size() != b.size())
+    return false;
   for (const auto& p : a)
   {
     bool matched = false;
-    for (const auto& q : b) matched |= (p - q).norm() < 0.15f;
-    if (!matched) return false;
+    for (const auto& q : b)
+      matched |= (p - q).norm() < 0.15f;
+    if (!matched)
+      return false;
   }
   return true;
 }
@@ -121,21 +125,23 @@ int main(int argc, char** argv)
   std::vector<double> ground_values;
   int repeat = 30;
   CommandLine command_line("benchmark_detector", kUsage, kAbout);
-  command_line.options.add_options()
-    ("pcd", po::value(&pcd_path)->value_name("FILE"),
-     "organized XYZRGB cloud (default: $RGBD_PT_SHARED_DATA/five_people.pcd, else ../shared/data/five_people.pcd)")
-    ("svm", po::value(&svm_path)->value_name("FILE"),
-     "PCL-format SVM (default: trainedLinearSVMForPeopleDetectionWithHOG.yaml beside the cloud)")
-    ("ground", po::value(&ground_text)->value_name("a,b,c,d"),
-     "floor plane in the camera frame (default: five_people.pcd's, else estimated)")
-    ("repeat", po::value(&repeat)->value_name("N")->default_value(30), "timed runs per frame and detector");
+  command_line.options.add_options()(
+      "pcd", po::value(&pcd_path)->value_name("FILE"),
+      "organized XYZRGB cloud (default: $RGBD_PT_SHARED_DATA/five_people.pcd, else ../shared/data/five_people.pcd)")(
+      "svm", po::value(&svm_path)->value_name("FILE"),
+      "PCL-format SVM (default: trainedLinearSVMForPeopleDetectionWithHOG.yaml beside the cloud)")(
+      "ground", po::value(&ground_text)->value_name("a,b,c,d"),
+      "floor plane in the camera frame (default: five_people.pcd's, else estimated)")(
+      "repeat", po::value(&repeat)->value_name("N")->default_value(30), "timed runs per frame and detector");
   const po::variables_map given = command_line.parse(argc, argv);
   if (given.count("ground"))
     ground_values = command_line.numbers("--ground", ground_text, 4, "a,b,c,d");
   if (repeat < 1 || repeat > 100000)
     command_line.usageError("--repeat needs a whole number from 1 to 100000, got " + std::to_string(repeat));
-  if (pcd_path.empty()) pcd_path = dataDir() + "/five_people.pcd";
-  if (svm_path.empty()) svm_path = directoryOf(pcd_path) + "/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
+  if (pcd_path.empty())
+    pcd_path = dataDir() + "/five_people.pcd";
+  if (svm_path.empty())
+    svm_path = directoryOf(pcd_path) + "/trainedLinearSVMForPeopleDetectionWithHOG.yaml";
 
   // Both detectors single-threaded (PCL's app is; OpenCV could otherwise use its pool).
   cv::setNumThreads(0);
@@ -210,7 +216,8 @@ int main(int argc, char** argv)
 
   std::cout << "# Detector benchmark\n\n"
             << "cloud " << pcd_path << ", ground plane " << ground_origin << ": " << ground.coefficients.transpose()
-            << "\n" << repeat << " timed runs per frame and detector after 3 warm-up runs, medians in ms, wall clock, "
+            << "\n"
+            << repeat << " timed runs per frame and detector after 3 warm-up runs, medians in ms, wall clock, "
             << "one thread. Ours: whole detectOrganized (voxel filter and the RGB image from the cloud included). "
             << "PCL: GroundBasedPeopleDetectionApp::compute.\n\n";
 
@@ -251,7 +258,8 @@ int main(int argc, char** argv)
     Cloud image_voxels;
     StageTimes svm_image_times, opencv_image_times;
     std::vector<PersonDetection> svm_image_people, opencv_image_people;
-    auto detectFromImages = [&](const PeopleDetector& detector, StageTimes& times, bool timed) {
+    auto detectFromImages = [&](const PeopleDetector& detector, StageTimes& times, bool timed)
+    {
       const double cpu_start = threadCpuMs();
       const Clock::time_point start = Clock::now();
       image_voxel_filter.filterDepthImage(depth, f.intrinsics, bgr, image_voxels);
@@ -260,7 +268,8 @@ int main(int argc, char** argv)
       std::vector<PersonDetection> people = detector.detect(image_voxels, bgr, f.intrinsics, ground, &t);
       t.voxel_ms = voxel_ms;
       t.total_ms = msSince(start);
-      if (timed) times.add(t, threadCpuMs() - cpu_start);
+      if (timed)
+        times.add(t, threadCpuMs() - cpu_start);
       return people;
     };
     std::vector<Eigen::Vector3f> pcl_people;
@@ -270,10 +279,12 @@ int main(int argc, char** argv)
       DetectionTimings t;
       double cpu_start = threadCpuMs();
       svm_people = svm_detector.detectOrganized(*f.cloud, f.intrinsics, ground, voxel_params, &t);
-      if (run >= 3) svm_times.add(t, threadCpuMs() - cpu_start);
+      if (run >= 3)
+        svm_times.add(t, threadCpuMs() - cpu_start);
       cpu_start = threadCpuMs();
       opencv_people = opencv_detector.detectOrganized(*f.cloud, f.intrinsics, ground, voxel_params, &t);
-      if (run >= 3) opencv_times.add(t, threadCpuMs() - cpu_start);
+      if (run >= 3)
+        opencv_times.add(t, threadCpuMs() - cpu_start);
       if (image_path)
       {
         svm_image_people = detectFromImages(svm_detector, svm_image_times, run >= 3);
@@ -295,12 +306,15 @@ int main(int argc, char** argv)
       }
       pcl_people.clear();
       for (auto& c : clusters)
-        if (c.getPersonConfidence() > svm_params.confidence_threshold) pcl_people.push_back(c.getTCenter());
+        if (c.getPersonConfidence() > svm_params.confidence_threshold)
+          pcl_people.push_back(c.getTCenter());
     }
     const double pcl_total = median(pcl_times), pcl_cpu_total = median(pcl_cpu);
-    auto row = [&](const std::string& classifier, const StageTimes& s, const std::vector<PersonDetection>& people) {
+    auto row = [&](const std::string& classifier, const StageTimes& s, const std::vector<PersonDetection>& people)
+    {
       std::vector<Eigen::Vector3f> centres;
-      for (const auto& p : people) centres.push_back(p.centroid);
+      for (const auto& p : people)
+        centres.push_back(p.centroid);
       const double total = median(s.total), cpu = median(s.cpu);
       std::cout << "| " << f.name << " | " << classifier << " | " << fixed(median(s.voxel)) << " | "
                 << fixed(median(s.ground)) << " | " << fixed(median(s.clustering)) << " | "
@@ -338,16 +352,19 @@ int main(int argc, char** argv)
       {
         const Clock::time_point start = Clock::now();
         ours.filterDepthImage(depth, f.intrinsics, bgr, out);
-        if (run >= 3) image_ms.push_back(msSince(start));
+        if (run >= 3)
+          image_ms.push_back(msSince(start));
         image_row.ours_voxels = out.size();
       }
       Clock::time_point start = Clock::now();
       ours.filter(*f.cloud, out);
-      if (run >= 3) ours_ms.push_back(msSince(start));
+      if (run >= 3)
+        ours_ms.push_back(msSince(start));
       v.ours_voxels = out.size();
       start = Clock::now();
       grid.filter(out);
-      if (run >= 3) pcl_ms.push_back(msSince(start));
+      if (run >= 3)
+        pcl_ms.push_back(msSince(start));
       v.pcl_voxels = out.size();
     }
     v.ours = median(ours_ms);

@@ -123,7 +123,8 @@ double percentile(std::vector<double> values, double fraction)
   if (values.empty())
     return 0.0;
   std::sort(values.begin(), values.end());
-  const size_t index = std::min(values.size() - 1, static_cast<size_t>(std::floor(fraction * (values.size() - 1) + 0.5)));
+  const size_t index =
+      std::min(values.size() - 1, static_cast<size_t>(std::floor(fraction * (values.size() - 1) + 0.5)));
   return values[index];
 }
 
@@ -143,17 +144,16 @@ int main(int argc, char** argv)
   int frames = 900;
   TrackerParams params;
   CommandLine command_line("benchmark_tracker", kUsage, kAbout);
-  command_line.options.add_options()
-    ("people", po::value(&people_text)->value_name("LIST")->default_value("1,5,10,50"),
-     "comma-separated people counts, one table row each")
-    ("frames", po::value(&frames)->value_name("N")->default_value(900),
-     "frames per row, 30 per second; the first second is not timed")
-    ("appearance-weight", po::value(&params.appearance_weight)->value_name("W")->default_value(1.0),
-     "tracker appearance_weight; 0 switches the AdaBoost classifiers off")
-    ("weak-classifiers", po::value(&params.adaboost_weak_classifiers)->value_name("N")->default_value(50),
-     "adaboost_weak_classifiers, the pool size per track")
-    ("selectors", po::value(&params.adaboost_selectors)->value_name("N")->default_value(10),
-     "adaboost_selectors per track");
+  command_line.options.add_options()("people", po::value(&people_text)->value_name("LIST")->default_value("1,5,10,50"),
+                                     "comma-separated people counts, one table row each")(
+      "frames", po::value(&frames)->value_name("N")->default_value(900),
+      "frames per row, 30 per second; the first second is not timed")(
+      "appearance-weight", po::value(&params.appearance_weight)->value_name("W")->default_value(1.0),
+      "tracker appearance_weight; 0 switches the AdaBoost classifiers off")(
+      "weak-classifiers", po::value(&params.adaboost_weak_classifiers)->value_name("N")->default_value(50),
+      "adaboost_weak_classifiers, the pool size per track")(
+      "selectors", po::value(&params.adaboost_selectors)->value_name("N")->default_value(10),
+      "adaboost_selectors per track");
   command_line.parse(argc, argv);
   for (const double count : command_line.numbers("--people", people_text, 0, "LIST"))
   {
@@ -176,11 +176,13 @@ int main(int argc, char** argv)
   sched_setaffinity(0, sizeof(cpus), &cpus);
 #endif
 
-  std::printf("Tracker update time per frame (processFrame + tracks), one core, %d frames at 30 Hz after a 1 s warm-up;\n"
-              "appearance_weight %.2f, AdaBoost %d weak classifiers, %d selectors, %d features.\n\n",
-              frames - warmup, params.appearance_weight, params.adaboost_weak_classifiers, params.adaboost_selectors,
-              params.adaboost_feature_bank_size);
-  std::printf("| people in view | CPU median us/frame | CPU p95 us/frame | wall median us | wall p95 us | tracks (mean) |\n");
+  std::printf(
+      "Tracker update time per frame (processFrame + tracks), one core, %d frames at 30 Hz after a 1 s warm-up;\n"
+      "appearance_weight %.2f, AdaBoost %d weak classifiers, %d selectors, %d features.\n\n",
+      frames - warmup, params.appearance_weight, params.adaboost_weak_classifiers, params.adaboost_selectors,
+      params.adaboost_feature_bank_size);
+  std::printf(
+      "| people in view | CPU median us/frame | CPU p95 us/frame | wall median us | wall p95 us | tracks (mean) |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|\n");
   for (int people : people_counts)
   {

@@ -22,11 +22,16 @@ namespace test
 // World frame of the scene: X right, Y down (the floor at Y = camera height), Z forward, level.
 struct ClosePrimitive
 {
-  enum Kind { kEllipticCylinder, kBox, kSphere } kind;
-  float x, z;          // centre on the floor
-  float sx, sz;        // semi-axes (cylinder) or half sizes (box) along its own axes
-  float yaw;           // radians, its own x axis from the world's X towards Z
-  float bottom, top;   // heights over the floor (sphere: centre height in `bottom`, radius in `sx`)
+  enum Kind
+  {
+    kEllipticCylinder,
+    kBox,
+    kSphere
+  } kind;
+  float x, z;         // centre on the floor
+  float sx, sz;       // semi-axes (cylinder) or half sizes (box) along its own axes
+  float yaw;          // radians, its own x axis from the world's X towards Z
+  float bottom, top;  // heights over the floor (sphere: centre height in `bottom`, radius in `sx`)
   std::uint8_t r, g, b;
 };
 
@@ -38,7 +43,8 @@ struct CloseScene
   void addPerson(float x, float z, float height = 1.75f, float yaw = 0.0f, float build = 1.0f)
   {
     const float H = height, b = build;
-    auto at = [&](float lateral, float forward, ClosePrimitive p) {
+    auto at = [&](float lateral, float forward, ClosePrimitive p)
+    {
       p.x = x + lateral * std::cos(yaw) - forward * std::sin(yaw);
       p.z = z + lateral * std::sin(yaw) + forward * std::cos(yaw);
       p.yaw = yaw;
@@ -46,7 +52,8 @@ struct CloseScene
     };
     for (float side : {-1.0f, 1.0f})
     {
-      at(side * 0.1f * b, 0, {ClosePrimitive::kEllipticCylinder, 0, 0, 0.075f * b, 0.075f * b, 0, 0.0f, 0.53f * H, 40, 50, 90});
+      at(side * 0.1f * b, 0,
+         {ClosePrimitive::kEllipticCylinder, 0, 0, 0.075f * b, 0.075f * b, 0, 0.0f, 0.53f * H, 40, 50, 90});
       at(side * (0.19f * b + 0.05f), 0,
          {ClosePrimitive::kEllipticCylinder, 0, 0, 0.045f, 0.045f, 0, 0.45f * H, 0.81f * H, 160, 40, 40});
     }
@@ -59,7 +66,8 @@ struct CloseScene
   // An upright box standing on the floor (or from `bottom` up), centred at (x, z).
   void addBox(float x, float z, float width, float depth, float height, float yaw = 0.0f, float bottom = 0.0f)
   {
-    primitives.push_back({ClosePrimitive::kBox, x, z, 0.5f * width, 0.5f * depth, yaw, bottom, bottom + height, 150, 120, 90});
+    primitives.push_back(
+        {ClosePrimitive::kBox, x, z, 0.5f * width, 0.5f * depth, yaw, bottom, bottom + height, 150, 120, 90});
   }
 
   // A wall at distance z across the whole view, with a door opening [door_left, door_right] (none
@@ -82,14 +90,16 @@ struct CloseScene
   // A chair at (x, z): seat 0.45 m high, back to 0.95 m on the far side, four legs.
   void addChair(float x, float z, float yaw = 0.0f)
   {
-    auto at = [&](float lateral, float forward, float w, float d, float h, float bottom) {
-      addBox(x + lateral * std::cos(yaw) - forward * std::sin(yaw), z + lateral * std::sin(yaw) + forward * std::cos(yaw),
-             w, d, h, yaw, bottom);
+    auto at = [&](float lateral, float forward, float w, float d, float h, float bottom)
+    {
+      addBox(x + lateral * std::cos(yaw) - forward * std::sin(yaw),
+             z + lateral * std::sin(yaw) + forward * std::cos(yaw), w, d, h, yaw, bottom);
     };
     at(0.0f, 0.0f, 0.45f, 0.45f, 0.05f, 0.43f);
     at(0.0f, 0.2f, 0.45f, 0.04f, 0.47f, 0.48f);
     for (float lx : {-0.2f, 0.2f})
-      for (float lz : {-0.2f, 0.2f}) at(lx, lz, 0.03f, 0.03f, 0.43f, 0.0f);
+      for (float lz : {-0.2f, 0.2f})
+        at(lx, lz, 0.03f, 0.03f, 0.43f, 0.0f);
   }
 };
 
@@ -123,80 +133,89 @@ inline Cloud renderCloseScene(const CloseScene& scene, float camera_height, floa
   std::mt19937 rng(seed);
   std::normal_distribution<float> unit_noise(0.0f, 1.0f);
   const float inf = std::numeric_limits<float>::infinity();
-  return castRays(k, [&](const Eigen::Vector3f& d, PointT& pt) {
-      const Eigen::Vector3f w = to_world * d;  // the ray in the world, same parameter t
-      float best = inf;
-      std::uint8_t r = 60, g = 60, b = 60;
-      if (w.y() > 0)
-      {
-        best = camera_height / w.y();
-        r = g = b = 120;
-      }
-      for (const ClosePrimitive& p : scene.primitives)
-      {
-        float t = inf;
-        if (p.kind == ClosePrimitive::kSphere)
-        {
-          const Eigen::Vector3f c(p.x, camera_height - p.bottom, p.z);
-          const float bd = w.dot(c), cd = c.squaredNorm() - p.sx * p.sx, a = w.squaredNorm();
-          const float disc = bd * bd - a * cd;
-          if (disc >= 0) t = (bd - std::sqrt(disc)) / a;
-        }
-        else
-        {
-          // The ray in the primitive's own horizontal axes.
-          const float c = std::cos(p.yaw), s = std::sin(p.yaw);
-          const float ox = -(p.x * c + p.z * s), oz = -(-p.x * s + p.z * c);
-          const float dx = w.x() * c + w.z() * s, dz = -w.x() * s + w.z() * c;
-          if (p.kind == ClosePrimitive::kEllipticCylinder)
-          {
-            const float ex = ox / p.sx, ez = oz / p.sz, fx = dx / p.sx, fz = dz / p.sz;
-            const float a = fx * fx + fz * fz, bq = 2 * (ex * fx + ez * fz), cq = ex * ex + ez * ez - 1;
-            const float disc = bq * bq - 4 * a * cq;
-            if (disc >= 0) t = (-bq - std::sqrt(disc)) / (2 * a);
-          }
-          else
-          {
-            float t0 = 0.0f, t1 = inf;
-            auto slab = [&](float o, float dir, float lo, float hi) {
-              if (std::fabs(dir) < 1e-9f)
-              {
-                if (o < lo || o > hi) t1 = -1.0f;
-                return;
-              }
-              float a = (lo - o) / dir, bb = (hi - o) / dir;
-              if (a > bb) std::swap(a, bb);
-              t0 = std::max(t0, a);
-              t1 = std::min(t1, bb);
-            };
-            slab(ox, dx, -p.sx, p.sx);
-            slab(oz, dz, -p.sz, p.sz);
-            slab(0.0f, -w.y(), p.bottom - camera_height, p.top - camera_height);  // heights along -Y
-            if (t1 >= t0 && t0 > 0) t = t0;
-          }
-          if (p.kind == ClosePrimitive::kEllipticCylinder && std::isfinite(t))
-          {
-            const float h = camera_height - t * w.y();
-            if (h < p.bottom || h > p.top) t = inf;
-          }
-        }
-        if (t > 0 && t < best)
-        {
-          best = t;
-          r = p.r;
-          g = p.g;
-          b = p.b;
-        }
-      }
-      pt.r = r;
-      pt.g = g;
-      pt.b = b;
-      const float z = best;  // d.z() == 1
-      if (std::isfinite(best) && z >= 0.5f && z <= 9.0f)
-        pt.getVector3fMap() = d * (z + 1.425e-3f * z * z * unit_noise(rng));
-      else
-        pt.x = pt.y = pt.z = std::numeric_limits<float>::quiet_NaN();
-  });
+  return castRays(k,
+                  [&](const Eigen::Vector3f& d, PointT& pt)
+                  {
+                    const Eigen::Vector3f w = to_world * d;  // the ray in the world, same parameter t
+                    float best = inf;
+                    std::uint8_t r = 60, g = 60, b = 60;
+                    if (w.y() > 0)
+                    {
+                      best = camera_height / w.y();
+                      r = g = b = 120;
+                    }
+                    for (const ClosePrimitive& p : scene.primitives)
+                    {
+                      float t = inf;
+                      if (p.kind == ClosePrimitive::kSphere)
+                      {
+                        const Eigen::Vector3f c(p.x, camera_height - p.bottom, p.z);
+                        const float bd = w.dot(c), cd = c.squaredNorm() - p.sx * p.sx, a = w.squaredNorm();
+                        const float disc = bd * bd - a * cd;
+                        if (disc >= 0)
+                          t = (bd - std::sqrt(disc)) / a;
+                      }
+                      else
+                      {
+                        // The ray in the primitive's own horizontal axes.
+                        const float c = std::cos(p.yaw), s = std::sin(p.yaw);
+                        const float ox = -(p.x * c + p.z * s), oz = -(-p.x * s + p.z * c);
+                        const float dx = w.x() * c + w.z() * s, dz = -w.x() * s + w.z() * c;
+                        if (p.kind == ClosePrimitive::kEllipticCylinder)
+                        {
+                          const float ex = ox / p.sx, ez = oz / p.sz, fx = dx / p.sx, fz = dz / p.sz;
+                          const float a = fx * fx + fz * fz, bq = 2 * (ex * fx + ez * fz), cq = ex * ex + ez * ez - 1;
+                          const float disc = bq * bq - 4 * a * cq;
+                          if (disc >= 0)
+                            t = (-bq - std::sqrt(disc)) / (2 * a);
+                        }
+                        else
+                        {
+                          float t0 = 0.0f, t1 = inf;
+                          auto slab = [&](float o, float dir, float lo, float hi)
+                          {
+                            if (std::fabs(dir) < 1e-9f)
+                            {
+                              if (o < lo || o > hi)
+                                t1 = -1.0f;
+                              return;
+                            }
+                            float a = (lo - o) / dir, bb = (hi - o) / dir;
+                            if (a > bb)
+                              std::swap(a, bb);
+                            t0 = std::max(t0, a);
+                            t1 = std::min(t1, bb);
+                          };
+                          slab(ox, dx, -p.sx, p.sx);
+                          slab(oz, dz, -p.sz, p.sz);
+                          slab(0.0f, -w.y(), p.bottom - camera_height, p.top - camera_height);  // heights along -Y
+                          if (t1 >= t0 && t0 > 0)
+                            t = t0;
+                        }
+                        if (p.kind == ClosePrimitive::kEllipticCylinder && std::isfinite(t))
+                        {
+                          const float h = camera_height - t * w.y();
+                          if (h < p.bottom || h > p.top)
+                            t = inf;
+                        }
+                      }
+                      if (t > 0 && t < best)
+                      {
+                        best = t;
+                        r = p.r;
+                        g = p.g;
+                        b = p.b;
+                      }
+                    }
+                    pt.r = r;
+                    pt.g = g;
+                    pt.b = b;
+                    const float z = best;  // d.z() == 1
+                    if (std::isfinite(best) && z >= 0.5f && z <= 9.0f)
+                      pt.getVector3fMap() = d * (z + 1.425e-3f * z * z * unit_noise(rng));
+                    else
+                      pt.x = pt.y = pt.z = std::numeric_limits<float>::quiet_NaN();
+                  });
 }
 }  // namespace test
 }  // namespace rgbd_people_tracking

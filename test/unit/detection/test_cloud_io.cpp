@@ -59,27 +59,32 @@ TEST_F(CloudFiles, BrokenFilesGiveErrorsNotCrashes)
   EXPECT_NE(loadError(write("text.pcd", "Tests read them from ../shared/data\nand skip\n")).find("unexpected header"),
             std::string::npos);
   EXPECT_NE(loadError(write("empty.pcd", "")).find("no FIELDS"), std::string::npos);
-  const std::string header = "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n"
-                             "WIDTH 4\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 8\n";
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n"
+      "WIDTH 4\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 8\n";
   EXPECT_NE(loadError(write("short.pcd", header + "DATA binary\n" + std::string(20, '\0'))).find("cut short"),
             std::string::npos);
   EXPECT_NE(loadError(write("lz.pcd", header + "DATA binary_compressed\n" + std::string(6, '\1'))).find("compressed"),
             std::string::npos);
-  EXPECT_NE(loadError(write("mismatch.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n"))
-                .find("different numbers"),
-            std::string::npos);
-  EXPECT_NE(loadError(write("points.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n"))
-                .find("WIDTH x HEIGHT"),
-            std::string::npos);
-  EXPECT_NE(loadError(write("noxyz.pcd", "FIELDS a b\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n"))
-                .find("no x y z"),
-            std::string::npos);
+  EXPECT_NE(
+      loadError(write("mismatch.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n"))
+          .find("different numbers"),
+      std::string::npos);
+  EXPECT_NE(
+      loadError(write("points.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n"))
+          .find("WIDTH x HEIGHT"),
+      std::string::npos);
+  EXPECT_NE(
+      loadError(write("noxyz.pcd", "FIELDS a b\nSIZE 4 4\nTYPE F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2\n"))
+          .find("no x y z"),
+      std::string::npos);
 }
 
 TEST_F(CloudFiles, CloudWithoutColourLoadsBlack)
 {
-  const std::string path = write("xyz.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n"
-                                            "DATA ascii\n1 2 3\n4 5 nan\n");
+  const std::string path = write("xyz.pcd",
+                                 "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n"
+                                 "DATA ascii\n1 2 3\n4 5 nan\n");
   const Cloud::Ptr cloud = loadPcdFile(path);
   ASSERT_EQ(cloud->size(), 2u);
   EXPECT_FLOAT_EQ(cloud->points[0].z, 3.0f);
@@ -90,7 +95,8 @@ TEST_F(CloudFiles, CloudWithoutColourLoadsBlack)
 
 TEST_F(CloudFiles, FivePeopleLoadsOrganizedAndSubsamples)
 {
-  if (!std::ifstream(kCloudFile).good()) GTEST_SKIP() << "missing test data file " << kCloudFile;
+  if (!std::ifstream(kCloudFile).good())
+    GTEST_SKIP() << "missing test data file " << kCloudFile;
   const Cloud::Ptr cloud = loadPcdFile(kCloudFile);
   EXPECT_EQ(cloud->width, 640u);
   EXPECT_EQ(cloud->height, 480u);
@@ -107,7 +113,8 @@ TEST_F(CloudFiles, FivePeopleLoadsOrganizedAndSubsamples)
   for (std::size_t i = 0; i < qvga.size(); i += 997)
   {
     const PointT& p = qvga.points[i];
-    if (!std::isfinite(p.z)) continue;
+    if (!std::isfinite(p.z))
+      continue;
     EXPECT_NEAR(k.fx * p.x / p.z + k.cx, double(i % 320), 0.6);
     EXPECT_NEAR(k.fy * p.y / p.z + k.cy, double(i / 320), 0.6);
   }

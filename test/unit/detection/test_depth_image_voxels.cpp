@@ -23,9 +23,11 @@ namespace
 const std::string kCloudFile = std::string(SHARED_DATA_DIR) + "/five_people.pcd";
 // shared/data/README.md: the floor and the five people PCL's reference run accepts.
 const GroundPlane kFivePeopleGround(Eigen::Vector4f(-0.0103586f, 0.997011f, 0.0765573f, -1.26614f));
-const std::vector<Eigen::Vector3f> kFivePeople = {
-    {-0.924f, 0.202f, 2.166f}, {-0.597f, 0.225f, 2.416f}, {0.470f, 0.201f, 2.644f},
-    {0.123f, 0.157f, 2.883f},  {0.758f, 0.231f, 1.928f}};
+const std::vector<Eigen::Vector3f> kFivePeople = {{-0.924f, 0.202f, 2.166f},
+                                                  {-0.597f, 0.225f, 2.416f},
+                                                  {0.470f, 0.201f, 2.644f},
+                                                  {0.123f, 0.157f, 2.883f},
+                                                  {0.758f, 0.231f, 1.928f}};
 const GroundPlane kRenderedFloor(Eigen::Vector4f(0.0f, -1.0f, 0.0f, 1.3f));
 constexpr float kCentroidTolerance = 1e-4f;  // m
 
@@ -95,7 +97,8 @@ Cell cellOf(const PointT& p, float size)
                                          << " from the cloud";
   const float size = VoxelFilterParams().voxel_size;
   std::map<Cell, std::vector<std::size_t>> cloud_cells;
-  for (std::size_t i = 0; i < cloud_path.size(); ++i) cloud_cells[cellOf(cloud_path[i], size)].push_back(i);
+  for (std::size_t i = 0; i < cloud_path.size(); ++i)
+    cloud_cells[cellOf(cloud_path[i], size)].push_back(i);
   std::vector<bool> used(cloud_path.size(), false);
   for (const PointT& p : image_path)
   {
@@ -107,7 +110,8 @@ Cell cellOf(const PointT& p, float size)
         for (int dz = -1; dz <= 1; ++dz)
         {
           const auto it = cloud_cells.find(Cell(cx + dx, cy + dy, cz + dz));
-          if (it == cloud_cells.end()) continue;
+          if (it == cloud_cells.end())
+            continue;
           for (std::size_t i : it->second)
           {
             const float d = (p.getVector3fMap() - cloud_path[i].getVector3fMap()).norm();
@@ -119,8 +123,8 @@ Cell cellOf(const PointT& p, float size)
           }
         }
     if (best < 0)
-      return ::testing::AssertionFailure() << "no voxel of the cloud path within " << tolerance << " m of "
-                                           << p.getVector3fMap().transpose();
+      return ::testing::AssertionFailure()
+             << "no voxel of the cloud path within " << tolerance << " m of " << p.getVector3fMap().transpose();
     used[best] = true;
     const PointT& q = cloud_path[best];
     if (p.r != q.r || p.g != q.g || p.b != q.b)
@@ -133,14 +137,16 @@ Cell cellOf(const PointT& p, float size)
 ::testing::AssertionResult sameDetections(const std::vector<PersonDetection>& a, const std::vector<PersonDetection>& b,
                                           float tolerance)
 {
-  if (a.size() != b.size()) return ::testing::AssertionFailure() << a.size() << " vs " << b.size() << " people";
+  if (a.size() != b.size())
+    return ::testing::AssertionFailure() << a.size() << " vs " << b.size() << " people";
   for (std::size_t i = 0; i < a.size(); ++i)
   {
     const float d = (a[i].centroid - b[i].centroid).norm();
-    if (!(d <= tolerance)) return ::testing::AssertionFailure() << "person " << i << ": centroids " << d << " m apart";
+    if (!(d <= tolerance))
+      return ::testing::AssertionFailure() << "person " << i << ": centroids " << d << " m apart";
     if (!(std::fabs(a[i].confidence - b[i].confidence) <= 1e-3f))
-      return ::testing::AssertionFailure() << "person " << i << ": scores " << a[i].confidence << " vs "
-                                           << b[i].confidence;
+      return ::testing::AssertionFailure()
+             << "person " << i << ": scores " << a[i].confidence << " vs " << b[i].confidence;
   }
   return ::testing::AssertionSuccess();
 }
@@ -166,8 +172,10 @@ TEST(DepthImageVoxels, RenderedFramesGiveTheCloudPathsVoxelsAndCandidates)
 {
   const std::vector<RenderedCase> cases = {
       {"two people", {{-1.0f, 3.0f, 1.80f}, {0.8f, 4.0f, 1.65f}}, {}, CameraIntrinsics()},
-      {"touching people and a wall", {{-0.2f, 3.0f, 1.75f}, {0.2f, 3.0f, 1.70f}, {1.2f, 5.5f, 1.9f}},
-       {{-2.0f, -0.9f, 2.5f, 0.8f}}, CameraIntrinsics()},
+      {"touching people and a wall",
+       {{-0.2f, 3.0f, 1.75f}, {0.2f, 3.0f, 1.70f}, {1.2f, 5.5f, 1.9f}},
+       {{-2.0f, -0.9f, 2.5f, 0.8f}},
+       CameraIntrinsics()},
       {"off-centre QVGA", {{-0.5f, 2.5f, 1.70f}, {0.9f, 6.0f, 1.85f}}, {}, offCentreQvga()},
   };
   PeopleDetectorParams params;
@@ -223,13 +231,14 @@ TEST(DepthImageVoxels, DepthRangeAndMissingDepthAreHonoured)
 {
   const CameraIntrinsics k;
   cv::Mat depth(k.height, k.width, CV_16UC1, cv::Scalar(0));
-  depth(cv::Rect(0, 0, 100, 100)).setTo(400);    // 0.4 m: nearer than min_depth
-  depth(cv::Rect(200, 0, 100, 100)).setTo(9500); // 9.5 m: beyond max_depth
+  depth(cv::Rect(0, 0, 100, 100)).setTo(400);     // 0.4 m: nearer than min_depth
+  depth(cv::Rect(200, 0, 100, 100)).setTo(9500);  // 9.5 m: beyond max_depth
   depth(cv::Rect(400, 300, 60, 60)).setTo(2000);
   Cloud voxels;
   VoxelFilter().filterDepthImage(depth, k, cv::Mat(), voxels);
   ASSERT_FALSE(voxels.empty());
-  for (const PointT& p : voxels) EXPECT_NEAR(p.z, 2.0f, 1e-4f);
+  for (const PointT& p : voxels)
+    EXPECT_NEAR(p.z, 2.0f, 1e-4f);
   EXPECT_TRUE(sameVoxels(voxels, cloudPathVoxels(depth, k, cv::Mat(k.height, k.width, CV_8UC3, cv::Scalar(0))),
                          kCentroidTolerance));
 }
@@ -261,7 +270,8 @@ class FivePeopleAsDepthImage : public ::testing::Test
 protected:
   void SetUp() override
   {
-    if (!std::ifstream(kCloudFile).good()) GTEST_SKIP() << "missing test data file " << kCloudFile;
+    if (!std::ifstream(kCloudFile).good())
+      GTEST_SKIP() << "missing test data file " << kCloudFile;
     cloud_ = loadPcdFile(kCloudFile);
     bgr_ = imageFromOrganizedCloud(*cloud_);
   }
@@ -286,7 +296,8 @@ TEST_F(FivePeopleAsDepthImage, MetresGiveTheCloudPathsVoxelsAndTheFivePeople)
   for (const Eigen::Vector3f& expected : kFivePeople)
   {
     float nearest = std::numeric_limits<float>::infinity();
-    for (const PersonDetection& p : people_image) nearest = std::min(nearest, (p.centroid - expected).norm());
+    for (const PersonDetection& p : people_image)
+      nearest = std::min(nearest, (p.centroid - expected).norm());
     EXPECT_LT(nearest, 0.15f) << expected.transpose();
   }
 }
@@ -307,7 +318,8 @@ TEST_F(FivePeopleAsDepthImage, MillimetresGiveTheCloudPathsVoxelsAndTheSamePeopl
   for (const PersonDetection& p : people_mm)
   {
     float nearest = std::numeric_limits<float>::infinity();
-    for (const PersonDetection& q : people_m) nearest = std::min(nearest, (p.centroid - q.centroid).norm());
+    for (const PersonDetection& q : people_m)
+      nearest = std::min(nearest, (p.centroid - q.centroid).norm());
     EXPECT_LT(nearest, 0.01f) << p.centroid.transpose();
   }
 }

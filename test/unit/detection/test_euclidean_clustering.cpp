@@ -16,7 +16,8 @@ std::vector<std::vector<int>> pclClusters(const std::vector<Eigen::Vector3f>& po
                                           int max_size)
 {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  for (const auto& p : points)
+    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
   tree->setInputCloud(cloud);
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
@@ -57,7 +58,8 @@ std::vector<Eigen::Vector3f> blobs(unsigned seed, float scale = 1.0f)
     for (int i = 0; i < 20 + 40 * (b % 4); ++i)
       points.push_back(scale * (centre + sigma * Eigen::Vector3f(spread(rng), spread(rng), spread(rng))));
   }
-  for (int i = 0; i < 200; ++i) points.push_back(scale * Eigen::Vector3f(uniform(rng), uniform(rng), 5 + uniform(rng)));
+  for (int i = 0; i < 200; ++i)
+    points.push_back(scale * Eigen::Vector3f(uniform(rng), uniform(rng), 5 + uniform(rng)));
   return points;
 }
 
@@ -72,7 +74,8 @@ TEST(EuclideanClustering, SameClustersAsPcl)
       EXPECT_EQ(sorted(ours), sorted(pclClusters(points, tolerance, 1, 100000)))
           << "seed " << seed << " tolerance " << tolerance;
       std::size_t total = 0;
-      for (const auto& c : ours) total += c.size();
+      for (const auto& c : ours)
+        total += c.size();
       EXPECT_EQ(total, points.size());  // with min_size 1 every point is in a cluster
     }
   }
@@ -101,7 +104,8 @@ TEST(EuclideanClustering, SparseCloudsOverHugeExtentsUseTheHashedGrid)
   // Kilometres apart: a dense grid of 12 cm cells would not fit in memory.
   const auto points = blobs(3, 400.0f);
   std::vector<Eigen::Vector3f> spread = blobs(3);
-  for (const auto& p : points) spread.push_back(p);
+  for (const auto& p : points)
+    spread.push_back(p);
   spread.push_back(Eigen::Vector3f(5000, -5000, 3000));
   const auto ours = euclideanClusters(spread, 0.12f, 1, 100000);
   EXPECT_EQ(sorted(ours), sorted(pclClusters(spread, 0.12f, 1, 100000)));

@@ -65,7 +65,8 @@ Cloud makeRoom(float tilt_deg, bool with_table, unsigned seed = 1)
 
 TEST(GroundPlaneEstimator, RecoversFivePeoplePlaneFromTheCloudAlone)
 {
-  if (!std::ifstream(kCloudFile).good()) GTEST_SKIP() << "missing test data file " << kCloudFile;
+  if (!std::ifstream(kCloudFile).good())
+    GTEST_SKIP() << "missing test data file " << kCloudFile;
   const Cloud::Ptr cloud = loadPcdFile(kCloudFile);
   const GroundPlane reference(Eigen::Vector4f(-0.0103586f, 0.997011f, 0.0765573f, -1.26614f));  // README
   GroundPlane plane;
@@ -108,14 +109,17 @@ TEST(GroundPlaneEstimator, FailsWithoutAFloor)
   const GroundPlaneEstimator estimator;
   EXPECT_FALSE(estimator.estimate(Cloud(), plane));
   Cloud wall;
-  for (int i = 0; i < 500; ++i) addPoint(wall, 1.0f, -1.0f + 0.004f * i, 1.0f + 0.01f * (i % 37));
+  for (int i = 0; i < 500; ++i)
+    addPoint(wall, 1.0f, -1.0f + 0.004f * i, 1.0f + 0.01f * (i % 37));
   EXPECT_FALSE(estimator.estimate(wall, plane));
   Cloud nan_cloud = makeRoom(0, false);
-  for (auto& p : nan_cloud.points) p.z = std::numeric_limits<float>::quiet_NaN();
+  for (auto& p : nan_cloud.points)
+    p.z = std::numeric_limits<float>::quiet_NaN();
   EXPECT_FALSE(estimator.estimate(nan_cloud, plane));
   // A ceiling (above the sensor) is not a floor.
   Cloud ceiling;
-  for (int i = 0; i < 1000; ++i) addPoint(ceiling, -1.0f + 0.002f * i, -1.5f, 1.0f + 0.003f * (i % 997));
+  for (int i = 0; i < 1000; ++i)
+    addPoint(ceiling, -1.0f + 0.002f * i, -1.5f, 1.0f + 0.003f * (i % 997));
   EXPECT_FALSE(estimator.estimate(ceiling, plane));
 }
 
@@ -131,8 +135,8 @@ TEST(GroundPlaneEstimator, PlaneFromThreePoints)
   ASSERT_TRUE(GroundPlaneEstimator::fromThreePoints({1, 1.3f, 3}, {0, 1.3f, 2}, {-1, 1.3f, 4}, swapped));
   EXPECT_LT((swapped.coefficients - plane.coefficients).norm(), 1e-5f);
 
-  EXPECT_FALSE(GroundPlaneEstimator::fromThreePoints({0, 1, 1}, {1, 1, 2}, {2, 1, 3}, plane));  // collinear
-  EXPECT_FALSE(GroundPlaneEstimator::fromThreePoints({0, 1, 1}, {0, 1, 1}, {2, 1, 3}, plane));  // repeated
+  EXPECT_FALSE(GroundPlaneEstimator::fromThreePoints({0, 1, 1}, {1, 1, 2}, {2, 1, 3}, plane));    // collinear
+  EXPECT_FALSE(GroundPlaneEstimator::fromThreePoints({0, 1, 1}, {0, 1, 1}, {2, 1, 3}, plane));    // repeated
   EXPECT_FALSE(GroundPlaneEstimator::fromThreePoints({1, 0, 0}, {0, 1, 0}, {-1, -1, 0}, plane));  // through sensor
   EXPECT_FALSE(GroundPlaneEstimator::fromThreePoints({0, std::nanf(""), 1}, {1, 1, 2}, {2, 1, 4}, plane));
 }
@@ -199,7 +203,8 @@ TEST_F(GroundPlaneYaml, ErrorsNameTheFileAndWhatIsWrong)
 {
   GroundPlane plane;
   std::string error;
-  auto fails = [&](const std::string& path, const std::string& expected) {
+  auto fails = [&](const std::string& path, const std::string& expected)
+  {
     error.clear();
     EXPECT_FALSE(loadGroundPlaneYaml(path, plane, nullptr, &error)) << path;
     EXPECT_NE(error.find(path), std::string::npos) << error;

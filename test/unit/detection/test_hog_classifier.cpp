@@ -26,7 +26,8 @@ bool fileExists(const std::string& path)
 }
 
 #define REQUIRE_FILE(path) \
-  if (!fileExists(path)) GTEST_SKIP() << "missing test data file " << (path)
+  if (!fileExists(path))   \
+  GTEST_SKIP() << "missing test data file " << (path)
 
 std::string writeTemp(const std::string& text)
 {
@@ -42,7 +43,8 @@ std::string weightsList(int n, const std::string& last = "0.01")
 {
   std::ostringstream s;
   s << "[";
-  for (int i = 0; i < n; ++i) s << (i ? ", " : "") << (i + 1 == n ? last : "0.01");
+  for (int i = 0; i < n; ++i)
+    s << (i ? ", " : "") << (i + 1 == n ? last : "0.01");
   s << "]";
   return s.str();
 }
@@ -82,9 +84,9 @@ TEST(PclSvmFile, MalformedFilesGiveErrorsNamingFileAndProblem)
   EXPECT_NE(svmErrorOf(header + "weights: " + weightsList(3000) + "\n").find("has 3000 values"), std::string::npos);
   EXPECT_NE(svmErrorOf(header + "weights: " + weightsList(3024, "abc") + "\n").find("item 3024 is not a number"),
             std::string::npos);
-  EXPECT_NE(svmErrorOf("window_height: 128\nwindow_width: 64\nweights: " + weightsList(3024) + "\n")
-                .find("no `b` field"),
-            std::string::npos);
+  EXPECT_NE(
+      svmErrorOf("window_height: 128\nwindow_width: 64\nweights: " + weightsList(3024) + "\n").find("no `b` field"),
+      std::string::npos);
   EXPECT_NE(svmErrorOf("window_height: 128\nwindow_width: 60\nb: 1\nweights: [1]\n").find("multiple of 8"),
             std::string::npos);
   EXPECT_NE(svmErrorOf("window_height: tall\nwindow_width: 64\nb: 1\nweights: [1]\n").find("line 1"),
@@ -125,8 +127,8 @@ TEST(ImageRotation, PixelsAndBoxesRoundTrip)
   for (ImageRotation r : {ImageRotation::kCounterClockwise90, ImageRotation::kClockwise90})
   {
     // The four corners of the image map onto the corners of the turned (480 x 640) image.
-    for (const Eigen::Vector2f& corner : {Eigen::Vector2f(0, 0), Eigen::Vector2f(w - 1, 0),
-                                          Eigen::Vector2f(0, h - 1), Eigen::Vector2f(w - 1, h - 1)})
+    for (const Eigen::Vector2f& corner :
+         {Eigen::Vector2f(0, 0), Eigen::Vector2f(w - 1, 0), Eigen::Vector2f(0, h - 1), Eigen::Vector2f(w - 1, h - 1)})
     {
       const Eigen::Vector2f q = rotatePixel(corner, r, w, h);
       EXPECT_TRUE((q.x() == 0 || q.x() == h - 1) && (q.y() == 0 || q.y() == w - 1)) << q.transpose();
@@ -141,8 +143,8 @@ TEST(ImageRotation, PixelsAndBoxesRoundTrip)
     EXPECT_EQ(in_image.height, 50);
     // The box's corner pixels turn into the upright box's corners.
     const Eigen::Vector2f a = rotatePixel(Eigen::Vector2f(in_image.x, in_image.y), r, w, h);
-    const Eigen::Vector2f b = rotatePixel(
-        Eigen::Vector2f(in_image.x + in_image.width - 1, in_image.y + in_image.height - 1), r, w, h);
+    const Eigen::Vector2f b =
+        rotatePixel(Eigen::Vector2f(in_image.x + in_image.width - 1, in_image.y + in_image.height - 1), r, w, h);
     EXPECT_EQ(std::min(a.x(), b.x()), upright.x);
     EXPECT_EQ(std::min(a.y(), b.y()), upright.y);
     EXPECT_EQ(std::max(a.x(), b.x()), upright.x + upright.width - 1);
@@ -165,7 +167,8 @@ TEST(HogClassifier, RotatedImageGivesTheSameWindowAndScore)
   cv::Mat turned;  // what a sensor on its side sees: the head at the image's right
   cv::rotate(image, turned, cv::ROTATE_90_CLOCKWISE);
   std::vector<HogClassifier> classifiers(1);
-  if (fileExists(kSvmFile)) classifiers.emplace_back(kSvmFile);
+  if (fileExists(kSvmFile))
+    classifiers.emplace_back(kSvmFile);
   for (const HogClassifier& classifier : classifiers)
   {
     const Eigen::Vector2f top(330, 90), bottom(331, 360), centre(330.5f, 225);
@@ -250,8 +253,8 @@ TEST(HogClassifier, PclSvmScoresEqualPclPersonClassifier)
   // Windows around the five people (centre u, v and pixel height) inside the image, one reaching
   // past the top and bottom (PCL's black padding there), one cut by the left border with its centre
   // out of view (black padding too).
-  const float windows[][3] = {{96, 272, 280}, {190, 283, 340}, {413, 280, 320}, {342, 271, 300}, {528, 300, 330},
-                              {372, 243, 180}, {300, 240, 560}, {-10, 250, 200}};
+  const float windows[][3] = {{96, 272, 280},  {190, 283, 340}, {413, 280, 320}, {342, 271, 300},
+                              {528, 300, 330}, {372, 243, 180}, {300, 240, 560}, {-10, 250, 200}};
   for (const auto& w : windows)
   {
     Eigen::Vector3f centre(w[0], w[1], 1), top(w[0], w[1] - w[2] / 2, 1), bottom(w[0], w[1] + w[2] / 2, 1);
@@ -262,9 +265,11 @@ TEST(HogClassifier, PclSvmScoresEqualPclPersonClassifier)
   // Cut by the left border with its centre in view: PCL's evaluate on the image widened by the
   // mirrored columns (what completeBySymmetry feeds the SVM instead of black).
   const float cut[3] = {20, 250, 200};
-  Eigen::Vector3f centre(cut[0], cut[1], 1), top(cut[0], cut[1] - cut[2] / 2, 1), bottom(cut[0], cut[1] + cut[2] / 2, 1);
+  Eigen::Vector3f centre(cut[0], cut[1], 1), top(cut[0], cut[1] - cut[2] / 2, 1),
+      bottom(cut[0], cut[1] + cut[2] / 2, 1);
   ImageBox window;
-  const double score = ours.score(image, top.head<2>(), bottom.head<2>(), centre.head<2>(), ImageRotation::kNone, &window);
+  const double score =
+      ours.score(image, top.head<2>(), bottom.head<2>(), centre.head<2>(), ImageRotation::kNone, &window);
   ASSERT_LT(window.x, 0);
   const int missing = -window.x, axis = window.x + window.width / 2;
   ASSERT_GT(axis, 0);
@@ -314,11 +319,11 @@ TEST(HogClassifier, RealPeopleCutByTheBorderKeepTheirScore)
         const cv::Mat cropped = image(cv::Range::all(), cv::Range(std::max(first, 0), std::min(last, image.cols)));
         const Eigen::Vector2f offset(float(std::max(first, 0)), 0.0f);
         ImageBox window;
-        const double mirrored = classifier.score(cropped, top - offset, bottom - offset, centre - offset,
-                                                 ImageRotation::kNone, &window);
+        const double mirrored =
+            classifier.score(cropped, top - offset, bottom - offset, centre - offset, ImageRotation::kNone, &window);
         // The same window with the border column repeated instead (what a plain pad gives).
-        const cv::Rect inside = cv::Rect(window.x, window.y, window.width, window.height) &
-                                cv::Rect(0, 0, cropped.cols, cropped.rows);
+        const cv::Rect inside =
+            cv::Rect(window.x, window.y, window.width, window.height) & cv::Rect(0, 0, cropped.cols, cropped.rows);
         cv::Mat padded, resized;
         cv::copyMakeBorder(cropped(inside), padded, inside.y - window.y, window.y + window.height - inside.br().y,
                            inside.x - window.x, window.x + window.width - inside.br().x,

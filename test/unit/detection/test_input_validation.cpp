@@ -18,7 +18,7 @@ CloudLayout kinectCloud()
   c.row_step = 32 * 640;
   c.is_bigendian = hostIsBigEndian();
   c.data_size = uint64_t(c.row_step) * c.height;
-  c.fields = { { "x", 0, 7, 1 }, { "y", 4, 7, 1 }, { "z", 8, 7, 1 }, { "rgb", 16, 7, 1 } };
+  c.fields = {{"x", 0, 7, 1}, {"y", 4, 7, 1}, {"z", 8, 7, 1}, {"rgb", 16, 7, 1}};
   return c;
 }
 
@@ -29,12 +29,12 @@ std::string kindOf(const InputCheck& check)
 
 ImageLayout vgaImage()
 {
-  return ImageLayout{ 640, 480, 640 * 3, "bgr8", 3, 640 * 480 * 3 };
+  return ImageLayout{640, 480, 640 * 3, "bgr8", 3, 640 * 480 * 3};
 }
 
 CameraInfoLayout vgaInfo()
 {
-  return CameraInfoLayout{ 640, 480, { 525, 0, 319.5, 0, 525, 239.5, 0, 0, 1 } };
+  return CameraInfoLayout{640, 480, {525, 0, 319.5, 0, 525, 239.5, 0, 0, 1}};
 }
 }  // namespace
 
@@ -94,7 +94,7 @@ TEST(CheckCloudLayout, RefusesSizesThatOverflowOrExceedMaxPoints)
   CloudLayout overflow = kinectCloud();
   overflow.width = 65536;
   overflow.height = 65537;  // 2^32 + 65536 points: wraps to 65536 in 32 bits
-  overflow.row_step = 0;  // row_step * height would also wrap
+  overflow.row_step = 0;    // row_step * height would also wrap
   overflow.data_size = 0;
   EXPECT_EQ(kindOf(checkCloudLayout(overflow, kDefaultMaxCloudPoints)), "cloud size overflow");
   CloudLayout huge = kinectCloud();
@@ -125,7 +125,7 @@ TEST(CheckCloudLayout, RefusesFieldsOutsideThePointAndWrongDatatypes)
   wide.fields[3].offset = 30;  // 4 bytes from 30 end at 34 > 32
   EXPECT_EQ(kindOf(checkCloudLayout(wide, kDefaultMaxCloudPoints)), "cloud field outside point");
   CloudLayout huge_count = kinectCloud();
-  huge_count.fields.push_back({ "normal", 12, 7, 0xFFFFFFFFu });  // offset + size * count overflows 32 bits
+  huge_count.fields.push_back({"normal", 12, 7, 0xFFFFFFFFu});  // offset + size * count overflows 32 bits
   EXPECT_EQ(kindOf(checkCloudLayout(huge_count, kDefaultMaxCloudPoints)), "cloud field outside point");
   CloudLayout doubles = kinectCloud();
   doubles.fields[2].datatype = 8;
@@ -156,7 +156,7 @@ TEST(CheckCloudLayout, RefusesTheOtherByteOrder)
 TEST(CheckImageLayout, AcceptsDriverImagesAndRefusesEachMalformation)
 {
   EXPECT_EQ(kindOf(checkImageLayout(vgaImage(), kDefaultMaxImagePixels)), "accepted");
-  const ImageLayout full_hd{ 1920, 1080, 1920 * 3, "rgb8", 3, 1920 * 1080 * 3 };
+  const ImageLayout full_hd{1920, 1080, 1920 * 3, "rgb8", 3, 1920 * 1080 * 3};
   EXPECT_EQ(kindOf(checkImageLayout(full_hd, kDefaultMaxImagePixels)), "accepted");
   ImageLayout unknown = vgaImage();
   unknown.encoding = "yuv9000";

@@ -23,17 +23,20 @@ const std::string kSvmFile = kDataDir + "/trainedLinearSVMForPeopleDetectionWith
 
 // shared/data/README.md: the plane and the five people PCL's reference run accepts (> -1.5).
 const GroundPlane kFivePeopleGround(Eigen::Vector4f(-0.0103586f, 0.997011f, 0.0765573f, -1.26614f));
-const std::vector<Eigen::Vector3f> kFivePeople = {
-    {-0.924f, 0.202f, 2.166f}, {-0.597f, 0.225f, 2.416f}, {0.470f, 0.201f, 2.644f},
-    {0.123f, 0.157f, 2.883f},  {0.758f, 0.231f, 1.928f}};
+const std::vector<Eigen::Vector3f> kFivePeople = {{-0.924f, 0.202f, 2.166f},
+                                                  {-0.597f, 0.225f, 2.416f},
+                                                  {0.470f, 0.201f, 2.644f},
+                                                  {0.123f, 0.157f, 2.883f},
+                                                  {0.758f, 0.231f, 1.928f}};
 
 bool fileExists(const std::string& path)
 {
   return std::ifstream(path).good();
 }
 
-#define REQUIRE_FILE(path)                                                   \
-  if (!fileExists(path)) GTEST_SKIP() << "missing test data file " << (path)
+#define REQUIRE_FILE(path) \
+  if (!fileExists(path))   \
+  GTEST_SKIP() << "missing test data file " << (path)
 
 // The people matched one to one with the expected centres, each within `tolerance`.
 ::testing::AssertionResult sameCentres(const std::vector<PersonDetection>& people,
@@ -49,7 +52,8 @@ bool fileExists(const std::string& path)
       if (!used[i] && (people[i].centroid - e).norm() < tolerance &&
           (best < 0 || (people[i].centroid - e).norm() < (people[best].centroid - e).norm()))
         best = int(i);
-    if (best < 0) return ::testing::AssertionFailure() << "nobody within " << tolerance << " m of " << e.transpose();
+    if (best < 0)
+      return ::testing::AssertionFailure() << "nobody within " << tolerance << " m of " << e.transpose();
     used[best] = true;
   }
   return ::testing::AssertionSuccess();
@@ -75,11 +79,12 @@ TEST_F(FivePeople, PclSvmFindsExactlyTheFivePeople)
   params.confidence_threshold = kDefaultPclSvmThreshold;  // -1.5, as the reference run
   const PeopleDetector detector(params);
   DetectionReport report;
-  const auto people = detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams(), nullptr,
-                                               &report);
+  const auto people =
+      detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams(), nullptr, &report);
   EXPECT_EQ(report.status, DetectionStatus::kOk) << report.reason;
   EXPECT_TRUE(sameCentres(people, kFivePeople, 0.15f));
-  for (const auto& p : people) EXPECT_GT(p.confidence, -1.5f);
+  for (const auto& p : people)
+    EXPECT_GT(p.confidence, -1.5f);
 }
 
 TEST_F(FivePeople, OpenCvDefaultClassifierFindsExactlyTheFivePeople)
@@ -99,19 +104,22 @@ TEST_F(FivePeople, DefaultThresholdSeparatesPeopleFromTheOtherCandidatesWithMarg
   const auto candidates = detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
   ASSERT_EQ(candidates.size(), 7u);  // the reference run's 7 clusters
   // Best first: five people, then the two far half-seen clusters.
-  for (int i = 0; i < 5; ++i) EXPECT_GT(candidates[i].confidence, kDefaultOpenCvHogThreshold + 0.5f);
-  for (int i = 5; i < 7; ++i) EXPECT_LT(candidates[i].confidence, kDefaultOpenCvHogThreshold - 0.5f);
+  for (int i = 0; i < 5; ++i)
+    EXPECT_GT(candidates[i].confidence, kDefaultOpenCvHogThreshold + 0.5f);
+  for (int i = 5; i < 7; ++i)
+    EXPECT_LT(candidates[i].confidence, kDefaultOpenCvHogThreshold - 0.5f);
   for (std::size_t i = 1; i < candidates.size(); ++i)
     EXPECT_GE(candidates[i - 1].confidence, candidates[i].confidence);
   // One of the two far clusters shows no legs with the floor in front of it in view: by default it
   // is not even a candidate. The people all are.
   params.reject_floating = true;
   DetectionReport report;
-  const auto kept = PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround,
-                                                           VoxelFilterParams(), nullptr, &report);
+  const auto kept = PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams(),
+                                                           nullptr, &report);
   ASSERT_EQ(kept.size(), 6u);
   EXPECT_EQ(report.floating, 1);
-  for (int i = 0; i < 5; ++i) EXPECT_FLOAT_EQ(kept[i].confidence, candidates[i].confidence);
+  for (int i = 0; i < 5; ++i)
+    EXPECT_FLOAT_EQ(kept[i].confidence, candidates[i].confidence);
 }
 
 TEST_F(FivePeople, DetectionsCarryGeometryBoxAndColourHistogram)
@@ -140,7 +148,8 @@ TEST_F(FivePeople, DetectionsCarryGeometryBoxAndColourHistogram)
   }
   // The leftmost person is cut by the image border, the three in the middle are whole.
   int fully_visible = 0;
-  for (const auto& p : people) fully_visible += p.fully_visible;
+  for (const auto& p : people)
+    fully_visible += p.fully_visible;
   EXPECT_EQ(fully_visible, 3);
   EXPECT_GT(timings.voxel_ms, 0.0);
   EXPECT_GT(timings.clustering_ms, 0.0);
@@ -168,14 +177,17 @@ TEST_F(FivePeople, InfAndNanPointsDoNotChangeTheResult)
   for (std::size_t i = 0; i < noisy.size(); i += 97)
   {
     PointT& p = noisy.points[i];
-    if (i % 3 == 0) p.x = inf;
-    else if (i % 3 == 1) p.z = -inf;
-    else p.y = std::numeric_limits<float>::quiet_NaN();
+    if (i % 3 == 0)
+      p.x = inf;
+    else if (i % 3 == 1)
+      p.z = -inf;
+    else
+      p.y = std::numeric_limits<float>::quiet_NaN();
   }
   const PeopleDetector detector;
   DetectionReport report;
-  const auto people = detector.detectOrganized(noisy, intrinsics_, kFivePeopleGround, VoxelFilterParams(), nullptr,
-                                               &report);
+  const auto people =
+      detector.detectOrganized(noisy, intrinsics_, kFivePeopleGround, VoxelFilterParams(), nullptr, &report);
   EXPECT_EQ(report.status, DetectionStatus::kOk);
   EXPECT_TRUE(sameCentres(people, kFivePeople, 0.15f));
 }
@@ -214,13 +226,14 @@ TEST_F(FivePeople, PortraitSensorFindsTheSamePeopleWithTheSameScores)
 
   PeopleDetectorParams params;
   params.keep_rejected = true;
-  const auto landscape = PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround,
-                                                                VoxelFilterParams());
+  const auto landscape =
+      PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
   params.portrait = true;
   params.keep_rejected = false;
   const auto people = PeopleDetector(params).detectOrganized(portrait, k, ground, VoxelFilterParams());
   std::vector<PersonDetection> back = people;
-  for (auto& p : back) p.centroid = Eigen::Vector3f(p.centroid.y(), -p.centroid.x(), p.centroid.z());
+  for (auto& p : back)
+    p.centroid = Eigen::Vector3f(p.centroid.y(), -p.centroid.x(), p.centroid.z());
   EXPECT_TRUE(sameCentres(back, kFivePeople, 0.15f));
   // The upright patch is the landscape one, so the scores agree.
   for (const auto& p : back)
@@ -261,14 +274,15 @@ std::vector<PersonDetection> candidatesIn(const Cloud& cloud, DetectionReport* r
 {
   PeopleDetectorParams params;
   params.keep_rejected = true;  // rendered cylinders are not for HOG to judge
-  return PeopleDetector(params).detectOrganized(cloud, CameraIntrinsics(), kRenderedFloor, VoxelFilterParams(),
-                                                nullptr, report);
+  return PeopleDetector(params).detectOrganized(cloud, CameraIntrinsics(), kRenderedFloor, VoxelFilterParams(), nullptr,
+                                                report);
 }
 
 bool hasCandidateNear(const std::vector<PersonDetection>& people, float x, float z, float tolerance)
 {
   for (const auto& p : people)
-    if (std::hypot(p.bottom.x() - x, p.bottom.z() - z) < tolerance) return true;
+    if (std::hypot(p.bottom.x() - x, p.bottom.z() - z) < tolerance)
+      return true;
   return false;
 }
 
@@ -372,9 +386,9 @@ TEST_F(BadInput, EmptyCloud)
 {
   EXPECT_EQ(statusOf(Cloud(), k_, kRenderedFloor), DetectionStatus::kEmptyCloud);
   DetectionReport report;
-  EXPECT_TRUE(detector_.detect(Cloud(), cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(90)), k_, kRenderedFloor, nullptr,
-                               &report)
-                  .empty());
+  EXPECT_TRUE(
+      detector_.detect(Cloud(), cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(90)), k_, kRenderedFloor, nullptr, &report)
+          .empty());
   EXPECT_EQ(report.status, DetectionStatus::kEmptyCloud);
 }
 
@@ -387,7 +401,8 @@ TEST_F(BadInput, AllPointsNanOrInf)
 
   Cloud voxels;
   voxels.points.resize(10);
-  for (auto& p : voxels.points) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+  for (auto& p : voxels.points)
+    p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
   voxels.width = 10;
   voxels.height = 1;
   DetectionReport report;
@@ -420,7 +435,8 @@ TEST_F(BadInput, UnorganizedVoxelCloudIsWhatDetectExpects)
 TEST_F(BadInput, CloudWithoutColour)
 {
   Cloud grey = cloud_;
-  for (auto& p : grey.points) p.rgba = 0;
+  for (auto& p : grey.points)
+    p.rgba = 0;
   EXPECT_EQ(statusOf(grey, k_, kRenderedFloor), DetectionStatus::kNoColour);
 }
 
@@ -443,7 +459,8 @@ TEST_F(BadInput, ImageSizeDisagreesWithIntrinsics)
 TEST_F(BadInput, InvalidGroundPlane)
 {
   EXPECT_EQ(statusOf(cloud_, k_, GroundPlane()), DetectionStatus::kInvalidGround);
-  EXPECT_EQ(statusOf(cloud_, k_, GroundPlane(Eigen::Vector4f(0, std::nanf(""), 0, 1))), DetectionStatus::kInvalidGround);
+  EXPECT_EQ(statusOf(cloud_, k_, GroundPlane(Eigen::Vector4f(0, std::nanf(""), 0, 1))),
+            DetectionStatus::kInvalidGround);
   EXPECT_EQ(statusOf(cloud_, k_, GroundPlane(Eigen::Vector4f(0, -1, 0, 0))), DetectionStatus::kInvalidGround);
 }
 

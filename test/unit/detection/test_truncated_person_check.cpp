@@ -56,8 +56,10 @@ TEST(TruncatedPerson, PeopleWithTheHeadOutOfViewAreFoundOnTheirFloorPosition)
                                   PersonCase{-0.15f * z, z, 1.85f, 0.6f}})
       {
         // Side-on at 0.7 m the near arm is closer than the Kinect's 0.5 m: no depth there.
-        if (c.yaw > 1.0f && c.z < 1.0f) continue;
-        if (test::visibleTop(c.z, kCameraHeight, pitch) > c.height - 0.22f) continue;  // head in view
+        if (c.yaw > 1.0f && c.z < 1.0f)
+          continue;
+        if (test::visibleTop(c.z, kCameraHeight, pitch) > c.height - 0.22f)
+          continue;  // head in view
         ++checked;
         CloseScene scene;
         scene.addPerson(c.x, c.z, c.height, c.yaw);
@@ -109,7 +111,8 @@ TEST(TruncatedPerson, WallsDoorFramesCabinetsChairsAndArmsGiveNothing)
       {"door frame", [](CloseScene& s, float z) { s.addWallWithDoor(z, -0.45f, 0.45f); }},
       {"door frame to the side", [](CloseScene& s, float z) { s.addWallWithDoor(z, 0.1f, 1.0f); }},
       {"free-standing door frame",
-       [](CloseScene& s, float z) {
+       [](CloseScene& s, float z)
+       {
          s.addBox(-0.49f, z, 0.08f, 0.12f, 2.1f);
          s.addBox(0.49f, z, 0.08f, 0.12f, 2.1f);
          s.addBox(0.0f, z, 1.06f, 0.12f, 0.1f, 0.0f, 2.0f);
@@ -144,7 +147,8 @@ TEST(TruncatedPerson, CanBeSwitchedOff)
   const std::vector<PersonDetection> people =
       PeopleDetector(params).detectOrganized(test::renderCloseScene(scene, kCameraHeight, 0.0f), CameraIntrinsics(),
                                              test::closeRangeFloor(kCameraHeight, 0.0f), VoxelFilterParams());
-  for (const PersonDetection& d : people) EXPECT_FALSE(d.truncated);
+  for (const PersonDetection& d : people)
+    EXPECT_FALSE(d.truncated);
 }
 }  // namespace
 }  // namespace rgbd_people_tracking

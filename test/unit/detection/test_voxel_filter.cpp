@@ -146,7 +146,8 @@ TEST(VoxelFilter, SkipsNanInfAndPointsOutsideTheDepthRange)
     EXPECT_LT(std::fabs(p.x), 100.0f);
   }
   Cloud all_nan = cloud;
-  for (auto& p : all_nan.points) p.z = nan;
+  for (auto& p : all_nan.points)
+    p.z = nan;
   VoxelFilter().filter(all_nan, out);
   EXPECT_TRUE(out.empty());
   VoxelFilter().filter(Cloud(), out);
@@ -168,7 +169,8 @@ TEST(VoxelFilter, OrganizedAndUnorganizedInputGiveTheSameVoxels)
   filter.filter(flat, b);
   filter.filter(shuffled, c);
   ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a.points[i].getVector3fMap(), b.points[i].getVector3fMap());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(a.points[i].getVector3fMap(), b.points[i].getVector3fMap());
   const auto va = byVoxel(a, 0.06f), vc = byVoxel(c, 0.06f);
   ASSERT_EQ(va.size(), vc.size());
   for (const auto& [key, p] : va)
@@ -213,7 +215,8 @@ TEST(VoxelFilter, RejectsInvalidParameters)
 
 TEST(VoxelFilter, SameVoxelsAsPclVoxelGridOnFivePeople)
 {
-  if (!std::ifstream(kCloudFile).good()) GTEST_SKIP() << "missing test data file " << kCloudFile;
+  if (!std::ifstream(kCloudFile).good())
+    GTEST_SKIP() << "missing test data file " << kCloudFile;
   const Cloud::Ptr cloud = loadPcdFile(kCloudFile);
   const VoxelFilterParams params;
   Cloud ours, theirs;
@@ -228,7 +231,8 @@ TEST(VoxelFilter, SameVoxelsAsPclVoxelGridOnFivePeople)
   // Each of our centroids has PCL's within 0.1 mm (looked up in its own and the adjacent voxels:
   // a centroid rounded onto a voxel face may key into the neighbour).
   std::multimap<VoxelKey, Eigen::Vector3f> pcl_points;
-  for (const auto& p : theirs.points) pcl_points.emplace(keyOf(p, params.voxel_size), p.getVector3fMap());
+  for (const auto& p : theirs.points)
+    pcl_points.emplace(keyOf(p, params.voxel_size), p.getVector3fMap());
   int unmatched = 0;
   for (const auto& p : ours.points)
   {

@@ -11,7 +11,7 @@ using namespace rgbd_people_tracking;
 
 TEST(KinectDepth, ModelPointsAndNoReadings)
 {
-  const DisparityModel model;  // 0.075 m, 580 px, offset 1090
+  const DisparityModel model;                              // 0.075 m, 580 px, offset 1090
   EXPECT_NEAR(model.depthMetres(1090 - 348), 1.0, 1e-12);  // 8 * 0.075 * 580 = 348
   EXPECT_NEAR(model.depthMetres(1090 - 87), 4.0, 1e-12);
   EXPECT_EQ(model.depthMetres(DisparityModel::kNoReading), 0.0);
@@ -40,7 +40,7 @@ TEST(KinectDepth, FrameToMillimetres)
 {
   DisparityModel model;
   model.focal = 525.0;
-  const std::vector<std::uint16_t> raw = { 1090 - 315, DisparityModel::kNoReading, 1090, 0, 4095 };
+  const std::vector<std::uint16_t> raw = {1090 - 315, DisparityModel::kNoReading, 1090, 0, 4095};
   std::vector<std::uint16_t> mm(raw.size(), 12345);
   disparityToMillimetres(raw.data(), raw.size(), model, mm.data());
   EXPECT_EQ(mm[0], 1000);  // 8 * 0.075 * 525 = 315 -> 1 m

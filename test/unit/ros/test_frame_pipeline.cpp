@@ -29,7 +29,10 @@ sensor_msgs::ImageConstPtr imageAt(double stamp)
   return image;
 }
 
-sensor_msgs::CameraInfoConstPtr info() { return sensor_msgs::CameraInfoConstPtr(new sensor_msgs::CameraInfo); }
+sensor_msgs::CameraInfoConstPtr info()
+{
+  return sensor_msgs::CameraInfoConstPtr(new sensor_msgs::CameraInfo);
+}
 }  // namespace
 
 TEST(PythonFloatRepr, WritesWhatPythonReprWrites)
@@ -72,7 +75,7 @@ TEST(TracksFileRows, ConfirmedTracksWithABoxOnlyInTheEvaluatorsFormat)
   without_box.has_box = false;
   empty_box.id = 10;
   empty_box.box.width = 0;
-  tracks.tracks = { seen, unconfirmed, without_box, empty_box };
+  tracks.tracks = {seen, unconfirmed, without_box, empty_box};
   const std::vector<TracksFileRow> rows = tracksFileRows(tracks, 3);
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].frame, 3u);

@@ -13,11 +13,11 @@ using rgbd_people_tracking::OnlineAdaBoost;
 using rgbd_people_tracking::OnlineAdaBoostParams;
 
 using rgbd_people_tracking::test::kBins;
-using rgbd_people_tracking::test::personHistogram;
-using rgbd_people_tracking::test::kRed;
-using rgbd_people_tracking::test::kGreen;
 using rgbd_people_tracking::test::kBlue;
 using rgbd_people_tracking::test::kDark;
+using rgbd_people_tracking::test::kGreen;
+using rgbd_people_tracking::test::kRed;
+using rgbd_people_tracking::test::personHistogram;
 
 TEST(HistogramFeatureBank, FeaturesAreBoxMassesOrTheirDifferencesAndRepeatable)
 {

@@ -22,11 +22,11 @@ namespace
 constexpr double kRate = 30.0;
 
 using rgbd_people_tracking::test::kBins;
-using rgbd_people_tracking::test::personHistogram;
-using rgbd_people_tracking::test::kRed;
-using rgbd_people_tracking::test::kGreen;
 using rgbd_people_tracking::test::kBlue;
 using rgbd_people_tracking::test::kDark;
+using rgbd_people_tracking::test::kGreen;
+using rgbd_people_tracking::test::kRed;
+using rgbd_people_tracking::test::personHistogram;
 const Eigen::Vector3d kYellow(0.85, 0.8, 0.2), kGrey(0.5, 0.5, 0.5);
 
 struct SimPerson
@@ -185,7 +185,8 @@ struct WarningLog
   std::vector<TrackerWarning> kinds;
   Tracker::WarningHandler handler()
   {
-    return [this](TrackerWarning kind, const std::string& m) {
+    return [this](TrackerWarning kind, const std::string& m)
+    {
       kinds.push_back(kind);
       messages.push_back(m);
     };
@@ -257,7 +258,8 @@ TEST(Tracker, APersonComingCloseStandingAndWalkingAwayKeepsOneIdThroughTruncated
   // From 4 m to 0.8 m in front of the sensor at (0, 0), 3 s there, back to 4 m; closer than 1.9 m
   // the detector sees it truncated (trunk only, its own evidence scale).
   SimPerson person;
-  person.path = [](double t) -> Eigen::Vector2d {
+  person.path = [](double t) -> Eigen::Vector2d
+  {
     const double x = t < 3.2 ? 4.0 - t : (t < 6.2 ? 0.8 : 0.8 + (t - 6.2));
     return {x, 0.2};
   };
@@ -316,8 +318,10 @@ TEST(Tracker, CrossingPeopleKeepTheirIds)
 std::vector<SimPerson> meetAndTurnBack()
 {
   const double speed = 1.4, t_meet = 2.0;
-  auto bounce = [=](double y, double velocity) {
-    return [=](double t) -> Eigen::Vector2d {
+  auto bounce = [=](double y, double velocity)
+  {
+    return [=](double t) -> Eigen::Vector2d
+    {
       const double x = velocity * (t < t_meet ? t - t_meet : t_meet - t);
       return Eigen::Vector2d(x, y);
     };
@@ -443,8 +447,8 @@ SimPerson furniture(Eigen::Vector2d at, double evidence = 0.05)
 
 int confirmedTracks(const std::vector<TrackOutput>& tracks)
 {
-  return static_cast<int>(std::count_if(tracks.begin(), tracks.end(),
-                                        [](const TrackOutput& t) { return t.state != TrackState::New; }));
+  return static_cast<int>(
+      std::count_if(tracks.begin(), tracks.end(), [](const TrackOutput& t) { return t.state != TrackState::New; }));
 }
 
 TEST(Tracker, WeaklyScoredPeopleAreConfirmedFromTheirMeanEvidence)
@@ -501,8 +505,10 @@ TEST(Tracker, FurnitureDoesNotCaptureATrackWhosePersonWentBehindIt)
         person_id = t.id;
         continue;
       }
-      EXPECT_GT(t.time_since_detection, 0.0) << "track " << t.id << " updated by the cabinet at " << frame.stamp << " s";
-      EXPECT_LT(std::abs(t.position.y()), 0.25) << "track " << t.id << " pulled towards the cabinet at " << frame.stamp << " s";
+      EXPECT_GT(t.time_since_detection, 0.0)
+          << "track " << t.id << " updated by the cabinet at " << frame.stamp << " s";
+      EXPECT_LT(std::abs(t.position.y()), 0.25)
+          << "track " << t.id << " pulled towards the cabinet at " << frame.stamp << " s";
     }
   }
   EXPECT_GT(person_id, 0);
@@ -560,7 +566,8 @@ TEST(Tracker, OutOfOrderFramesFromTwoSensors)
     arrivals.push_back({f.stamp + 0.01, f});
   for (const Frame& f : b)
     arrivals.push_back({f.stamp + 0.12, f});
-  std::stable_sort(arrivals.begin(), arrivals.end(), [](const Arrival& x, const Arrival& y) { return x.time < y.time; });
+  std::stable_sort(arrivals.begin(), arrivals.end(),
+                   [](const Arrival& x, const Arrival& y) { return x.time < y.time; });
   std::vector<Frame> ordered;
   for (const Arrival& arrival : arrivals)
     ordered.push_back(arrival.frame);
@@ -641,7 +648,8 @@ TEST(Tracker, TwoSensorsOfALoopingBagCauseOneReset)
       arrivals.emplace_back(pass * 3.0 + f.stamp + 0.1, f);
   }
   std::stable_sort(arrivals.begin(), arrivals.end(),
-                   [](const std::pair<double, Frame>& x, const std::pair<double, Frame>& y) { return x.first < y.first; });
+                   [](const std::pair<double, Frame>& x, const std::pair<double, Frame>& y)
+                   { return x.first < y.first; });
   Tracker tracker;
   WarningLog warnings;
   tracker.setWarningHandler(warnings.handler());
@@ -675,7 +683,8 @@ TEST(Tracker, OneLateAndOneFarFutureStampAreDroppedAndKeepTheIds)
   const std::vector<Frame> frames = makeFrames(people, 4.0, 15);
   // Each outlier is a copy of the frame before it with only the stamp wrong, as a driver with a bad
   // clock would send it: alone (1 s late, then 11 days ahead), then both back to back.
-  auto outlier = [](Frame frame, double offset) {
+  auto outlier = [](Frame frame, double offset)
+  {
     frame.stamp += offset;
     for (TrackerDetection& d : frame.detections)
       d.stamp = frame.stamp;
@@ -839,20 +848,39 @@ TEST(Tracker, BadInputIsSkippedWithAWarningAndTracksAreUnaffected)
 
   const double nan = std::nan(""), inf = INFINITY;
   int bad_frames = 0;
-  auto corrupt = [&](Frame& frame, int kind) {
+  auto corrupt = [&](Frame& frame, int kind)
+  {
     TrackerDetection bad = frame.detections.at(0);
     bad.position += Eigen::Vector2d(2.0, 2.0);  // far from the walker: would start a track if accepted
     switch (kind)
     {
-      case 0: bad.position.x() = nan; break;
-      case 1: bad.position = Eigen::Vector2d(1e7, 0.0); break;
-      case 2: bad.height = -1.0; break;
-      case 3: bad.height = inf; break;
-      case 4: bad.confidence = nan; break;
-      case 5: bad.color_histogram.resize(27); break;
-      case 6: bad.color_histogram[3] = nan; break;
-      case 7: bad.color_histogram[3] = -0.5f; break;
-      case 8: bad.sensor_frame = "another_cam"; break;
+      case 0:
+        bad.position.x() = nan;
+        break;
+      case 1:
+        bad.position = Eigen::Vector2d(1e7, 0.0);
+        break;
+      case 2:
+        bad.height = -1.0;
+        break;
+      case 3:
+        bad.height = inf;
+        break;
+      case 4:
+        bad.confidence = nan;
+        break;
+      case 5:
+        bad.color_histogram.resize(27);
+        break;
+      case 6:
+        bad.color_histogram[3] = nan;
+        break;
+      case 7:
+        bad.color_histogram[3] = -0.5f;
+        break;
+      case 8:
+        bad.sensor_frame = "another_cam";
+        break;
       case 9:  // a twin of the walker's own detection
         bad.position = frame.detections[0].position + Eigen::Vector2d(0.03, -0.02);
         bad.confidence -= 0.1;

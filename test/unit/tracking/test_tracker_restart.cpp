@@ -22,7 +22,7 @@ void seeStandingPerson(Tracker& tracker, double x, double t0, int frames)
     detection.height = 1.7;
     detection.distance = x;
     detection.confidence = 1.5;
-    tracker.processFrame(detection.stamp, "cam", { detection });
+    tracker.processFrame(detection.stamp, "cam", {detection});
   }
 }
 
