@@ -132,8 +132,7 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
               p.max_sensor_height = static_cast<float>(range.at(1));
             }),
         param<P>("ground_tf_max_angle_deg", &P::max_tf_angle_deg, 0.0, 90.0, kStartup,
-                 "... and one this far from base_frame's floor in tf (when tf has it); also the most "
-                 "fixed_frame's z may be from the floor's up (else no detections)"),
+                 "... and one this far from base_frame's floor in tf (when tf has it)"),
         param<P>("ground_tf_max_height_difference", &P::max_tf_height_difference, 0.0, 10.0, kStartup, "m"),
         param<P>("max_image_delay", &P::max_image_delay, 0.0, 1.0, kStartup,
                  "s: how far the RGB image's stamp may be from the cloud's"),
