@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "rgbd_people_tracking/common/statistics.h"
 #include "rgbd_people_tracking/common/command_line.h"
 #include "rgbd_people_tracking/detection/cloud_io.h"
 #include "rgbd_people_tracking/detection/ground_plane_estimator.h"
@@ -25,14 +26,6 @@ const char* const kAbout =
     "  Runs the people detector on an organized XYZRGB cloud (camera optical frame) and prints one\n"
     "  line per person, then the median time of each stage over the runs.\n";
 
-double median(std::vector<double> v)
-{
-  if (v.empty())
-    return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 }  // namespace
 
 int main(int argc, char** argv)

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "rgbd_people_tracking/common/statistics.h"
 #include "rgbd_people_tracking/common/command_line.h"
 #include "rgbd_people_tracking/detection/cloud_io.h"
 #include "rgbd_people_tracking/detection/ground_plane_estimator.h"
@@ -37,15 +38,6 @@ const char* const kAbout =
     "  confidence > -1.5; single-threaded. Prints markdown tables (medians, milliseconds). On the VGA\n"
     "  frame also the detection path from images: the voxels straight from the frame's registered\n"
     "  depth image (16UC1 mm) and RGB image, without the XYZRGB cloud, in the same interleaved runs.\n";
-
-double median(std::vector<double> v)
-{
-  if (v.empty())
-    return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 double msSince(Clock::time_point start)
 {
