@@ -6,7 +6,8 @@ base_frame: base_link        # z = 0 on the floor; used when ground_source is tf
 ground_source: topic         # topic: ground_initialization/output; tf: floor of base_frame; parameter: ground_plane
 # ground_plane: [a, b, c, d] # with ground_source: parameter, the plane in the sensor frame
 sensor_height_range: [0.2, 3.0]  # m: a ground plane putting the sensor outside this is refused
-ground_tf_max_angle_deg: 20.0    # ... and one this far from base_frame's floor in tf (when tf has it)
+ground_tf_max_angle_deg: 20.0    # ... and one this far from base_frame's floor in tf (when tf has it); also the
+                                 # most fixed_frame's z may be from the floor's up (else no detections)
 ground_tf_max_height_difference: 0.5  # m
 max_points: 1400000          # larger voxel clouds are refused
 max_image_pixels: 10000000   # larger images and camera_info sizes are refused

@@ -1,5 +1,6 @@
 #include "rgbd_people_tracking/ros/frame_pipeline.h"
 
+#include <algorithm>
 #include <boost/make_shared.hpp>
 #include <charconv>
 #include <cmath>
@@ -124,7 +125,7 @@ GroundPlane groundFromTf(const tf2::BufferCore& tf, const std::string& sensor_fr
 }
 
 DetectedFrame detectFrame(const PeopleDetector& detector, const AssembledFrame& frame, const GroundPlane& ground,
-                          const tf2::BufferCore& tf, const std::string& fixed_frame)
+                          const tf2::BufferCore& tf, const std::string& fixed_frame, double max_fixed_frame_tilt_deg)
 {
   DetectedFrame result;
   const Cloud& cloud = *frame.cloud;
@@ -161,6 +162,19 @@ DetectedFrame detectFrame(const PeopleDetector& detector, const AssembledFrame& 
   catch (const tf2::TransformException& e)
   {
     result.problem = FrameProblem{"no_transform", e.what()};
+    return result;
+  }
+  const Eigen::Vector3d up_in_fixed = fixed_from_sensor.linear() * ground.upNormal().cast<double>();
+  const double tilt_deg = std::acos(std::clamp(up_in_fixed.z(), -1.0, 1.0)) * 180.0 / M_PI;
+  if (tilt_deg > max_fixed_frame_tilt_deg)
+  {
+    result.problem = FrameProblem{
+        "fixed_frame_not_level",
+        format("the fixed frame '%s' has no floor in it: its z axis is %.0f deg from the floor's up direction (more "
+               "than %.0f), so detections and tracks would not stand on the floor; publishing none. For a camera on a "
+               "tripod use tracking.launch fixed_camera:=true (a floor frame from the ground plane); otherwise set "
+               "fixed_frame to a frame with z up on the floor (odom, map)",
+               fixed_frame.c_str(), tilt_deg, max_fixed_frame_tilt_deg)};
     return result;
   }
   const CameraIntrinsics intrinsics = intrinsicsFromCameraInfo(info);

@@ -320,9 +320,13 @@ void PeopleDetectorRos::processFrame(const AssembledFrame& frame)
   DetectedFrame detected;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    detected = detectFrame(*detector_, frame, *ground, tf_buffer_, fixed_frame_);
+    detected = detectFrame(*detector_, frame, *ground, tf_buffer_, fixed_frame_, ground_guard_.max_tf_angle_deg);
   }
-  if (detected.problem)
+  // A fixed frame with no floor in it refuses every cloud: an error, counted on /diagnostics.
+  if (detected.problem && detected.problem->kind == "fixed_frame_not_level")
+    input_guard_->refuse(cloud_sub_.getTopic(), "tf " + fixed_frame_ + " -> " + cloud->header.frame_id,
+                         InputProblem{detected.problem->kind, detected.problem->message});
+  else if (detected.problem)
     throttle_.warn(detected.problem->kind, 5.0, "people_detector: %s (cloud on %s, image on %s, camera_info on %s)",
                    detected.problem->message.c_str(), cloud_sub_.getTopic().c_str(), image_sub_.getTopic().c_str(),
                    info_sub_.getTopic().c_str());

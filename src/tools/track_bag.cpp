@@ -175,7 +175,7 @@ int main(int argc, char** argv)
   VoxelFilterParams voxel_params;
   PeopleDetectorParams detector_params;
   TrackerParams tracker_params;
-  double predicted_box_timeout = 0.0, max_image_delay = 0.02;
+  double predicted_box_timeout = 0.0, max_image_delay = 0.02, max_fixed_frame_tilt_deg = 20.0;
   try
   {
     // A value out of its range is replaced by the default with a complaint; for a value the user gave
@@ -202,6 +202,7 @@ int main(int argc, char** argv)
         loadPeopleDetectorNodeParams(ParamReader(detector_source, complain), voxel_params.voxel_size);
     detector_params = detector_node_params;
     max_image_delay = detector_node_params.max_image_delay;  // the pairing bound, as live
+    max_fixed_frame_tilt_deg = detector_node_params.max_tf_angle_deg;
     const TrackerNodeParams tracker_node_params = loadTrackerNodeParams(ParamReader(tracker_source, complain));
     tracker_params = tracker_node_params;
     predicted_box_timeout = tracker_node_params.predicted_box_timeout;
@@ -326,7 +327,7 @@ int main(int argc, char** argv)
       warn("people_detector", FrameProblem{"no_transform", std::string(e.what()) + "; skipping a frame"});
       return;
     }
-    const DetectedFrame detected = detectFrame(*detector, frame, ground, tf, fixed_frame);
+    const DetectedFrame detected = detectFrame(*detector, frame, ground, tf, fixed_frame, max_fixed_frame_tilt_deg);
     if (detected.problem)
       warn("people_detector", *detected.problem);
     if (!detected.detections)

@@ -95,8 +95,11 @@ GroundPlane groundFromTf(const tf2::BufferCore& tf, const std::string& sensor_fr
 // Runs the detector on one frame: checks the image against camera_info, converts it to BGR, looks
 // up fixed_frame <- the cloud's frame at the cloud's stamp and builds the DetectionArray. A
 // detector report other than ok still gives an (empty) array, with the report as the problem.
+// A fixed frame whose z axis is more than `max_fixed_frame_tilt_deg` from the floor's up direction
+// (e.g. the camera's optical frame) has no floor in it: the frame is skipped with the problem
+// kind "fixed_frame_not_level" (detections there would lie on the image plane, not the floor).
 DetectedFrame detectFrame(const PeopleDetector& detector, const AssembledFrame& frame, const GroundPlane& ground,
-                          const tf2::BufferCore& tf, const std::string& fixed_frame);
+                          const tf2::BufferCore& tf, const std::string& fixed_frame, double max_fixed_frame_tilt_deg);
 
 struct TrackedFrame
 {
