@@ -24,6 +24,7 @@ min_mean_evidence_to_confirm: 0.25 # (live) mean evidence over evidence_window t
 min_evidence_update: 0.1         # (live) weaker detections neither move nor keep alive a confirmed track
 evidence_window: 1.0             # s: a track's mean evidence is taken over its detections this recent
 min_distance_new_track: 0.2      # (live) m: no new track this close to an existing one
+reidentify_probability: 0.9      # (live) a lost track takes back a look-alike detection outside its gate (1: never)
 detections_to_confirm: 3
 new_track_timeout: 0.5
 occluded_after: 0.2

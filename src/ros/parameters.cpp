@@ -132,7 +132,8 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
               p.max_sensor_height = static_cast<float>(range.at(1));
             }),
         param<P>("ground_tf_max_angle_deg", &P::max_tf_angle_deg, 0.0, 90.0, kStartup,
-                 "... and one this far from base_frame's floor in tf (when tf has it)"),
+                 "... and one this far from base_frame's floor in tf (when tf has it); also the most "
+                 "fixed_frame's z may be from the floor's up (else no detections)"),
         param<P>("ground_tf_max_height_difference", &P::max_tf_height_difference, 0.0, 10.0, kStartup, "m"),
         param<P>("max_image_delay", &P::max_image_delay, 0.0, 1.0, kStartup,
                  "s: how far the RGB image's stamp may be from the cloud's"),
@@ -272,6 +273,9 @@ const ParamTable<TrackerNodeParams>& trackerParamTable()
                "s: a track's mean evidence is taken over its detections this recent"),
       param<P>("min_distance_new_track", &P::min_distance_new_track, 0.0, 10.0, kLive,
                "m: no new track this close to an existing one"),
+      param<P>("reidentify_probability", &P::reidentify_probability, 0.5, 1.0, kLive,
+               "a confirmed track missing its person takes back a detection outside its gate that its "
+               "appearance classifier gives at least this probability (1: never)"),
       param<P>("detections_to_confirm", &P::detections_to_confirm, 1, 1000, kStartup,
                "associated detections before a track leaves New"),
       param<P>("new_track_timeout", &P::new_track_timeout, 0.01, 600.0, kStartup,

@@ -19,6 +19,8 @@ namespace
 {
 // A track's height follows its detections with this rate (heights are noisy, people do not shrink).
 constexpr double kHeightRate = 0.2;
+// Detections a track's classifier must have learnt from before it may re-identify its person.
+constexpr int kMinReidentifySamples = 10;
 constexpr double kLog2 = 0.6931471805599453;
 
 // ln(2 sigmoid(x)): 0 at x = 0, -> ln 2 for large x, ~ x for very negative x.
@@ -585,10 +587,25 @@ struct Tracker::Impl
   // Returns whether the detection updated the track (see supportsTrack).
   bool associate(Track& track, const ValidDetection& v, double stamp, const std::string& sensor_frame)
   {
-    const TrackerDetection& d = *v.detection;
     if (!supportsTrack(track, v))
       return false;
-    track.filter.update(d.position, track.prediction);
+    track.filter.update(v.detection->position, track.prediction);
+    recordDetection(track, *v.detection, stamp, sensor_frame);
+    return true;
+  }
+
+  // A re-identified track (tracker.h): its filter restarts at the detection, as a new track's would.
+  void relocate(Track& track, const ValidDetection& v, double stamp, const std::string& sensor_frame)
+  {
+    track.filter.initialize(v.detection->position, params.measurement_noise, params.initial_velocity_sigma);
+    track.filter_time = stamp;
+    track.prediction = track.filter.predictMeasurement(0.0);
+    recordDetection(track, *v.detection, stamp, sensor_frame);
+    ++statistics.tracks_reidentified;
+  }
+
+  void recordDetection(Track& track, const TrackerDetection& d, double stamp, const std::string& sensor_frame)
+  {
     track.last_detection_time = std::max(track.last_detection_time, stamp);
     ++track.detections;
     recordEvidence(track, stamp, d.evidence);
@@ -602,7 +619,6 @@ struct Tracker::Impl
     track.box = d.box;
     if (track.state == TrackState::Occluded || (track.state == TrackState::New && confirmable(track)))
       track.state = TrackState::Visible;
-    return true;
   }
 
   void startTrack(const ValidDetection& v, double stamp, const std::string& sensor_frame)
@@ -664,8 +680,9 @@ struct Tracker::Impl
     const std::vector<ValidDetection> valid = validate(stamp, sensor_frame, detections);
     expireTracks(newest_stamp);
     predictTracks(stamp);
-    const std::vector<int> track_of_detection = assign(associationCosts(valid), valid.size());
+    std::vector<int> track_of_detection = assign(associationCosts(valid), valid.size());
     updateAssociatedTracks(track_of_detection, valid, stamp, sensor_frame);
+    reidentifyLostTracks(track_of_detection, valid, stamp, sensor_frame);
     startNewTracks(track_of_detection, valid, stamp, sensor_frame);
   }
 
@@ -753,6 +770,51 @@ struct Tracker::Impl
       Track& track = tracks[track_of_detection[j]];
       if (associate(track, valid[j], stamp, sensor_frame))
         learnAppearance(track, j, valid);
+    }
+  }
+
+  // Re-identification (tracker.h): the detections no track took, given back to the confirmed track
+  // missing its person in this frame that is surest they are its person.
+  void reidentifyLostTracks(std::vector<int>& track_of_detection, const std::vector<ValidDetection>& valid,
+                            double stamp, const std::string& sensor_frame)
+  {
+    if (params.appearance_weight <= 0.0 || params.reidentify_probability >= 1.0)
+      return;
+    // sigmoid(2 F) >= p  <=>  F >= logit(p) / 2
+    const double p = std::max(params.reidentify_probability, 0.5);
+    const double min_margin = 0.5 * std::log(p / (1.0 - p));
+    const double max_distance_squared = params.max_association_distance * params.max_association_distance;
+    std::vector<char> taken(tracks.size(), 0);
+    for (int i : track_of_detection)
+      if (i >= 0)
+        taken[i] = 1;
+    for (size_t j = 0; j < valid.size(); ++j)
+    {
+      const TrackerDetection& d = *valid[j].detection;
+      if (track_of_detection[j] >= 0 || valid[j].features.empty() || d.evidence < params.min_evidence_update)
+        continue;
+      int best = -1;
+      double best_margin = min_margin;
+      for (size_t i = 0; i < tracks.size(); ++i)
+      {
+        const Track& t = tracks[i];
+        if (taken[i] || t.state == TrackState::New || !t.classifier ||
+            t.classifier->samples() < kMinReidentifySamples ||
+            (d.position - t.prediction.mean).squaredNorm() > max_distance_squared)
+          continue;
+        const double margin = t.classifier->margin(valid[j].features.data());
+        if (margin >= best_margin)
+        {
+          best_margin = margin;
+          best = static_cast<int>(i);
+        }
+      }
+      if (best < 0)
+        continue;
+      taken[best] = 1;
+      track_of_detection[j] = best;
+      relocate(tracks[best], valid[j], stamp, sensor_frame);
+      learnAppearance(tracks[best], j, valid);
     }
   }
 

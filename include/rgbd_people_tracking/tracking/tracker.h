@@ -49,6 +49,15 @@
 //            they look like a person on average, however long that is.
 // The detector term of the association (above) still uses the raw confidence.
 //
+// Re-identification: a detection no track took (outside every gate) that lies within
+// max_association_distance of a confirmed track missing its person in this frame, and that this
+// track's classifier (trained on at least 10 detections) says is its person with
+// probability sigmoid(2 F) >= reidentify_probability, is that person: the track jumps to it (its
+// filter restarts there) instead of a new id starting. It recovers the people a motion gate loses:
+// someone coming out from behind a person who passed close to the sensor, whose track that person's
+// detections had pulled away (one cluster of two people touching in depth), or who turned back
+// while hidden. Several candidates: the most probable.
+//
 // Track states (times are seconds since the last associated detection from any sensor, "unseen"):
 //   (new)   an unassociated detection with evidence >= min_evidence_new_track, at least
 //           min_distance_new_track from every track, starts a New track.
@@ -118,6 +127,7 @@ struct TrackerParams
   double min_evidence_update = 0.1;            // a confirmed track ignores (coasts through) weaker detections
   double evidence_window = 1.0;                // s: the detections a track's mean evidence is taken over
   double min_distance_new_track = 0.2;         // m: no new track this close to an existing one
+  double reidentify_probability = 0.9;         // a lost track takes back a look-alike detection (1: never)
   int detections_to_confirm = 3;               // associated detections before a track leaves New
   double new_track_timeout = 0.5;              // s: a New track unseen this long is dropped
   double occluded_after = 0.2;                 // s unseen before a Visible track is called Occluded
@@ -208,8 +218,9 @@ public:
     long time_jumps_ahead = 0;     // confirmed jumps ahead, followed
     long detections_rejected = 0;  // invalid or duplicate
     long tracks_created = 0;
-    long detections_capped = 0;  // beyond max_detections_per_frame
-    long tracks_refused = 0;     // not started because of max_tracks
+    long tracks_reidentified = 0;  // lost tracks that took back their person (re-identification)
+    long detections_capped = 0;    // beyond max_detections_per_frame
+    long tracks_refused = 0;       // not started because of max_tracks
   };
   const Statistics& statistics() const;
 

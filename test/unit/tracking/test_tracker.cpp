@@ -515,6 +515,62 @@ TEST(Tracker, FurnitureDoesNotCaptureATrackWhosePersonWentBehindIt)
   EXPECT_EQ(confirmedTracks(tracker.tracks()), 0);
 }
 
+// The follower's crossing (issue 13): someone passes between the sensor and the person being
+// followed, close to both; while the followed person is hidden, only the passer-by is detected, and
+// its detections pull the followed person's track sideways. When the person comes out, outside the
+// pulled track's gate, their track takes them back by appearance instead of a new id starting.
+SimPerson passerBy()
+{
+  SimPerson b = walker({3.1, 0.1 - 1.5 * 3.0}, {0.0, 1.5}, kGreen, kDark);
+  b.visible = [](double t) { return t >= 3.0 && t < 3.5; };
+  return b;
+}
+
+TEST(Tracker, ATrackPulledAwayByAPasserByTakesItsPersonBackByAppearance)
+{
+  SimPerson person = walker({0.0, 0.0}, {1.0, 0.0});
+  person.visible = [](double t) { return t < 3.0 || t >= 3.6; };
+  const std::vector<SimPerson> scene = {person, passerBy()};
+  for (unsigned seed : {3u, 4u, 5u})
+  {
+    Tracker tracker;
+    tracker.setWarningHandler(nullptr);
+    const TrackedRun run = runFrames(tracker, makeFrames(scene, 6.0, seed), scene);
+    EXPECT_EQ(run.switches(0), 0) << "seed " << seed;
+    EXPECT_GT(run.trackedFraction(0, 120), 0.95) << "seed " << seed;
+    EXPECT_GE(tracker.statistics().tracks_reidentified, 1) << "seed " << seed;
+
+    // The rule is what keeps the id: without it the person comes back as someone new.
+    TrackerParams no_reid;
+    no_reid.reidentify_probability = 1.0;
+    Tracker without(no_reid);
+    without.setWarningHandler(nullptr);
+    EXPECT_GE(runFrames(without, makeFrames(scene, 6.0, seed), scene).switches(0), 1) << "seed " << seed;
+  }
+}
+
+TEST(Tracker, ALostTrackDoesNotTakeSomeoneWhoLooksDifferent)
+{
+  // The person leaves the view at 3 s; 0.3 s later someone else, dressed differently, appears 1 m
+  // from where the track predicts them: a new id, the lost track coasts on.
+  SimPerson person = walker({0.0, 0.0}, {1.0, 0.0});
+  person.visible = [](double t) { return t < 3.0; };
+  SimPerson other = walker({3.3, 1.0 - 3.3 * 0.5}, {0.0, 0.5}, kGreen, kDark);
+  other.visible = [](double t) { return t >= 3.3; };
+  const std::vector<SimPerson> scene = {person, other};
+  for (unsigned seed : {6u, 7u, 8u})
+  {
+    Tracker tracker;
+    tracker.setWarningHandler(nullptr);
+    const TrackedRun run = runFrames(tracker, makeFrames(scene, 5.0, seed), scene);
+    const int person_id = run.ids[0][60];
+    ASSERT_GT(person_id, 0) << "seed " << seed;
+    for (size_t k = 0; k < run.ids[1].size(); ++k)
+      EXPECT_NE(run.ids[1][k], person_id) << "frame " << k << ", seed " << seed;
+    EXPECT_EQ(tracker.statistics().tracks_reidentified, 0) << "seed " << seed;
+  }
+}
+
 TEST(Tracker, APersonStandingStillForAMinuteKeepsTheTrack)
 {
   // Real standing people score anywhere between the threshold and a clear person from frame to
