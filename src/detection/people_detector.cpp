@@ -524,7 +524,7 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   TruncatedPersonParams truncated_params;
   truncated_params.voxel_size = params_.voxel_size;
   truncated_params.max_feet_height = params_.max_feet_height;
-  truncated_params.max_visible_top = params_.max_height;
+  truncated_params.max_visible_top = params_.max_height - kHeadHeight;
   std::vector<char> in_truncated(points.size(), 0);
   const std::vector<TruncatedPerson> truncated =
       params_.detect_truncated && rotation == ImageRotation::kNone

@@ -14,12 +14,18 @@
 
 namespace rgbd_people_tracking
 {
+constexpr float kHeadHeight = 0.22f;  // m, crown to chin
+
 struct TruncatedPersonParams
 {
   float voxel_size = 0.06f;
   float max_feet_height = 0.35f;  // "stands on the floor": a point this close to it
   float min_visible_top = 1.05f;  // the part in view must reach this high (the trunk)
-  float max_visible_top = 2.3f;
+  // ... and no higher than where a head out of view can start: the tallest person less a head
+  // (kHeadHeight). Higher, the view reaches over any person's head there, so a cluster cut by the
+  // top border is taller than a person (a pole, a pillar, a door frame). The detector sets it from
+  // its max_height.
+  float max_visible_top = 2.3f - kHeadHeight;
   float min_width = 0.22f;  // trunk width across the view (a side view with arms down)
   float max_width = 0.8f;   // shoulders with swinging arms
   // Walls, door frames and cabinets are vertical flat faces (a corner is two): seen from above,

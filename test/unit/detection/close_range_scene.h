@@ -63,6 +63,15 @@ struct CloseScene
     at(0, 0, {ClosePrimitive::kSphere, 0, 0, 0.11f, 0.11f, 0, H - 0.11f, 0, 200, 160, 130});
   }
 
+  // A round pole from the floor to `height`, centred at (x, z).
+  void addPole(float x, float z, float radius, float height)
+  {
+    ClosePrimitive p{ClosePrimitive::kEllipticCylinder, 0, 0, radius, radius, 0, 0.0f, height, 190, 185, 175};
+    p.x = x;
+    p.z = z;
+    primitives.push_back(p);
+  }
+
   // An upright box standing on the floor (or from `bottom` up), centred at (x, z).
   void addBox(float x, float z, float width, float depth, float height, float yaw = 0.0f, float bottom = 0.0f)
   {

@@ -8,6 +8,7 @@
 
 #include "close_range_scene.h"
 #include "rgbd_people_tracking/detection/people_detector.h"
+#include "rgbd_people_tracking/detection/truncated_person_check.h"
 
 namespace rgbd_people_tracking
 {
@@ -136,6 +137,26 @@ TEST(TruncatedPerson, WallsDoorFramesCabinetsChairsAndArmsGiveNothing)
         const std::vector<PersonDetection> people = detectIn(scene, pitch);
         EXPECT_TRUE(people.empty()) << c.name << " at " << z << " m, pitch " << pitch << ": " << describe(people);
       }
+}
+
+// A pole cut by the top border where the view reaches higher than the head of the tallest person
+// (max_height less a head) is taller than a person: the obstacles scene's pole, 2.5 to 3.5 m ahead
+// of its robot, was a confirmed track for 2.5 s.
+TEST(TruncatedPerson, APoleWhereTheViewReachesOverAnyHeadIsNotAPerson)
+{
+  for (float z : {2.6f, 3.2f, 4.0f})
+  {
+    ASSERT_GT(test::visibleTop(z, kCameraHeight, 0.0f), 2.3f - kHeadHeight);
+    CloseScene scene;
+    scene.addPole(0.1f, z, 0.1f, 3.0f);
+    const std::vector<PersonDetection> people = detectIn(scene, 0.0f);
+    EXPECT_TRUE(people.empty()) << "pole at " << z << " m: " << describe(people);
+  }
+  // A person there has the head in view: a full detection, not a truncated one.
+  CloseScene scene;
+  scene.addPerson(0.1f, 2.6f, 1.8f);
+  for (const PersonDetection& d : detectIn(scene, 0.0f))
+    EXPECT_FALSE(d.truncated) << describe({d});
 }
 
 TEST(TruncatedPerson, CanBeSwitchedOff)
