@@ -22,6 +22,16 @@ def test_fractions_count_distance_band_and_field_of_view():
     assert report.fraction_in_band_and_view == pytest.approx(1 / 4)
 
 
+def test_the_view_is_judged_from_the_camera_and_the_distance_from_the_robot_centre():
+    # 1.0 m from the centre, 0.5 m to the side: 26.6 deg off the centre's heading, but 32 deg off the
+    # axis of a camera 0.2 m ahead of the centre (out of a Kinect's 28.5 deg half view).
+    samples = [sample(0.0, 0.0, (1.0, 0.5))]
+    assert evaluate_following(samples, band=(0.8, 1.5)).fraction_in_view == 1.0
+    on_the_front = evaluate_following(samples, band=(0.8, 1.5), camera_xy=(0.2, 0.0))
+    assert on_the_front.fraction_in_view == 0.0
+    assert on_the_front.fraction_in_band == 1.0
+
+
 def test_swaps_show_as_several_followed_ids():
     samples = [sample(0.0, 0.0, (1.0, 0.0), followed_id=None), sample(0.1, 0.0, (1.0, 0.0), followed_id=3),
                sample(0.2, 0.0, (1.0, 0.0), followed_id=5)]

@@ -248,9 +248,10 @@ def test_status_text_carries_state_reason_and_target():
     assert status["target_id"] == 1 and status["mode"] == "id"
     assert status["distance"] == pytest.approx(math.hypot(1.5, 1.5), abs=1e-3)
     assert status["bearing_deg"] == pytest.approx(45.0)
+    assert status["time"] == 1.0
     status = json.loads(follower.step(2.0, Pose2D()).status_text())
     assert status["state"] == "stopped" and status["reason"] == "tracks_stale"
-    assert status["linear"] == 0.0
+    assert status["linear"] == 0.0 and status["time"] == 2.0
 
 
 def test_changed_flag_marks_a_new_reason_only():

@@ -4,12 +4,13 @@ voxel filter, detector and tracker, with the synthetic sensor rendering every fr
 pose (issue 6, closed-loop test).
 
 Records the follower's status with the odometry, the tracker's results and the true people, then
-checks issue 6's criteria: the target kept between ~band metres and within ~half_fov_deg for at least
+checks issues 6 and 13's criteria: the target kept between ~band metres of the robot's centre and within
+~half_fov_deg of the camera's axis (the scenario's first sensor, on the front of the base) for at least
 ~min_fraction of the time it is there, the followed track never on another person, the robot
 standing still within ~max_stop_delay s of the target vanishing. Writes a top-view plot and the
 recording to $RGBD_PT_ARTIFACTS (default: the package's artifacts/ folder).
 
-Parameters: ~target_person (scenario id, default 1), ~band ([0.7, 1.5]), ~half_fov_deg (28.5),
+Parameters: ~target_person (scenario id, default 1), ~band ([0.8, 1.5]), ~half_fov_deg (28.5),
 ~min_fraction (0.9), ~max_stop_delay (0.5), ~identity_max_error (m, 0.5), ~timeout (wall s, 240),
 ~sensor (synthetic sensor node name, /synthetic_sensor), ~follower (/person_follower).
 """
@@ -27,6 +28,7 @@ import rostest
 from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
+from rgbd_people_tracking_tooling.harness.scenario import load_scenario
 from rgbd_people_tracking_tooling.simulation.closed_loop_record import ClosedLoopRecording, PositionsAt, StatusSample
 from rgbd_people_tracking_tooling.simulation.follow_metrics import evaluate_following, plot_top_view
 from rgbd_people_tracking.follower.geometry import yaw_from_quaternion
@@ -54,6 +56,7 @@ class FollowerClosedLoop(unittest.TestCase):
         self._odom = None
         self._summary = None
         sensor = rospy.get_param('~sensor', '/synthetic_sensor')
+        self._sensor = sensor
         follower = rospy.get_param('~follower', '/person_follower')
         self._subs = [
             rospy.Subscriber('/odom', Odometry, self._on_odom, queue_size=20),
@@ -103,11 +106,13 @@ class FollowerClosedLoop(unittest.TestCase):
             recording.meta = dict(self._summary, test_wall_seconds=round(time.monotonic() - wall_start, 1))
         summary = recording.meta
 
-        band = tuple(rospy.get_param('~band', [0.7, 1.5]))
+        band = tuple(rospy.get_param('~band', [0.8, 1.5]))
         half_fov = float(rospy.get_param('~half_fov_deg', 28.5))
         samples = recording.follow_samples()
         leave_time = recording.leave_time()
-        report = evaluate_following(samples, band=band, half_fov_deg=half_fov, leave_time=leave_time)
+        camera = load_scenario(rospy.get_param(f'{self._sensor}/scenario')).sensors[0].mount
+        report = evaluate_following(samples, band=band, half_fov_deg=half_fov, leave_time=leave_time,
+                                    camera_xy=camera[:2])
         identity = recording.check_identity(float(rospy.get_param('~identity_max_error', 0.5)))
         reasons = sorted({s.reason for s in samples})
         text = (f'{report.summary()}\n{identity.summary()}\nreasons seen: {reasons}\n'

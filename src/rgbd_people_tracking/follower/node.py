@@ -8,7 +8,8 @@ Subscribes
   /tf, /tf_static                     robot pose: <tracks frame> -> ~base_frame
 Publishes (every control step, at ~rate)
   cmd_vel           geometry_msgs/Twist      zero whenever the follower is stopped
-  ~status           std_msgs/String          JSON: state, reason (a StopReason value), detail, target...
+  ~status           std_msgs/String          JSON: state, reason (a StopReason value), detail, target...,
+                                             time (the control step's ROS time, s)
   ~target_position  geometry_msgs/PointStamped  the target in ~base_frame, while there is one
 Parameters: see config/follower.yaml (all private, read once at start-up).
 """

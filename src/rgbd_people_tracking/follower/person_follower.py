@@ -25,6 +25,7 @@ class FollowerOutput:
     target_id: Optional[int]                  # the id being followed (None: none chosen)
     target: Optional[PersonInRobotFrame]      # where the follower believes the target is
     changed: bool                             # reason or target differ from the previous step
+    time: float = 0.0                         # the `now` of the step that gave it
 
     @property
     def stopped(self):
@@ -42,6 +43,7 @@ class FollowerOutput:
             "bearing_deg": round(math.degrees(self.target.bearing), 1) if self.target else None,
             "linear": round(self.command.linear, 3),
             "angular": round(self.command.angular, 3),
+            "time": self.time,
         }
         return json.dumps(status, sort_keys=True)
 
@@ -231,7 +233,7 @@ class PersonFollower:
         changed = state != self._previous_state
         self._previous_state = state
         return FollowerOutput(command, reason, detail, self.selector.mode, self.selector.target_id,
-                              target, changed)
+                              target, changed, self._last_step_time)
 
 
 __all__ = ["FollowerOutput", "PersonFollower", "NEAREST_IN_FRONT"]

@@ -2,13 +2,14 @@
 # the synthetic sensor from wherever the follower has driven the robot (robot.pose is only its start).
 # Person 1 (the target) waits 1.1 m in front of the robot, walks down the corridor, turns left into the
 # side hall and vanishes in mid-view at 15.3 s. Person 2, dressed like the carpet, walks beside it on
-# its right and goes on straight when it turns; person 3 crosses between the target and the robot
-# (from its left, 0.5 m behind it, at 4.7 s);
+# its right, half a step ahead so that it stays in view, and goes on straight when it turns; person 3
+# crosses between the target and the robot (from its left, 0.5 m behind it, at 4.7 s);
 # person 4 comes the other way on the left.
 #
-# The sensor sits 0.9 m behind the robot's turning centre (a rear mast): a Kinect sees a whole person
-# (head to shins, which the detector needs) only from about 1.75 m, and the follower keeps about 1 m
-# between base_link and the target.
+# The sensor is where a user mounts it: at the front of the base, 1.1 m high, looking straight ahead
+# (Kinect v1 field of view). At the closed-loop test's follow distance (1.2 m from base_link, about
+# 1 m from the camera) it sees the target from the shoulders to the thighs only: the detector's
+# truncated-person check.
 description: Follower closed loop - target walks a corridor and turns, companion, crossing, oncoming, vanish
 seed: 61
 frames: 262
@@ -18,7 +19,7 @@ room: {x: [-3.0, 12.5], y: [-2.5, 6.5], height: 3.0}
 robot:
   pose: [0.0, 0.0, 0.0]
 sensors:
-  - {name: camera, mount: [-0.9, 0.0, 1.0], tilt: 0.0}
+  - {name: camera, mount: [0.2, 0.0, 1.1], tilt: 0.0}
 obstacles:
   - {type: pole, at: [5.0, -2.2], radius: 0.08, height: 3.0}
   - {type: box, at: [7.0, 2.6], yaw: 15, size: [0.6, 0.45, 0.5]}
@@ -40,7 +41,7 @@ people:
     hair: hair_brown
     skin: skin_light
     speed: 0.9
-    path: [{at: [1.3, -0.8], wait: 1.5}, [11.0, -0.8]]
+    path: [{at: [1.7, -0.65], wait: 1.5}, [11.0, -0.65]]
   - id: 3                      # crosses between the target and the robot
     height: 1.72
     shirt: green

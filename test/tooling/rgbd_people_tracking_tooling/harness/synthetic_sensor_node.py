@@ -12,7 +12,10 @@ simulated time, so the real pipeline and the follower can drive the robot throug
 
 Every node needs /use_sim_time true. Lock step, frame k (scenario time k / rate):
   1. walk /clock to the frame's stamp in steps of at most ~max_clock_step (s of simulated time),
-     pausing ~clock_step_wall_time (wall s) after each so the follower and the base act on it;
+     pausing ~clock_step_wall_time (wall s) after each so the follower and the base act on it; with
+     ~follower_status set, each step also waits (at most ~step_timeout wall s) until the base has
+     published its pose at the new time and the follower's newest status is less than one control
+     period old, so a busy machine slows the run down instead of leaving the robot's control behind;
   2. look up odom -> base_link at the stamp (stepping the clock on a little if the base has not
      published that far yet), render every sensor from that pose, publish the frame;
   3. wait (at most ~answer_timeout wall s) until ~answer_topic has a message with the frame's stamp
@@ -46,6 +49,10 @@ Private parameters:
   fixed_frame           odom                   base_frame            base_link
   max_pose_lag          0.1 (s: how far past a frame's stamp the clock may go waiting for the base's
                         pose, at most half a frame period; then the newest pose is used, with a warning)
+  follower_status       '' (the follower's ~status topic, JSON with its step's "time"; '' = no lock step
+                        with a follower)
+  follower_rate         the follower's control rate (Hz; default: the `rate` parameter of its node)
+  step_timeout          1.0 (wall s a clock step waits for the base and the follower, then goes on)
 """
 import json
 import math
@@ -108,6 +115,7 @@ class SyntheticSensorNode:
                 raise ValueError(f'~{name} must be a positive number, got {value!r}')
         self._max_step = max_step
         self.wait_for = list(rospy.get_param('~wait_for', []))
+        self._follower = self._follower_lockstep()
 
         self._clock_ns = int(round(scenario.start_stamp * 1e9))
         self._clock_pub = rospy.Publisher('/clock', Clock, queue_size=10)
@@ -135,7 +143,36 @@ class SyntheticSensorNode:
         self._wait_subs = [rospy.Subscriber(topic, rospy.AnyMsg, self._on_wait_for, callback_args=topic,
                                             queue_size=1) for topic in self.wait_for]
 
+    def _follower_lockstep(self):
+        """(status subscriber, control period, step timeout) of the follower to keep in step with, or None."""
+        topic = rospy.get_param('~follower_status', '')
+        if not topic:
+            return None
+        resolved = rospy.resolve_name(topic)
+        rate_key = resolved.rsplit('/', 1)[0] + '/rate'
+        rate = float(rospy.get_param('~follower_rate', rospy.get_param(rate_key, float('nan'))))
+        timeout = float(rospy.get_param('~step_timeout', 1.0))
+        for name, value in (('follower_rate', rate), ('step_timeout', timeout)):
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f'~{name} must be a positive number, got {value!r} (~follower_rate defaults to '
+                                 f'{rate_key})')
+        self._follower_time = None
+        self._follower_changed = threading.Condition()
+        subscriber = rospy.Subscriber(resolved, String, self._on_follower_status, queue_size=10)
+        return subscriber, 1.0 / rate, timeout
+
     # Callbacks -----------------------------------------------------------------------------------
+
+    def _on_follower_status(self, message):
+        try:
+            step_time = float(json.loads(message.data)['time'])
+        except (ValueError, KeyError, TypeError):
+            rospy.logwarn_throttle(5.0, f'{rospy.get_name()}: a status on {self._follower[0].resolved_name} '
+                                        f'without a "time": cannot keep in step with the follower')
+            return
+        with self._follower_changed:
+            self._follower_time = step_time
+            self._follower_changed.notify_all()
 
     def _on_answer(self, message):
         with self._answers:
@@ -154,10 +191,32 @@ class SyntheticSensorNode:
         self._clock_ns = ns
         self._clock_pub.publish(Clock(clock=_time(ns)))
 
-    def _walk_clock(self, end_ns, clock):
+    def _walk_clock(self, end_ns, clock, stats):
         for ns in clock.steps(self._clock_ns, end_ns):
             self._set_clock(ns)
             time.sleep(self.step_wall_time)
+            if self._follower is not None and not self._caught_up(ns):
+                stats['step_timeouts'] += 1
+                rospy.logwarn_throttle(5.0, f'{rospy.get_name()}: the base or the follower did not act on the '
+                                            f'clock at {ns * 1e-9:.3f} within {self._follower[2]:g} wall s; going on')
+
+    def _caught_up(self, ns):
+        """Waits until the base's pose at `ns` is known and the follower has made the control step due
+        by then (its newest status is less than one period old): True, or False after the timeout."""
+        _, period, timeout = self._follower
+        deadline = time.monotonic() + timeout
+        stamp, now = _time(ns), ns * 1e-9
+        while not self._tf_buffer.can_transform(self.fixed_frame, self.base_frame, stamp):
+            if time.monotonic() >= deadline or rospy.is_shutdown():
+                return False
+            time.sleep(0.0005)
+        with self._follower_changed:
+            while self._follower_time is None or self._follower_time <= now - period:
+                remaining = deadline - time.monotonic()
+                if remaining <= 0 or rospy.is_shutdown():
+                    return False
+                self._follower_changed.wait(min(remaining, 0.05))
+        return True
 
     def _missing_for_start(self):
         """What the graph still lacks before frame 0 (empty when ready)."""
@@ -264,14 +323,15 @@ class SyntheticSensorNode:
     def run(self):
         self.wait_for_graph()
         clock = LockstepClock(self._clock_ns + int(self._max_step * 1e9), self.scenario.rate, self._max_step)
-        stats = {'frames': 0, 'answered': 0, 'timeouts': 0, 'pose_late': 0, 'render_s': 0.0, 'answer_s': 0.0}
+        stats = {'frames': 0, 'answered': 0, 'timeouts': 0, 'pose_late': 0, 'step_timeouts': 0, 'render_s': 0.0,
+                 'answer_s': 0.0}
         wall_start = time.monotonic()
         last_log = wall_start
         for k in range(self.frames):
             if rospy.is_shutdown():
                 break
             stamp_ns = clock.frame_stamp_ns(k)
-            self._walk_clock(stamp_ns, clock)
+            self._walk_clock(stamp_ns, clock, stats)
             # Never past half-way to the next frame, so frames stay ahead of the clock.
             last_ns = min(stamp_ns + int(self.max_pose_lag * 1e9), (stamp_ns + clock.frame_stamp_ns(k + 1)) // 2)
             pose, exact = self._pose_at(stamp_ns, last_ns, clock)
@@ -305,7 +365,8 @@ class SyntheticSensorNode:
         wall = time.monotonic() - wall_start
         n = max(stats['frames'], 1)
         summary = {'scenario': self.scenario.name, 'frames': stats['frames'], 'answered': stats['answered'],
-                   'timeouts': stats['timeouts'], 'pose_late': stats['pose_late'], 'rate': self.scenario.rate,
+                   'timeouts': stats['timeouts'], 'pose_late': stats['pose_late'],
+                   'step_timeouts': stats['step_timeouts'], 'rate': self.scenario.rate,
                    'origin': clock.origin_ns * 1e-9, 'last_stamp': self._clock_ns * 1e-9,
                    'wall_seconds': round(wall, 2),
                    'render_ms': round(1000 * stats['render_s'] / n, 1),

@@ -41,9 +41,10 @@ class FollowReport:
 
 
 def evaluate_following(samples: Sequence[FollowSample], band=(0.7, 1.5), half_fov_deg=28.5,
-                       from_time=-math.inf, leave_time=None, still_speed=0.01):
+                       from_time=-math.inf, leave_time=None, still_speed=0.01, camera_xy=(0.0, 0.0)):
     """FollowReport over `samples` (time-ordered). The fractions count samples at or after from_time
-    with the target present; stop_delay needs leave_time (when the target left for good)."""
+    with the target present; stop_delay needs leave_time (when the target left for good). The distance
+    is from the robot's centre, the view from the camera at camera_xy (robot frame, looking ahead)."""
     present = [s for s in samples if s.time >= from_time and s.target_xy is not None
                and (leave_time is None or s.time < leave_time)]
     if not present:
@@ -56,7 +57,8 @@ def evaluate_following(samples: Sequence[FollowSample], band=(0.7, 1.5), half_fo
         d = math.hypot(x, y)
         distances.append(d)
         b = band[0] <= d <= band[1]
-        v = x > 0.0 and abs(math.atan2(y, x)) <= half_fov
+        x_cam, y_cam = x - camera_xy[0], y - camera_xy[1]
+        v = x_cam > 0.0 and abs(math.atan2(y_cam, x_cam)) <= half_fov
         in_band += b
         in_view += v
         both += b and v
