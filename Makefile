@@ -61,14 +61,8 @@ test: build
 	mkdir -p "$(ARTIFACTS)"
 	rm -rf "$(WS)/build/test_results"
 	(cd "$(WS)" && catkin_make -j$(JOBS) tests) > "$(ARTIFACTS)/build-tests.log" 2>&1 || { tail -50 "$(ARTIFACTS)/build-tests.log"; exit 1; }
-	echo "gtest and rostest (log: $(ARTIFACTS)/run_tests.log)"
-	(cd "$(WS)" && catkin_make -j1 run_tests 2>&1) | tee "$(ARTIFACTS)/run_tests.log" | \
-	  grep -E '^\[ *(OK|FAILED|SKIPPED|PASSED) *\]|^\[ROSTEST\]|^\[Testcase|RESULT:' || true
-	echo "pytest"
-	mkdir -p "$(WS)/build/test_results/rgbd_people_tracking"
-	python -m pytest -q test/python --junitxml="$(WS)/build/test_results/rgbd_people_tracking/pytest.xml" -p no:cacheprovider || true
-	lint=0; $(MAKE) --no-print-directory lint-only || lint=1
-	python test/summarize_results.py "$(WS)/build/test_results" && exit $$lint
+	# gtest + rostest and pytest side by side (TEST_STREAMS=1: one after the other), lint, one summary
+	test/run_all_tests.sh "$(WS)" "$(ARTIFACTS)"
 
 # Python style (setup.cfg [flake8]); `make test` runs it too and fails when it reports anything.
 lint: deps
