@@ -7,6 +7,27 @@
 #include <emmintrin.h>
 #endif
 
+// update() is compiled twice on x86-64, for AVX2 (one instruction per four doubles) and for the
+// baseline, and the loader picks the clone the CPU supports. No FMA in either clone, so both compute
+// the same bits.
+#if defined(__x86_64__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define RGBD_PT_CLONE_FOR_AVX2 __attribute__((target_clones("avx2", "default")))
+#endif
+#endif
+#ifndef RGBD_PT_CLONE_FOR_AVX2
+#define RGBD_PT_CLONE_FOR_AVX2
+#endif
+
+// Every helper that takes or returns 32-byte vectors is always inlined (also at -O0): compiled once
+// for the baseline, it would pass them in memory where the AVX2 clone expects registers. So GCC's
+// warning about that ABI difference concerns none of them. (Vector parameters are passed by
+// reference: GCC's note on their ABI is not silenced by the pragma.)
+#define RGBD_PT_VECTOR_HELPER __attribute__((always_inline)) inline
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace rgbd_people_tracking
 {
 namespace
@@ -23,54 +44,76 @@ constexpr double kMaxSeriesChange = 0.05;
 // Importance stays bounded on long runs of hard samples.
 constexpr double kMaxImportance = 1e3;
 
-// Two doubles at a time (SSE2, NEON), with GCC / Clang vector extensions: the same IEEE operations
-// per lane as scalar code, so the results are bit for bit those of a plain loop.
-typedef double Double2 __attribute__((vector_size(16)));
+// Four doubles at a time, with GCC / Clang vector extensions: the same IEEE operations per lane as
+// scalar code, so the results are bit for bit those of a plain loop. The compiler lowers them to two
+// SSE2 (or NEON) operations, or to one AVX2 operation in update()'s AVX2 clone (below).
+typedef double Double4 __attribute__((vector_size(32)));
+typedef long long Mask4 __attribute__((vector_size(32)));
 typedef long long Mask2 __attribute__((vector_size(16)));
 constexpr long long kEligible = -1;  // all bits set, as a vector comparison's "true"
 
-// Unaligned views of two doubles / two masks in memory (accesses as typed as the arrays themselves,
+// Unaligned views of four doubles / four masks in memory (accesses as typed as the arrays themselves,
 // so the compiler knows they do not alias other members).
-typedef double UnalignedDouble2 __attribute__((vector_size(16), aligned(8)));
-typedef long long UnalignedMask2 __attribute__((vector_size(16), aligned(8)));
+typedef double UnalignedDouble4 __attribute__((vector_size(32), aligned(8)));
+typedef long long UnalignedMask4 __attribute__((vector_size(32), aligned(8)));
 
-Double2 load2(const double* p)
+RGBD_PT_VECTOR_HELPER Double4 broadcast(double x)
 {
-  return *reinterpret_cast<const UnalignedDouble2*>(p);
+  return Double4{x, x, x, x};
 }
-void store2(double* p, Double2 v)
+RGBD_PT_VECTOR_HELPER Double4 load4(const double* p)
 {
-  *reinterpret_cast<UnalignedDouble2*>(p) = v;
+  return *reinterpret_cast<const UnalignedDouble4*>(p);
 }
-Mask2 loadMask2(const long long* p)
+RGBD_PT_VECTOR_HELPER void store4(double* p, const Double4& v)
 {
-  return *reinterpret_cast<const UnalignedMask2*>(p);
+  *reinterpret_cast<UnalignedDouble4*>(p) = v;
 }
-void storeMask2(long long* p, Mask2 v)
+RGBD_PT_VECTOR_HELPER Mask4 loadMask4(const long long* p)
 {
-  *reinterpret_cast<UnalignedMask2*>(p) = v;
+  return *reinterpret_cast<const UnalignedMask4*>(p);
+}
+RGBD_PT_VECTOR_HELPER void storeMask4(long long* p, const Mask4& v)
+{
+  *reinterpret_cast<UnalignedMask4*>(p) = v;
 }
 
 // Per lane: mask ? a : b.
-Double2 select(Mask2 mask, Double2 a, Double2 b)
+RGBD_PT_VECTOR_HELPER Double4 select(const Mask4& mask, const Double4& a, const Double4& b)
 {
-  return reinterpret_cast<Double2>((reinterpret_cast<Mask2>(a) & mask) | (reinterpret_cast<Mask2>(b) & ~mask));
+  return reinterpret_cast<Double4>((reinterpret_cast<Mask4>(a) & mask) | (reinterpret_cast<Mask4>(b) & ~mask));
 }
 
-// Log of a Gaussian density (for double or Double2).
+// Log of a Gaussian density (for double or Double4).
 template <class T>
-T gaussianLogDensity(T value, T mean, T variance, T log_variance)
+RGBD_PT_VECTOR_HELPER T gaussianLogDensity(const T& value, const T& mean, const T& variance, const T& log_variance)
 {
   const T d = value - mean;
   return -0.5 * (d * d / variance + log_variance + kLogTwoPi);
 }
 
-bool anyLane(Mask2 mask)
+// Raw pointers to one class's Gaussian columns: update()'s stores through them then cannot be taken
+// to change the vectors themselves.
+struct ColumnPointers
 {
+  double *mean, *variance, *log_variance, *count;
+};
+
+// Log density of four members' feature values under their Gaussians of one class (the block of
+// members m to m + 3); uniform for a member with no sample of the class yet.
+RGBD_PT_VECTOR_HELPER Double4 classLogDensity(const ColumnPointers& g, size_t m, const Double4& value)
+{
+  return select(load4(g.count + m) == broadcast(0.0), broadcast(kLogUniformDensity),
+                gaussianLogDensity(value, load4(g.mean + m), load4(g.variance + m), load4(g.log_variance + m)));
+}
+
+RGBD_PT_VECTOR_HELPER bool anyLane(const Mask4& mask)
+{
+  const Mask2 either_half = Mask2{mask[0], mask[1]} | Mask2{mask[2], mask[3]};
 #ifdef __SSE2__
-  return _mm_movemask_pd(reinterpret_cast<__m128d>(mask)) != 0;
+  return _mm_movemask_pd(reinterpret_cast<__m128d>(either_half)) != 0;
 #else
-  return (mask[0] | mask[1]) != 0;
+  return (either_half[0] | either_half[1]) != 0;
 #endif
 }
 
@@ -81,28 +124,28 @@ bool anyLane(Mask2 mask)
 // best_wrong / best_total start as the error to beat and end as the chosen member's; -1 when none
 // beats it. Blocks of four members of which none beats the current choice (most of them) cost one
 // vector comparison; lambda * 1 and lambda * 0 are exact, so a count grows by lambda or stays as it is.
+// Always inlined, so that it is compiled for AVX2 inside update()'s AVX2 clone.
 template <bool kLowest>
-int countAndScan(double* correct, double* wrong, const double* hit, const double* miss, double lambda,
-                 const long long* eligible, size_t size, double& best_wrong, double& best_total)
+RGBD_PT_VECTOR_HELPER int countAndScan(double* correct, double* wrong, const double* hit, const double* miss,
+                                       double lambda, const long long* eligible, size_t size, double& best_wrong,
+                                       double& best_total)
 {
-  const Double2 lambda2 = {lambda, lambda};
+  const Double4 lambda4 = broadcast(lambda);
   int best = -1;
-  Double2 pair_best_wrong = {best_wrong, best_wrong}, pair_best_total = {best_total, best_total};
-  auto count_pair = [&](size_t m)
-  {
-    const Double2 c = load2(correct + m) + lambda2 * load2(hit + m);
-    const Double2 w = load2(wrong + m) + lambda2 * load2(miss + m);
-    store2(correct + m, c);
-    store2(wrong + m, w);
-    const Double2 t = c + w;
-    return (kLowest ? w * pair_best_total < pair_best_wrong * t : w * pair_best_total > pair_best_wrong * t) &
-           loadMask2(eligible + m);
-  };
+  Double4 block_best_wrong = broadcast(best_wrong), block_best_total = broadcast(best_total);
   for (size_t m = 0; m < size; m += 4)
   {
-    if (!anyLane(count_pair(m) | count_pair(m + 2)))
+    const Double4 c = load4(correct + m) + lambda4 * load4(hit + m);
+    const Double4 w = load4(wrong + m) + lambda4 * load4(miss + m);
+    store4(correct + m, c);
+    store4(wrong + m, w);
+    const Double4 t = c + w;
+    const Mask4 beats_block =
+        (kLowest ? w * block_best_total < block_best_wrong * t : w * block_best_total > block_best_wrong * t) &
+        loadMask4(eligible + m);
+    if (!anyLane(beats_block))
       continue;
-    for (size_t k = m; k < m + 4; ++k)  // selects, not branches: which member wins is unpredictable
+    for (size_t k = m; k < m + 4; ++k)  // in index order, each member against the choice so far
     {
       const double w = wrong[k], t = correct[k] + wrong[k];
       const bool beats =
@@ -111,10 +154,16 @@ int countAndScan(double* correct, double* wrong, const double* hit, const double
       best_wrong = beats ? w : best_wrong;
       best_total = beats ? t : best_total;
     }
-    pair_best_wrong = Double2{best_wrong, best_wrong};
-    pair_best_total = Double2{best_total, best_total};
+    block_best_wrong = broadcast(best_wrong);
+    block_best_total = broadcast(best_total);
   }
   return best;
+}
+
+// A selector's weight alpha = 0.5 ln((1 - e) / e) from its clamped error e; 0 at or above chance.
+double selectorWeight(double error)
+{
+  return error < 0.5 ? 0.5 * std::log((1.0 - error) / error) : 0.0;
 }
 
 int cubeRoot(int n)
@@ -179,7 +228,7 @@ HistogramFeatureBank::Corners HistogramFeatureBank::corners(const Box& box) cons
            at(lo[0], lo[1], hi[2]), at(lo[0], hi[1], lo[2]), at(hi[0], lo[1], lo[2]), at(lo[0], lo[1], lo[2])}};
 }
 
-double HistogramFeatureBank::boxSum(const std::vector<double>& integral, const Corners& c) const
+inline double HistogramFeatureBank::boxSum(const double* integral, const Corners& c)
 {
   const int* o = c.offset;
   return integral[o[0]] - integral[o[1]] - integral[o[2]] - integral[o[3]] + integral[o[4]] + integral[o[5]] +
@@ -212,9 +261,9 @@ bool HistogramFeatureBank::compute(const std::vector<float>& histogram, std::vec
   features.resize(features_.size());
   for (size_t f = 0; f < features_.size(); ++f)
   {
-    double value = boxSum(integral, features_[f].positive);
+    double value = boxSum(integral.data(), features_[f].positive);
     if (features_[f].has_negative)
-      value -= boxSum(integral, features_[f].negative);
+      value -= boxSum(integral.data(), features_[f].negative);
     features[f] = static_cast<float>(value);
   }
   return true;
@@ -243,7 +292,7 @@ OnlineAdaBoost::OnlineAdaBoost(int feature_count, const OnlineAdaBoostParams& pa
   correct_.assign(selectors * padded_pool_size_, 1.0);
   wrong_.assign(selectors * padded_pool_size_, 1.0);
   selected_.assign(selectors, -1);
-  alpha_.assign(selectors, 0.0);
+  error_.assign(selectors, 0.5);
   in_pool_.assign(padded_pool_size_, 0);
   std::fill(in_pool_.begin(), in_pool_.begin() + pool_size_, kEligible);
   value_.assign(padded_pool_size_, 0.0);
@@ -286,77 +335,66 @@ int OnlineAdaBoost::randomUnusedFeature()
   }
 }
 
+RGBD_PT_CLONE_FOR_AVX2
 void OnlineAdaBoost::update(const float* features, bool positive, double importance)
 {
   if (pool_size_ == 0 || !features)
     return;
   // Every member scores the sample (before learning from it), then its Gaussian of the sample's class
-  // learns it: two members at a time, the lanes computing what the scalar formulas would.
+  // learns it: four members at a time, the lanes computing what the scalar formulas would.
   for (size_t m = 0; m < pool_size_; ++m)
     value_[m] = features[feature_[m]];
-  const Double2 one = {1.0, 1.0}, zero = {0.0, 0.0};
-  const Double2 uniform = {kLogUniformDensity, kLogUniformDensity};
-  const Double2 min_rate = {params_.min_learning_rate, params_.min_learning_rate};
-  const Double2 min_variance = {min_variance_, min_variance_};
-  const Double2 max_series_change = {kMaxSeriesChange, kMaxSeriesChange};
-  // Raw column pointers: the loop's stores then cannot be taken to change the vectors themselves.
-  struct Columns
-  {
-    double *mean, *variance, *log_variance, *count;
-  };
+  const Double4 one = broadcast(1.0), zero = broadcast(0.0);
+  const Double4 min_rate = broadcast(params_.min_learning_rate);
+  const Double4 min_variance = broadcast(min_variance_);
+  const Double4 max_series_change = broadcast(kMaxSeriesChange);
   auto columns = [](GaussianColumns& g) {
-    return Columns{g.mean.data(), g.variance.data(), g.log_variance.data(), g.count.data()};
+    return ColumnPointers{g.mean.data(), g.variance.data(), g.log_variance.data(), g.count.data()};
   };
-  const Columns positives = columns(positive_), negatives = columns(negative_);
-  const Columns learner = positive ? positives : negatives;
+  const ColumnPointers positives = columns(positive_), negatives = columns(negative_);
+  const ColumnPointers learner = positive ? positives : negatives;
   const double* values = value_.data();
   const long long* in_pool = in_pool_.data();
   double* hit = hit_.data();
   double* miss = miss_.data();
   double* age = age_.data();
-  auto log_density = [&](const Columns& g, size_t m, Double2 value)
+  for (size_t m = 0; m < padded_pool_size_; m += 4)
   {
-    return select(load2(g.count + m) == zero, uniform,
-                  gaussianLogDensity(value, load2(g.mean + m), load2(g.variance + m), load2(g.log_variance + m)));
-  };
-  for (size_t m = 0; m < padded_pool_size_; m += 2)
-  {
-    const Double2 value = load2(values + m);
-    const Mask2 says_positive = log_density(positives, m, value) >= log_density(negatives, m, value);
-    const Mask2 real = loadMask2(in_pool + m);
-    const Mask2 right = (positive ? says_positive : ~says_positive) & real;
-    store2(hit + m, select(right, one, zero));
-    store2(miss + m, select(real & ~right, one, zero));
-    store2(age + m, load2(age + m) + one);
+    const Double4 value = load4(values + m);
+    const Mask4 says_positive = classLogDensity(positives, m, value) >= classLogDensity(negatives, m, value);
+    const Mask4 real = loadMask4(in_pool + m);
+    const Mask4 right = (positive ? says_positive : ~says_positive) & real;
+    store4(hit + m, select(right, one, zero));
+    store4(miss + m, select(real & ~right, one, zero));
+    store4(age + m, load4(age + m) + one);
 
     // Running mean and variance with rate max(1 / count, min_learning_rate). The first sample needs
     // no case of its own: mean and variance are still 0, so rate 1 sets the mean to the sample and the
     // variance to the floor exactly, and the relative change is infinite (std::log below).
-    const Double2 count = load2(learner.count + m) + one;
-    const Double2 inverse_count = one / count;
-    const Double2 rate = select(inverse_count < min_rate, min_rate, inverse_count);
-    const Double2 mean = load2(learner.mean + m), previous = load2(learner.variance + m);
-    const Double2 d = value - mean;
-    Double2 variance = (one - rate) * (previous + rate * d * d);
+    const Double4 count = load4(learner.count + m) + one;
+    const Double4 inverse_count = one / count;
+    const Double4 rate = select(inverse_count < min_rate, min_rate, inverse_count);
+    const Double4 mean = load4(learner.mean + m), previous = load4(learner.variance + m);
+    const Double4 d = value - mean;
+    Double4 variance = (one - rate) * (previous + rate * d * d);
     variance = select(variance < min_variance, min_variance, variance);
     // Most updates change the variance by a few percent: a second-order series of the log is then
     // accurate to 1e-4 and far cheaper than std::log, which would dominate the update.
-    const Double2 relative = (variance - previous) / previous;
-    const Mask2 series = (relative < max_series_change) & (relative > -max_series_change);
-    store2(learner.count + m, count);
-    store2(learner.mean + m, mean + rate * d);
-    store2(learner.variance + m, variance);
-    store2(learner.log_variance + m, load2(learner.log_variance + m) + (relative - 0.5 * relative * relative));
-    const Mask2 needs_log = ~series & real;
+    const Double4 relative = (variance - previous) / previous;
+    const Mask4 series = (relative < max_series_change) & (relative > -max_series_change);
+    store4(learner.count + m, count);
+    store4(learner.mean + m, mean + rate * d);
+    store4(learner.variance + m, variance);
+    store4(learner.log_variance + m, load4(learner.log_variance + m) + (relative - 0.5 * relative * relative));
+    const Mask4 needs_log = ~series & real;
     if (anyLane(needs_log))
-      for (size_t k = m; k < m + 2; ++k)
+      for (size_t k = m; k < m + 4; ++k)
         if (needs_log[k - m])
           learner.log_variance[k] = std::log(learner.variance[k]);
   }
 
   double lambda = std::min(std::max(importance, 1e-6), kMaxImportance);
   std::copy(in_pool_.begin(), in_pool_.end(), eligible_.begin());
-  alpha_sum_ = 0.0;
   for (size_t n = 0; n < selected_.size(); ++n)
   {
     double* correct = &correct_[n * padded_pool_size_];
@@ -373,18 +411,20 @@ void OnlineAdaBoost::update(const float* features, bool positive, double importa
     }
     eligible_[best] = 0;
     selected_[n] = best;
+    // The weight alpha is only needed by margin(), so it is computed there: a track learns ~10
+    // samples a frame but is scored against one or two detections, and a std::log per selector per
+    // update was 6 % of the update's instructions.
     const double error = std::min(std::max(best_wrong / best_total, kMinError), 1.0 - kMinError);
-    alpha_[n] = error < 0.5 ? 0.5 * std::log((1.0 - error) / error) : 0.0;
-    alpha_sum_ += alpha_[n];
+    error_[n] = error;
     lambda *= hit_[best] != 0.0 ? 1.0 / (2.0 * (1.0 - error)) : 1.0 / (2.0 * error);
     lambda = std::min(lambda, kMaxImportance);
   }
 
   // Replace the worst unselected pool member when it is worse than chance, by its error in the first
   // selector (which sees the samples with their plain importance, not boosted).
-  const Double2 min_age = {kMinAgeToReplace, kMinAgeToReplace};
-  for (size_t m = 0; m < padded_pool_size_; m += 2)
-    storeMask2(&eligible_[m], loadMask2(&eligible_[m]) & (load2(&age_[m]) >= min_age));
+  const Double4 min_age = broadcast(kMinAgeToReplace);
+  for (size_t m = 0; m < padded_pool_size_; m += 4)
+    storeMask4(&eligible_[m], loadMask4(&eligible_[m]) & (load4(&age_[m]) >= min_age));
   double worst_wrong = 1.0, worst_total = 2.0;  // error 0.5
   const int worst = countAndScan<false>(correct_.data(), wrong_.data(), hit_.data(), miss_.data(), 0.0,
                                         eligible_.data(), padded_pool_size_, worst_wrong, worst_total);
@@ -393,24 +433,37 @@ void OnlineAdaBoost::update(const float* features, bool positive, double importa
   ++samples_;
 }
 
-double OnlineAdaBoost::margin(const float* features) const
+double OnlineAdaBoost::weightedVote(const float* features, double* alpha_sum) const
 {
-  if (!features || samples_ == 0)
-    return 0.0;
   double sum = 0.0;
+  *alpha_sum = 0.0;
   for (size_t n = 0; n < selected_.size(); ++n)
   {
-    if (selected_[n] < 0 || alpha_[n] == 0.0)
+    const double alpha = selected_[n] < 0 ? 0.0 : selectorWeight(error_[n]);
+    *alpha_sum += alpha;
+    if (alpha == 0.0)
       continue;
     const size_t member = selected_[n];
-    sum += alpha_[n] * classify(member, features[feature_[member]]);
+    sum += alpha * classify(member, features[feature_[member]]);
   }
   return sum;
 }
 
+double OnlineAdaBoost::margin(const float* features) const
+{
+  if (!features || samples_ == 0)
+    return 0.0;
+  double alpha_sum;
+  return weightedVote(features, &alpha_sum);
+}
+
 double OnlineAdaBoost::confidence(const float* features) const
 {
-  return alpha_sum_ > 0.0 ? margin(features) / alpha_sum_ : 0.0;
+  if (!features || samples_ == 0)
+    return 0.0;
+  double alpha_sum;
+  const double sum = weightedVote(features, &alpha_sum);
+  return alpha_sum > 0.0 ? sum / alpha_sum : 0.0;
 }
 
 double OnlineAdaBoost::logProbability(const float* features) const

@@ -60,7 +60,7 @@ private:
     Corners negative;
   };
   Corners corners(const Box& box) const;
-  double boxSum(const std::vector<double>& integral, const Corners& corners) const;
+  static double boxSum(const double* integral, const Corners& corners);
 
   int histogram_size_ = 0;
   int dims_[3] = {0, 1, 1};
@@ -94,13 +94,15 @@ public:
 
 private:
   // Running Gaussian estimates of one class (positives or negatives) for every pool member, one
-  // column each over the padded pool, so that update() runs over two members at a time. A member
+  // column each over the padded pool, so that update() runs over four members at a time. A member
   // with count 0 has no sample of the class yet.
   struct GaussianColumns
   {
     std::vector<double> mean, variance, log_variance, count;
   };
   int classify(size_t member, double value) const;  // 1 or -1
+  // sum alpha h over the selectors, and sum alpha into *alpha_sum.
+  double weightedVote(const float* features, double* alpha_sum) const;
   void resetWeakClassifier(int index, int feature);
   int randomUnusedFeature();
 
@@ -116,8 +118,7 @@ private:
   // selector's row is contiguous: the update runs along it four members at a time).
   std::vector<double> correct_, wrong_;
   std::vector<int> selected_;
-  std::vector<double> alpha_;
-  double alpha_sum_ = 0.0;
+  std::vector<double> error_;  // each selector's clamped error at the last update (0.5 before any)
   int samples_ = 0;
   double min_variance_;
   std::vector<long long> in_pool_;  // padded pool size: all bits set for a real member, 0 for padding
