@@ -133,6 +133,9 @@ struct Tracker::Impl
   std::map<std::string, double> sensor_clock_offset;               // confirmed jumps ahead of the receiving clock
   HistogramFeatureBank feature_bank;                               // built from the first histogram seen
   Statistics statistics;
+  // Scratch of learnAppearance, kept so that learning allocates nothing per track and frame:
+  // (squared distance to the positive, index in the frame) of the candidate negatives.
+  std::vector<std::pair<double, size_t>> negative_candidates;
 
   explicit Impl(const TrackerParams& p) : params(p) {}
 
@@ -526,7 +529,8 @@ struct Tracker::Impl
   {
     if (params.appearance_weight <= 0.0 || valid[positive].features.empty() || !track.classifier)
       return;
-    std::vector<std::pair<double, size_t>> others;
+    std::vector<std::pair<double, size_t>>& others = negative_candidates;
+    others.clear();
     for (size_t j = 0; j < valid.size(); ++j)
       if (j != positive && !valid[j].features.empty())
         others.emplace_back((valid[j].detection->position - valid[positive].detection->position).squaredNorm(), j);
