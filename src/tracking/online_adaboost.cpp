@@ -2,27 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
 
-// update() is compiled twice on x86-64, for AVX2 (one instruction per four doubles) and for the
-// baseline, and the loader picks the clone the CPU supports. No FMA in either clone, so both compute
-// the same bits.
-#if defined(__x86_64__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
-#define RGBD_PT_CLONE_FOR_AVX2 __attribute__((target_clones("avx2", "default")))
-#endif
-#endif
-#ifndef RGBD_PT_CLONE_FOR_AVX2
-#define RGBD_PT_CLONE_FOR_AVX2
+// On x86-64 the update is compiled twice, with AVX2 (four doubles per instruction) and for the
+// baseline (SSE2: two), and run in the widest form the CPU supports. No FMA in either, so both
+// compute the same bits.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define RGBD_PT_AVX2_PATH 1
 #endif
 
-// Every helper that takes or returns 32-byte vectors is always inlined (also at -O0): compiled once
-// for the baseline, it would pass them in memory where the AVX2 clone expects registers. So GCC's
-// warning about that ABI difference concerns none of them. (Vector parameters are passed by
-// reference: GCC's note on their ABI is not silenced by the pragma.)
+// Every helper that takes or returns vectors is always inlined (also at -O0): compiled once for the
+// baseline, a helper would pass 32-byte vectors in memory where the AVX2 code expects registers.
+// So GCC's warning about that ABI difference concerns none of them. (Vector parameters are passed
+// by reference: GCC's note on their ABI is not silenced by the pragma.)
 #define RGBD_PT_VECTOR_HELPER __attribute__((always_inline)) inline
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -44,47 +40,74 @@ constexpr double kMaxSeriesChange = 0.05;
 // Importance stays bounded on long runs of hard samples.
 constexpr double kMaxImportance = 1e3;
 
-// Four doubles at a time, with GCC / Clang vector extensions: the same IEEE operations per lane as
-// scalar code, so the results are bit for bit those of a plain loop. The compiler lowers them to two
-// SSE2 (or NEON) operations, or to one AVX2 operation in update()'s AVX2 clone (below).
+// Two or four doubles at a time, with GCC / Clang vector extensions: the same IEEE operations per
+// lane as scalar code, so the results are bit for bit those of a plain loop, whichever the width.
+// Double2 is one SSE2 (or NEON) register; Double4 one AVX2 register, used only in AVX2 code (without
+// AVX2 the compiler would emulate it through memory).
+typedef double Double2 __attribute__((vector_size(16)));
 typedef double Double4 __attribute__((vector_size(32)));
-typedef long long Mask4 __attribute__((vector_size(32)));
-typedef long long Mask2 __attribute__((vector_size(16)));
+template <class Vector>
+using MaskOf = decltype(Vector{} < Vector{});  // 64-bit integer lanes, all bits set where true
+typedef MaskOf<Double2> Mask2;
+typedef MaskOf<Double4> Mask4;
 constexpr long long kEligible = -1;  // all bits set, as a vector comparison's "true"
+template <class Vector>
+constexpr size_t kLanes = sizeof(Vector) / sizeof(double);
 
-// Unaligned views of four doubles / four masks in memory (accesses as typed as the arrays themselves,
-// so the compiler knows they do not alias other members).
-typedef double UnalignedDouble4 __attribute__((vector_size(32), aligned(8)));
-typedef long long UnalignedMask4 __attribute__((vector_size(32), aligned(8)));
+// x in every lane (x - 0 is x for every x, -0 and NaN included, so the compiler drops the subtraction).
+template <class Vector>
+RGBD_PT_VECTOR_HELPER Vector broadcast(double x)
+{
+  return x - Vector{};
+}
 
-RGBD_PT_VECTOR_HELPER Double4 broadcast(double x)
+// Unaligned views of vectors in the double arrays, as typed as the arrays themselves (so the compiler
+// knows that stores through them change no pointer or size); masks are copied (memcpy: one move).
+template <class Vector>
+struct UnalignedOf;
+template <>
+struct UnalignedOf<Double2>
 {
-  return Double4{x, x, x, x};
+  typedef double Type __attribute__((vector_size(16), aligned(8)));
+};
+template <>
+struct UnalignedOf<Double4>
+{
+  typedef double Type __attribute__((vector_size(32), aligned(8)));
+};
+
+template <class Vector>
+RGBD_PT_VECTOR_HELPER Vector load(const double* p)
+{
+  return *reinterpret_cast<const typename UnalignedOf<Vector>::Type*>(p);
 }
-RGBD_PT_VECTOR_HELPER Double4 load4(const double* p)
+template <class Vector>
+RGBD_PT_VECTOR_HELPER void store(double* p, const Vector& v)
 {
-  return *reinterpret_cast<const UnalignedDouble4*>(p);
+  *reinterpret_cast<typename UnalignedOf<Vector>::Type*>(p) = v;
 }
-RGBD_PT_VECTOR_HELPER void store4(double* p, const Double4& v)
+template <class Vector>
+RGBD_PT_VECTOR_HELPER MaskOf<Vector> loadMask(const long long* p)
 {
-  *reinterpret_cast<UnalignedDouble4*>(p) = v;
+  MaskOf<Vector> v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
 }
-RGBD_PT_VECTOR_HELPER Mask4 loadMask4(const long long* p)
+template <class Mask>
+RGBD_PT_VECTOR_HELPER void storeMask(long long* p, const Mask& v)
 {
-  return *reinterpret_cast<const UnalignedMask4*>(p);
-}
-RGBD_PT_VECTOR_HELPER void storeMask4(long long* p, const Mask4& v)
-{
-  *reinterpret_cast<UnalignedMask4*>(p) = v;
+  std::memcpy(p, &v, sizeof v);
 }
 
 // Per lane: mask ? a : b.
-RGBD_PT_VECTOR_HELPER Double4 select(const Mask4& mask, const Double4& a, const Double4& b)
+template <class Vector>
+RGBD_PT_VECTOR_HELPER Vector select(const MaskOf<Vector>& mask, const Vector& a, const Vector& b)
 {
-  return reinterpret_cast<Double4>((reinterpret_cast<Mask4>(a) & mask) | (reinterpret_cast<Mask4>(b) & ~mask));
+  typedef MaskOf<Vector> Mask;
+  return reinterpret_cast<Vector>((reinterpret_cast<Mask>(a) & mask) | (reinterpret_cast<Mask>(b) & ~mask));
 }
 
-// Log of a Gaussian density (for double or Double4).
+// Log of a Gaussian density (for double or a vector).
 template <class T>
 RGBD_PT_VECTOR_HELPER T gaussianLogDensity(const T& value, const T& mean, const T& variance, const T& log_variance)
 {
@@ -92,29 +115,33 @@ RGBD_PT_VECTOR_HELPER T gaussianLogDensity(const T& value, const T& mean, const 
   return -0.5 * (d * d / variance + log_variance + kLogTwoPi);
 }
 
-// Raw pointers to one class's Gaussian columns: update()'s stores through them then cannot be taken
-// to change the vectors themselves.
+RGBD_PT_VECTOR_HELPER bool anyLane(const Mask2& mask)
+{
+#ifdef __SSE2__
+  return _mm_movemask_pd(reinterpret_cast<__m128d>(mask)) != 0;
+#else
+  return (mask[0] | mask[1]) != 0;
+#endif
+}
+RGBD_PT_VECTOR_HELPER bool anyLane(const Mask4& mask)
+{
+  return anyLane(Mask2{mask[0], mask[1]} | Mask2{mask[2], mask[3]});
+}
+
+// Raw pointers to one class's Gaussian columns.
 struct ColumnPointers
 {
   double *mean, *variance, *log_variance, *count;
 };
 
-// Log density of four members' feature values under their Gaussians of one class (the block of
-// members m to m + 3); uniform for a member with no sample of the class yet.
-RGBD_PT_VECTOR_HELPER Double4 classLogDensity(const ColumnPointers& g, size_t m, const Double4& value)
+// Log density of the feature values of the members m, m + 1, ... under their Gaussians of one class;
+// uniform for a member with no sample of the class yet.
+template <class Vector>
+RGBD_PT_VECTOR_HELPER Vector classLogDensity(const ColumnPointers& g, size_t m, const Vector& value)
 {
-  return select(load4(g.count + m) == broadcast(0.0), broadcast(kLogUniformDensity),
-                gaussianLogDensity(value, load4(g.mean + m), load4(g.variance + m), load4(g.log_variance + m)));
-}
-
-RGBD_PT_VECTOR_HELPER bool anyLane(const Mask4& mask)
-{
-  const Mask2 either_half = Mask2{mask[0], mask[1]} | Mask2{mask[2], mask[3]};
-#ifdef __SSE2__
-  return _mm_movemask_pd(reinterpret_cast<__m128d>(either_half)) != 0;
-#else
-  return (either_half[0] | either_half[1]) != 0;
-#endif
+  return select(load<Vector>(g.count + m) == broadcast<Vector>(0.0), broadcast<Vector>(kLogUniformDensity),
+                gaussianLogDensity(value, load<Vector>(g.mean + m), load<Vector>(g.variance + m),
+                                   load<Vector>(g.log_variance + m)));
 }
 
 // One selector's pass over the pool (`size` members, a multiple of 4): counts the sample, weighing
@@ -123,26 +150,39 @@ RGBD_PT_VECTOR_HELPER bool anyLane(const Mask4& mask)
 // strictly lower (kLowest) or higher than the taken one's, errors compared as cross products.
 // best_wrong / best_total start as the error to beat and end as the chosen member's; -1 when none
 // beats it. Blocks of four members of which none beats the current choice (most of them) cost one
-// vector comparison; lambda * 1 and lambda * 0 are exact, so a count grows by lambda or stays as it is.
-// Always inlined, so that it is compiled for AVX2 inside update()'s AVX2 clone.
-template <bool kLowest>
+// test; lambda * 1 and lambda * 0 are exact, so a count grows by lambda or stays as it is.
+// countAndScan's counting of one vector of members from m on, and which of them beat the choice
+// (best_wrong / best_total) so far.
+template <bool kLowest, class Vector>
+RGBD_PT_VECTOR_HELPER MaskOf<Vector> countAndCompare(double* correct, double* wrong, const double* hit,
+                                                     const double* miss, const Vector& lambdas,
+                                                     const long long* eligible, size_t m, const Vector& best_wrong,
+                                                     const Vector& best_total)
+{
+  const Vector c = load<Vector>(correct + m) + lambdas * load<Vector>(hit + m);
+  const Vector w = load<Vector>(wrong + m) + lambdas * load<Vector>(miss + m);
+  store(correct + m, c);
+  store(wrong + m, w);
+  const Vector t = c + w;
+  return (kLowest ? w * best_total < best_wrong * t : w * best_total > best_wrong * t) & loadMask<Vector>(eligible + m);
+}
+
+template <bool kLowest, class Vector>
 RGBD_PT_VECTOR_HELPER int countAndScan(double* correct, double* wrong, const double* hit, const double* miss,
                                        double lambda, const long long* eligible, size_t size, double& best_wrong,
                                        double& best_total)
 {
-  const Double4 lambda4 = broadcast(lambda);
+  typedef MaskOf<Vector> Mask;
+  const Vector lambdas = broadcast<Vector>(lambda);
   int best = -1;
-  Double4 block_best_wrong = broadcast(best_wrong), block_best_total = broadcast(best_total);
+  Vector block_best_wrong = broadcast<Vector>(best_wrong), block_best_total = broadcast<Vector>(best_total);
   for (size_t m = 0; m < size; m += 4)
   {
-    const Double4 c = load4(correct + m) + lambda4 * load4(hit + m);
-    const Double4 w = load4(wrong + m) + lambda4 * load4(miss + m);
-    store4(correct + m, c);
-    store4(wrong + m, w);
-    const Double4 t = c + w;
-    const Mask4 beats_block =
-        (kLowest ? w * block_best_total < block_best_wrong * t : w * block_best_total > block_best_wrong * t) &
-        loadMask4(eligible + m);
+    Mask beats_block =
+        countAndCompare<kLowest>(correct, wrong, hit, miss, lambdas, eligible, m, block_best_wrong, block_best_total);
+    if (kLanes<Vector> == 2)
+      beats_block |= countAndCompare<kLowest>(correct, wrong, hit, miss, lambdas, eligible, m + 2, block_best_wrong,
+                                              block_best_total);
     if (!anyLane(beats_block))
       continue;
     for (size_t k = m; k < m + 4; ++k)  // in index order, each member against the choice so far
@@ -154,10 +194,128 @@ RGBD_PT_VECTOR_HELPER int countAndScan(double* correct, double* wrong, const dou
       best_wrong = beats ? w : best_wrong;
       best_total = beats ? t : best_total;
     }
-    block_best_wrong = broadcast(best_wrong);
-    block_best_total = broadcast(best_total);
+    block_best_wrong = broadcast<Vector>(best_wrong);
+    block_best_total = broadcast<Vector>(best_total);
   }
   return best;
+}
+
+// What an update works on: the classifier's arrays, as raw pointers (the loops' stores through
+// them then cannot be taken to change the vectors themselves).
+struct PoolArrays
+{
+  size_t padded_size, selectors;
+  const double* value;  // each member's feature value on the sample
+  const long long* in_pool;
+  ColumnPointers positives, negatives;
+  double *age, *hit, *miss, *correct, *wrong;
+  long long* eligible;
+  int* selected;
+  double* error;
+  double min_learning_rate, min_variance;
+};
+
+// The update (online_adaboost.h), Vector's lanes at a time; returns the member to replace, or -1.
+template <class Vector>
+RGBD_PT_VECTOR_HELPER int learnSample(const PoolArrays& pool, bool positive, double importance)
+{
+  typedef MaskOf<Vector> Mask;
+  constexpr size_t kWidth = kLanes<Vector>;
+  // Every member scores the sample (before learning from it), then its Gaussian of the sample's class
+  // learns it.
+  const Vector one = broadcast<Vector>(1.0), zero = broadcast<Vector>(0.0);
+  const Vector min_rate = broadcast<Vector>(pool.min_learning_rate);
+  const Vector min_variance = broadcast<Vector>(pool.min_variance);
+  const Vector max_series_change = broadcast<Vector>(kMaxSeriesChange);
+  const ColumnPointers& learner = positive ? pool.positives : pool.negatives;
+  for (size_t m = 0; m < pool.padded_size; m += kWidth)
+  {
+    const Vector value = load<Vector>(pool.value + m);
+    const Mask says_positive = classLogDensity(pool.positives, m, value) >= classLogDensity(pool.negatives, m, value);
+    const Mask real = loadMask<Vector>(pool.in_pool + m);
+    const Mask right = (positive ? says_positive : ~says_positive) & real;
+    store(pool.hit + m, select(right, one, zero));
+    store(pool.miss + m, select(real & ~right, one, zero));
+    store(pool.age + m, load<Vector>(pool.age + m) + one);
+
+    // Running mean and variance with rate max(1 / count, min_learning_rate). The first sample needs
+    // no case of its own: mean and variance are still 0, so rate 1 sets the mean to the sample and the
+    // variance to the floor exactly, and the relative change is infinite (std::log below).
+    const Vector count = load<Vector>(learner.count + m) + one;
+    const Vector inverse_count = one / count;
+    const Vector rate = select(inverse_count < min_rate, min_rate, inverse_count);
+    const Vector mean = load<Vector>(learner.mean + m), previous = load<Vector>(learner.variance + m);
+    const Vector d = value - mean;
+    Vector variance = (one - rate) * (previous + rate * d * d);
+    variance = select(variance < min_variance, min_variance, variance);
+    // Most updates change the variance by a few percent: a second-order series of the log is then
+    // accurate to 1e-4 and far cheaper than std::log, which would dominate the update.
+    const Vector relative = (variance - previous) / previous;
+    const Mask series = (relative < max_series_change) & (relative > -max_series_change);
+    store(learner.count + m, count);
+    store(learner.mean + m, mean + rate * d);
+    store(learner.variance + m, variance);
+    store(learner.log_variance + m, load<Vector>(learner.log_variance + m) + (relative - 0.5 * relative * relative));
+    const Mask needs_log = ~series & real;
+    if (anyLane(needs_log))
+      for (size_t k = m; k < m + kWidth; ++k)
+        if (needs_log[k - m])
+          learner.log_variance[k] = std::log(learner.variance[k]);
+  }
+
+  double lambda = std::min(std::max(importance, 1e-6), kMaxImportance);
+  std::copy(pool.in_pool, pool.in_pool + pool.padded_size, pool.eligible);
+  for (size_t n = 0; n < pool.selectors; ++n)
+  {
+    double* correct = pool.correct + n * pool.padded_size;
+    double* wrong = pool.wrong + n * pool.padded_size;
+    // Lowest error among the untaken; any total (>= 2) beats the start.
+    double best_wrong = 1.0, best_total = 0.0;
+    int best = countAndScan<true, Vector>(correct, wrong, pool.hit, pool.miss, lambda, pool.eligible, pool.padded_size,
+                                          best_wrong, best_total);
+    if (best < 0)  // only with a NaN importance: the first untaken, as a plain scan would choose
+    {
+      best = static_cast<int>(std::find(pool.eligible, pool.eligible + pool.padded_size, kEligible) - pool.eligible);
+      best_wrong = wrong[best];
+      best_total = correct[best] + wrong[best];
+    }
+    pool.eligible[best] = 0;
+    pool.selected[n] = best;
+    // The weight alpha is only needed by margin(), so it is computed there: a track learns ~10
+    // samples a frame but is scored against one or two detections, and a std::log per selector per
+    // update was 6 % of the update's instructions.
+    const double error = std::min(std::max(best_wrong / best_total, kMinError), 1.0 - kMinError);
+    pool.error[n] = error;
+    lambda *= pool.hit[best] != 0.0 ? 1.0 / (2.0 * (1.0 - error)) : 1.0 / (2.0 * error);
+    lambda = std::min(lambda, kMaxImportance);
+  }
+
+  // The worst unselected pool member is replaced when it is worse than chance, by its error in the
+  // first selector (which sees the samples with their plain importance, not boosted).
+  const Vector min_age = broadcast<Vector>(kMinAgeToReplace);
+  for (size_t m = 0; m < pool.padded_size; m += kWidth)
+    storeMask(pool.eligible + m, loadMask<Vector>(pool.eligible + m) & (load<Vector>(pool.age + m) >= min_age));
+  double worst_wrong = 1.0, worst_total = 2.0;  // error 0.5
+  return countAndScan<false, Vector>(pool.correct, pool.wrong, pool.hit, pool.miss, 0.0, pool.eligible,
+                                     pool.padded_size, worst_wrong, worst_total);
+}
+
+#ifdef RGBD_PT_AVX2_PATH
+__attribute__((target("avx2"))) int learnSampleAvx2(const PoolArrays& pool, bool positive, double importance)
+{
+  return learnSample<Double4>(pool, positive, importance);
+}
+#endif
+
+// learnSample in the widest vectors the CPU has.
+int learnSampleWidest(const PoolArrays& pool, bool positive, double importance)
+{
+#ifdef RGBD_PT_AVX2_PATH
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  if (has_avx2)
+    return learnSampleAvx2(pool, positive, importance);
+#endif
+  return learnSample<Double2>(pool, positive, importance);
 }
 
 // A selector's weight alpha = 0.5 ln((1 - e) / e) from its clamped error e; 0 at or above chance.
@@ -335,99 +493,21 @@ int OnlineAdaBoost::randomUnusedFeature()
   }
 }
 
-RGBD_PT_CLONE_FOR_AVX2
 void OnlineAdaBoost::update(const float* features, bool positive, double importance)
 {
   if (pool_size_ == 0 || !features)
     return;
-  // Every member scores the sample (before learning from it), then its Gaussian of the sample's class
-  // learns it: four members at a time, the lanes computing what the scalar formulas would.
   for (size_t m = 0; m < pool_size_; ++m)
     value_[m] = features[feature_[m]];
-  const Double4 one = broadcast(1.0), zero = broadcast(0.0);
-  const Double4 min_rate = broadcast(params_.min_learning_rate);
-  const Double4 min_variance = broadcast(min_variance_);
-  const Double4 max_series_change = broadcast(kMaxSeriesChange);
   auto columns = [](GaussianColumns& g) {
     return ColumnPointers{g.mean.data(), g.variance.data(), g.log_variance.data(), g.count.data()};
   };
-  const ColumnPointers positives = columns(positive_), negatives = columns(negative_);
-  const ColumnPointers learner = positive ? positives : negatives;
-  const double* values = value_.data();
-  const long long* in_pool = in_pool_.data();
-  double* hit = hit_.data();
-  double* miss = miss_.data();
-  double* age = age_.data();
-  for (size_t m = 0; m < padded_pool_size_; m += 4)
-  {
-    const Double4 value = load4(values + m);
-    const Mask4 says_positive = classLogDensity(positives, m, value) >= classLogDensity(negatives, m, value);
-    const Mask4 real = loadMask4(in_pool + m);
-    const Mask4 right = (positive ? says_positive : ~says_positive) & real;
-    store4(hit + m, select(right, one, zero));
-    store4(miss + m, select(real & ~right, one, zero));
-    store4(age + m, load4(age + m) + one);
-
-    // Running mean and variance with rate max(1 / count, min_learning_rate). The first sample needs
-    // no case of its own: mean and variance are still 0, so rate 1 sets the mean to the sample and the
-    // variance to the floor exactly, and the relative change is infinite (std::log below).
-    const Double4 count = load4(learner.count + m) + one;
-    const Double4 inverse_count = one / count;
-    const Double4 rate = select(inverse_count < min_rate, min_rate, inverse_count);
-    const Double4 mean = load4(learner.mean + m), previous = load4(learner.variance + m);
-    const Double4 d = value - mean;
-    Double4 variance = (one - rate) * (previous + rate * d * d);
-    variance = select(variance < min_variance, min_variance, variance);
-    // Most updates change the variance by a few percent: a second-order series of the log is then
-    // accurate to 1e-4 and far cheaper than std::log, which would dominate the update.
-    const Double4 relative = (variance - previous) / previous;
-    const Mask4 series = (relative < max_series_change) & (relative > -max_series_change);
-    store4(learner.count + m, count);
-    store4(learner.mean + m, mean + rate * d);
-    store4(learner.variance + m, variance);
-    store4(learner.log_variance + m, load4(learner.log_variance + m) + (relative - 0.5 * relative * relative));
-    const Mask4 needs_log = ~series & real;
-    if (anyLane(needs_log))
-      for (size_t k = m; k < m + 4; ++k)
-        if (needs_log[k - m])
-          learner.log_variance[k] = std::log(learner.variance[k]);
-  }
-
-  double lambda = std::min(std::max(importance, 1e-6), kMaxImportance);
-  std::copy(in_pool_.begin(), in_pool_.end(), eligible_.begin());
-  for (size_t n = 0; n < selected_.size(); ++n)
-  {
-    double* correct = &correct_[n * padded_pool_size_];
-    double* wrong = &wrong_[n * padded_pool_size_];
-    // Lowest error among the untaken; any total (>= 2) beats the start.
-    double best_wrong = 1.0, best_total = 0.0;
-    int best = countAndScan<true>(correct, wrong, hit_.data(), miss_.data(), lambda, eligible_.data(),
-                                  padded_pool_size_, best_wrong, best_total);
-    if (best < 0)  // only with a NaN importance: the first untaken, as a plain scan would choose
-    {
-      best = static_cast<int>(std::find(eligible_.begin(), eligible_.end(), kEligible) - eligible_.begin());
-      best_wrong = wrong[best];
-      best_total = correct[best] + wrong[best];
-    }
-    eligible_[best] = 0;
-    selected_[n] = best;
-    // The weight alpha is only needed by margin(), so it is computed there: a track learns ~10
-    // samples a frame but is scored against one or two detections, and a std::log per selector per
-    // update was 6 % of the update's instructions.
-    const double error = std::min(std::max(best_wrong / best_total, kMinError), 1.0 - kMinError);
-    error_[n] = error;
-    lambda *= hit_[best] != 0.0 ? 1.0 / (2.0 * (1.0 - error)) : 1.0 / (2.0 * error);
-    lambda = std::min(lambda, kMaxImportance);
-  }
-
-  // Replace the worst unselected pool member when it is worse than chance, by its error in the first
-  // selector (which sees the samples with their plain importance, not boosted).
-  const Double4 min_age = broadcast(kMinAgeToReplace);
-  for (size_t m = 0; m < padded_pool_size_; m += 4)
-    storeMask4(&eligible_[m], loadMask4(&eligible_[m]) & (load4(&age_[m]) >= min_age));
-  double worst_wrong = 1.0, worst_total = 2.0;  // error 0.5
-  const int worst = countAndScan<false>(correct_.data(), wrong_.data(), hit_.data(), miss_.data(), 0.0,
-                                        eligible_.data(), padded_pool_size_, worst_wrong, worst_total);
+  const PoolArrays pool{
+      padded_pool_size_,  selected_.size(), value_.data(),    in_pool_.data(), columns(positive_),
+      columns(negative_), age_.data(),      hit_.data(),      miss_.data(),    correct_.data(),
+      wrong_.data(),      eligible_.data(), selected_.data(), error_.data(),   params_.min_learning_rate,
+      min_variance_};
+  const int worst = learnSampleWidest(pool, positive, importance);
   if (worst >= 0)
     resetWeakClassifier(worst, randomUnusedFeature());
   ++samples_;
