@@ -311,7 +311,12 @@ __attribute__((target("avx2"))) int learnSampleAvx2(const PoolArrays& pool, bool
 int learnSampleWidest(const PoolArrays& pool, bool positive, double importance)
 {
 #ifdef RGBD_PT_AVX2_PATH
-  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  // (__builtin_cpu_init: in case the first update runs in a static constructor, before libgcc's.)
+  static const bool has_avx2 = []
+  {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
   if (has_avx2)
     return learnSampleAvx2(pool, positive, importance);
 #endif
