@@ -1,6 +1,7 @@
 #include "rgbd_people_tracking/tracking/online_adaboost.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -307,8 +308,7 @@ __attribute__((target("avx2"))) int learnSampleAvx2(const PoolArrays& pool, bool
 }
 #endif
 
-// learnSample in the widest vectors the CPU has.
-int learnSampleWidest(const PoolArrays& pool, bool positive, double importance)
+bool cpuHasAvx2()
 {
 #ifdef RGBD_PT_AVX2_PATH
   // (__builtin_cpu_init: in case the first update runs in a static constructor, before libgcc's.)
@@ -317,7 +317,19 @@ int learnSampleWidest(const PoolArrays& pool, bool positive, double importance)
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx2") != 0;
   }();
-  if (has_avx2)
+  return has_avx2;
+#else
+  return false;
+#endif
+}
+
+std::atomic<bool> wide_vectors_allowed{true};  // OnlineAdaBoost::allowWideVectors
+
+// learnSample in the widest vectors the CPU has (and the tests allow).
+int learnSampleWidest(const PoolArrays& pool, bool positive, double importance)
+{
+#ifdef RGBD_PT_AVX2_PATH
+  if (cpuHasAvx2() && wide_vectors_allowed.load(std::memory_order_relaxed))
     return learnSampleAvx2(pool, positive, importance);
 #endif
   return learnSample<Double2>(pool, positive, importance);
@@ -555,6 +567,12 @@ double OnlineAdaBoost::logProbability(const float* features) const
 {
   const double x = 2.0 * margin(features);
   return x > 0.0 ? -std::log1p(std::exp(-x)) : x - std::log1p(std::exp(x));
+}
+
+bool OnlineAdaBoost::allowWideVectors(bool allow)
+{
+  wide_vectors_allowed = allow;
+  return cpuHasAvx2();
 }
 
 int OnlineAdaBoost::featureOfSelector(int selector) const

@@ -92,6 +92,11 @@ public:
   int samples() const { return samples_; }
   int featureOfSelector(int selector) const;  // bank index, -1 when not selected yet
 
+  // update() runs in AVX2 registers (four doubles) when the CPU has them, else in SSE2 / NEON ones
+  // (two), with the same results. For tests comparing the two, for every classifier: false forces
+  // the narrow code. Returns whether the wide code exists on this CPU.
+  static bool allowWideVectors(bool allow);
+
 private:
   // Running Gaussian estimates of one class (positives or negatives) for every pool member, one
   // column each over the padded pool, so that update() runs over four members at a time. A member

@@ -147,6 +147,59 @@ TEST(OnlineAdaBoost, SmallPoolsAndBanksAreClamped)
   EXPECT_EQ(classifier.featureOfSelector(8), -1);
 }
 
+// Margins and chosen features of classifiers of several pool sizes (one not a multiple of the
+// vector width) trained on a stream of five people, each person in turn the positive.
+std::vector<double> trainingTrace(int weak_classifiers, int selectors)
+{
+  std::mt19937 random(11);
+  const Eigen::Vector3d clothes[5][2] = {
+      {kRed, kBlue}, {kGreen, kDark}, {kBlue, kBlue}, {kDark, kRed}, {kGreen, kGreen}};
+  const HistogramFeatureBank bank(kBins * kBins * kBins, 200, 5);
+  OnlineAdaBoostParams params;
+  params.weak_classifiers = weak_classifiers;
+  params.selectors = selectors;
+  OnlineAdaBoost classifier(bank.size(), params, 9);
+  std::vector<double> trace;
+  std::vector<float> features;
+  for (int frame = 0; frame < 60; ++frame)
+    for (int person = 0; person < 5; ++person)
+    {
+      if (!bank.compute(personHistogram(random, clothes[person][0], clothes[person][1]), features))
+        ADD_FAILURE() << "feature bank refused a person's histogram";
+      const bool positive = person == frame % 5;
+      classifier.update(features.data(), positive, positive ? 4.0 : 1.0);
+      trace.push_back(classifier.margin(features.data()));
+      trace.push_back(classifier.confidence(features.data()));
+    }
+  for (int n = 0; n < selectors; ++n)
+    trace.push_back(classifier.featureOfSelector(n));
+  return trace;
+}
+
+// Tracks must not depend on the CPU: the AVX2 and the SSE2 / NEON code compute the same bits.
+TEST(OnlineAdaBoost, WideAndNarrowVectorCodeGiveTheSameClassifier)
+{
+  if (!OnlineAdaBoost::allowWideVectors(true))
+    GTEST_SKIP() << "this CPU has no AVX2: update() has only one code path here";
+  struct RestoreWideVectors
+  {
+    ~RestoreWideVectors() { OnlineAdaBoost::allowWideVectors(true); }
+  } restore;
+  const int sizes[][2] = {{50, 10}, {13, 5}, {200, 30}};
+  for (const auto& size : sizes)
+  {
+    OnlineAdaBoost::allowWideVectors(true);
+    const std::vector<double> wide = trainingTrace(size[0], size[1]);
+    OnlineAdaBoost::allowWideVectors(false);
+    const std::vector<double> narrow = trainingTrace(size[0], size[1]);
+    ASSERT_EQ(wide.size(), narrow.size());
+    size_t differences = 0;
+    for (size_t i = 0; i < wide.size(); ++i)
+      differences += !(wide[i] == narrow[i]);
+    EXPECT_EQ(differences, 0u) << "pool " << size[0] << ", " << size[1] << " selectors";
+  }
+}
+
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
