@@ -1,10 +1,28 @@
 #include "rgbd_people_tracking/tracking/online_adaboost.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 
 #ifdef __SSE2__
 #include <emmintrin.h>
+#endif
+
+// On x86-64 the update is compiled twice, with AVX2 (four doubles per instruction) and for the
+// baseline (SSE2: two), and run in the widest form the CPU supports. No FMA in either, so both
+// compute the same bits.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define RGBD_PT_AVX2_PATH 1
+#endif
+
+// Every helper that takes or returns vectors is always inlined (also at -O0): compiled once for the
+// baseline, a helper would pass 32-byte vectors in memory where the AVX2 code expects registers.
+// So GCC's warning about that ABI difference concerns none of them. (Vector parameters are passed
+// by reference: GCC's note on their ABI is not silenced by the pragma.)
+#define RGBD_PT_VECTOR_HELPER __attribute__((always_inline)) inline
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
 #endif
 
 namespace rgbd_people_tracking
@@ -23,55 +41,108 @@ constexpr double kMaxSeriesChange = 0.05;
 // Importance stays bounded on long runs of hard samples.
 constexpr double kMaxImportance = 1e3;
 
-// Two doubles at a time (SSE2, NEON), with GCC / Clang vector extensions: the same IEEE operations
-// per lane as scalar code, so the results are bit for bit those of a plain loop.
+// Two or four doubles at a time, with GCC / Clang vector extensions: the same IEEE operations per
+// lane as scalar code, so the results are bit for bit those of a plain loop, whichever the width.
+// Double2 is one SSE2 (or NEON) register; Double4 one AVX2 register, used only in AVX2 code (without
+// AVX2 the compiler would emulate it through memory).
 typedef double Double2 __attribute__((vector_size(16)));
-typedef long long Mask2 __attribute__((vector_size(16)));
+typedef double Double4 __attribute__((vector_size(32)));
+template <class Vector>
+using MaskOf = decltype(Vector{} < Vector{});  // 64-bit integer lanes, all bits set where true
+typedef MaskOf<Double2> Mask2;
+typedef MaskOf<Double4> Mask4;
 constexpr long long kEligible = -1;  // all bits set, as a vector comparison's "true"
+template <class Vector>
+constexpr size_t kLanes = sizeof(Vector) / sizeof(double);
 
-// Unaligned views of two doubles / two masks in memory (accesses as typed as the arrays themselves,
-// so the compiler knows they do not alias other members).
-typedef double UnalignedDouble2 __attribute__((vector_size(16), aligned(8)));
-typedef long long UnalignedMask2 __attribute__((vector_size(16), aligned(8)));
+// x in every lane (x - 0 is x for every x, -0 and NaN included, so the compiler drops the subtraction).
+template <class Vector>
+RGBD_PT_VECTOR_HELPER Vector broadcast(double x)
+{
+  return x - Vector{};
+}
 
-Double2 load2(const double* p)
+// Unaligned views of vectors in the double arrays, as typed as the arrays themselves (so the compiler
+// knows that stores through them change no pointer or size); masks are copied (memcpy: one move).
+template <class Vector>
+struct UnalignedOf;
+template <>
+struct UnalignedOf<Double2>
 {
-  return *reinterpret_cast<const UnalignedDouble2*>(p);
+  typedef double Type __attribute__((vector_size(16), aligned(8)));
+};
+template <>
+struct UnalignedOf<Double4>
+{
+  typedef double Type __attribute__((vector_size(32), aligned(8)));
+};
+
+template <class Vector>
+RGBD_PT_VECTOR_HELPER Vector load(const double* p)
+{
+  return *reinterpret_cast<const typename UnalignedOf<Vector>::Type*>(p);
 }
-void store2(double* p, Double2 v)
+template <class Vector>
+RGBD_PT_VECTOR_HELPER void store(double* p, const Vector& v)
 {
-  *reinterpret_cast<UnalignedDouble2*>(p) = v;
+  *reinterpret_cast<typename UnalignedOf<Vector>::Type*>(p) = v;
 }
-Mask2 loadMask2(const long long* p)
+template <class Vector>
+RGBD_PT_VECTOR_HELPER MaskOf<Vector> loadMask(const long long* p)
 {
-  return *reinterpret_cast<const UnalignedMask2*>(p);
+  MaskOf<Vector> v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
 }
-void storeMask2(long long* p, Mask2 v)
+template <class Mask>
+RGBD_PT_VECTOR_HELPER void storeMask(long long* p, const Mask& v)
 {
-  *reinterpret_cast<UnalignedMask2*>(p) = v;
+  std::memcpy(p, &v, sizeof v);
 }
 
 // Per lane: mask ? a : b.
-Double2 select(Mask2 mask, Double2 a, Double2 b)
+template <class Vector>
+RGBD_PT_VECTOR_HELPER Vector select(const MaskOf<Vector>& mask, const Vector& a, const Vector& b)
 {
-  return reinterpret_cast<Double2>((reinterpret_cast<Mask2>(a) & mask) | (reinterpret_cast<Mask2>(b) & ~mask));
+  typedef MaskOf<Vector> Mask;
+  return reinterpret_cast<Vector>((reinterpret_cast<Mask>(a) & mask) | (reinterpret_cast<Mask>(b) & ~mask));
 }
 
-// Log of a Gaussian density (for double or Double2).
+// Log of a Gaussian density (for double or a vector).
 template <class T>
-T gaussianLogDensity(T value, T mean, T variance, T log_variance)
+RGBD_PT_VECTOR_HELPER T gaussianLogDensity(const T& value, const T& mean, const T& variance, const T& log_variance)
 {
   const T d = value - mean;
   return -0.5 * (d * d / variance + log_variance + kLogTwoPi);
 }
 
-bool anyLane(Mask2 mask)
+RGBD_PT_VECTOR_HELPER bool anyLane(const Mask2& mask)
 {
 #ifdef __SSE2__
   return _mm_movemask_pd(reinterpret_cast<__m128d>(mask)) != 0;
 #else
   return (mask[0] | mask[1]) != 0;
 #endif
+}
+RGBD_PT_VECTOR_HELPER bool anyLane(const Mask4& mask)
+{
+  return anyLane(Mask2{mask[0], mask[1]} | Mask2{mask[2], mask[3]});
+}
+
+// Raw pointers to one class's Gaussian columns.
+struct ColumnPointers
+{
+  double *mean, *variance, *log_variance, *count;
+};
+
+// Log density of the feature values of the members m, m + 1, ... under their Gaussians of one class;
+// uniform for a member with no sample of the class yet.
+template <class Vector>
+RGBD_PT_VECTOR_HELPER Vector classLogDensity(const ColumnPointers& g, size_t m, const Vector& value)
+{
+  return select(load<Vector>(g.count + m) == broadcast<Vector>(0.0), broadcast<Vector>(kLogUniformDensity),
+                gaussianLogDensity(value, load<Vector>(g.mean + m), load<Vector>(g.variance + m),
+                                   load<Vector>(g.log_variance + m)));
 }
 
 // One selector's pass over the pool (`size` members, a multiple of 4): counts the sample, weighing
@@ -80,29 +151,42 @@ bool anyLane(Mask2 mask)
 // strictly lower (kLowest) or higher than the taken one's, errors compared as cross products.
 // best_wrong / best_total start as the error to beat and end as the chosen member's; -1 when none
 // beats it. Blocks of four members of which none beats the current choice (most of them) cost one
-// vector comparison; lambda * 1 and lambda * 0 are exact, so a count grows by lambda or stays as it is.
-template <bool kLowest>
-int countAndScan(double* correct, double* wrong, const double* hit, const double* miss, double lambda,
-                 const long long* eligible, size_t size, double& best_wrong, double& best_total)
+// test; lambda * 1 and lambda * 0 are exact, so a count grows by lambda or stays as it is.
+// countAndScan's counting of one vector of members from m on, and which of them beat the choice
+// (best_wrong / best_total) so far.
+template <bool kLowest, class Vector>
+RGBD_PT_VECTOR_HELPER MaskOf<Vector> countAndCompare(double* correct, double* wrong, const double* hit,
+                                                     const double* miss, const Vector& lambdas,
+                                                     const long long* eligible, size_t m, const Vector& best_wrong,
+                                                     const Vector& best_total)
 {
-  const Double2 lambda2 = {lambda, lambda};
+  const Vector c = load<Vector>(correct + m) + lambdas * load<Vector>(hit + m);
+  const Vector w = load<Vector>(wrong + m) + lambdas * load<Vector>(miss + m);
+  store(correct + m, c);
+  store(wrong + m, w);
+  const Vector t = c + w;
+  return (kLowest ? w * best_total < best_wrong * t : w * best_total > best_wrong * t) & loadMask<Vector>(eligible + m);
+}
+
+template <bool kLowest, class Vector>
+RGBD_PT_VECTOR_HELPER int countAndScan(double* correct, double* wrong, const double* hit, const double* miss,
+                                       double lambda, const long long* eligible, size_t size, double& best_wrong,
+                                       double& best_total)
+{
+  typedef MaskOf<Vector> Mask;
+  const Vector lambdas = broadcast<Vector>(lambda);
   int best = -1;
-  Double2 pair_best_wrong = {best_wrong, best_wrong}, pair_best_total = {best_total, best_total};
-  auto count_pair = [&](size_t m)
-  {
-    const Double2 c = load2(correct + m) + lambda2 * load2(hit + m);
-    const Double2 w = load2(wrong + m) + lambda2 * load2(miss + m);
-    store2(correct + m, c);
-    store2(wrong + m, w);
-    const Double2 t = c + w;
-    return (kLowest ? w * pair_best_total < pair_best_wrong * t : w * pair_best_total > pair_best_wrong * t) &
-           loadMask2(eligible + m);
-  };
+  Vector block_best_wrong = broadcast<Vector>(best_wrong), block_best_total = broadcast<Vector>(best_total);
   for (size_t m = 0; m < size; m += 4)
   {
-    if (!anyLane(count_pair(m) | count_pair(m + 2)))
+    Mask beats_block =
+        countAndCompare<kLowest>(correct, wrong, hit, miss, lambdas, eligible, m, block_best_wrong, block_best_total);
+    if (kLanes<Vector> == 2)
+      beats_block |= countAndCompare<kLowest>(correct, wrong, hit, miss, lambdas, eligible, m + 2, block_best_wrong,
+                                              block_best_total);
+    if (!anyLane(beats_block))
       continue;
-    for (size_t k = m; k < m + 4; ++k)  // selects, not branches: which member wins is unpredictable
+    for (size_t k = m; k < m + 4; ++k)  // in index order, each member against the choice so far
     {
       const double w = wrong[k], t = correct[k] + wrong[k];
       const bool beats =
@@ -111,10 +195,150 @@ int countAndScan(double* correct, double* wrong, const double* hit, const double
       best_wrong = beats ? w : best_wrong;
       best_total = beats ? t : best_total;
     }
-    pair_best_wrong = Double2{best_wrong, best_wrong};
-    pair_best_total = Double2{best_total, best_total};
+    block_best_wrong = broadcast<Vector>(best_wrong);
+    block_best_total = broadcast<Vector>(best_total);
   }
   return best;
+}
+
+// What an update works on: the classifier's arrays, as raw pointers (the loops' stores through
+// them then cannot be taken to change the vectors themselves).
+struct PoolArrays
+{
+  size_t padded_size, selectors;
+  const double* value;  // each member's feature value on the sample
+  const long long* in_pool;
+  ColumnPointers positives, negatives;
+  double *age, *hit, *miss, *correct, *wrong;
+  long long* eligible;
+  int* selected;
+  double* error;
+  double min_learning_rate, min_variance;
+};
+
+// The update (online_adaboost.h), Vector's lanes at a time; returns the member to replace, or -1.
+template <class Vector>
+RGBD_PT_VECTOR_HELPER int learnSample(const PoolArrays& pool, bool positive, double importance)
+{
+  typedef MaskOf<Vector> Mask;
+  constexpr size_t kWidth = kLanes<Vector>;
+  // Every member scores the sample (before learning from it), then its Gaussian of the sample's class
+  // learns it.
+  const Vector one = broadcast<Vector>(1.0), zero = broadcast<Vector>(0.0);
+  const Vector min_rate = broadcast<Vector>(pool.min_learning_rate);
+  const Vector min_variance = broadcast<Vector>(pool.min_variance);
+  const Vector max_series_change = broadcast<Vector>(kMaxSeriesChange);
+  const ColumnPointers& learner = positive ? pool.positives : pool.negatives;
+  for (size_t m = 0; m < pool.padded_size; m += kWidth)
+  {
+    const Vector value = load<Vector>(pool.value + m);
+    const Mask says_positive = classLogDensity(pool.positives, m, value) >= classLogDensity(pool.negatives, m, value);
+    const Mask real = loadMask<Vector>(pool.in_pool + m);
+    const Mask right = (positive ? says_positive : ~says_positive) & real;
+    store(pool.hit + m, select(right, one, zero));
+    store(pool.miss + m, select(real & ~right, one, zero));
+    store(pool.age + m, load<Vector>(pool.age + m) + one);
+
+    // Running mean and variance with rate max(1 / count, min_learning_rate). The first sample needs
+    // no case of its own: mean and variance are still 0, so rate 1 sets the mean to the sample and the
+    // variance to the floor exactly, and the relative change is infinite (std::log below).
+    const Vector count = load<Vector>(learner.count + m) + one;
+    const Vector inverse_count = one / count;
+    const Vector rate = select(inverse_count < min_rate, min_rate, inverse_count);
+    const Vector mean = load<Vector>(learner.mean + m), previous = load<Vector>(learner.variance + m);
+    const Vector d = value - mean;
+    Vector variance = (one - rate) * (previous + rate * d * d);
+    variance = select(variance < min_variance, min_variance, variance);
+    // Most updates change the variance by a few percent: a second-order series of the log is then
+    // accurate to 1e-4 and far cheaper than std::log, which would dominate the update.
+    const Vector relative = (variance - previous) / previous;
+    const Mask series = (relative < max_series_change) & (relative > -max_series_change);
+    store(learner.count + m, count);
+    store(learner.mean + m, mean + rate * d);
+    store(learner.variance + m, variance);
+    store(learner.log_variance + m, load<Vector>(learner.log_variance + m) + (relative - 0.5 * relative * relative));
+    const Mask needs_log = ~series & real;
+    if (anyLane(needs_log))
+      for (size_t k = m; k < m + kWidth; ++k)
+        if (needs_log[k - m])
+          learner.log_variance[k] = std::log(learner.variance[k]);
+  }
+
+  double lambda = std::min(std::max(importance, 1e-6), kMaxImportance);
+  std::copy(pool.in_pool, pool.in_pool + pool.padded_size, pool.eligible);
+  for (size_t n = 0; n < pool.selectors; ++n)
+  {
+    double* correct = pool.correct + n * pool.padded_size;
+    double* wrong = pool.wrong + n * pool.padded_size;
+    // Lowest error among the untaken; any total (>= 2) beats the start.
+    double best_wrong = 1.0, best_total = 0.0;
+    int best = countAndScan<true, Vector>(correct, wrong, pool.hit, pool.miss, lambda, pool.eligible, pool.padded_size,
+                                          best_wrong, best_total);
+    if (best < 0)  // only with a NaN importance: the first untaken, as a plain scan would choose
+    {
+      best = static_cast<int>(std::find(pool.eligible, pool.eligible + pool.padded_size, kEligible) - pool.eligible);
+      best_wrong = wrong[best];
+      best_total = correct[best] + wrong[best];
+    }
+    pool.eligible[best] = 0;
+    pool.selected[n] = best;
+    // The weight alpha is only needed by margin(), so it is computed there: a track learns ~10
+    // samples a frame but is scored against one or two detections, and a std::log per selector per
+    // update was 6 % of the update's instructions.
+    const double error = std::min(std::max(best_wrong / best_total, kMinError), 1.0 - kMinError);
+    pool.error[n] = error;
+    lambda *= pool.hit[best] != 0.0 ? 1.0 / (2.0 * (1.0 - error)) : 1.0 / (2.0 * error);
+    lambda = std::min(lambda, kMaxImportance);
+  }
+
+  // The worst unselected pool member is replaced when it is worse than chance, by its error in the
+  // first selector (which sees the samples with their plain importance, not boosted).
+  const Vector min_age = broadcast<Vector>(kMinAgeToReplace);
+  for (size_t m = 0; m < pool.padded_size; m += kWidth)
+    storeMask(pool.eligible + m, loadMask<Vector>(pool.eligible + m) & (load<Vector>(pool.age + m) >= min_age));
+  double worst_wrong = 1.0, worst_total = 2.0;  // error 0.5
+  return countAndScan<false, Vector>(pool.correct, pool.wrong, pool.hit, pool.miss, 0.0, pool.eligible,
+                                     pool.padded_size, worst_wrong, worst_total);
+}
+
+#ifdef RGBD_PT_AVX2_PATH
+__attribute__((target("avx2"))) int learnSampleAvx2(const PoolArrays& pool, bool positive, double importance)
+{
+  return learnSample<Double4>(pool, positive, importance);
+}
+#endif
+
+bool cpuHasAvx2()
+{
+#ifdef RGBD_PT_AVX2_PATH
+  // (__builtin_cpu_init: in case the first update runs in a static constructor, before libgcc's.)
+  static const bool has_avx2 = []
+  {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has_avx2;
+#else
+  return false;
+#endif
+}
+
+std::atomic<bool> wide_vectors_allowed{true};  // OnlineAdaBoost::allowWideVectors
+
+// learnSample in the widest vectors the CPU has (and the tests allow).
+int learnSampleWidest(const PoolArrays& pool, bool positive, double importance)
+{
+#ifdef RGBD_PT_AVX2_PATH
+  if (cpuHasAvx2() && wide_vectors_allowed.load(std::memory_order_relaxed))
+    return learnSampleAvx2(pool, positive, importance);
+#endif
+  return learnSample<Double2>(pool, positive, importance);
+}
+
+// A selector's weight alpha = 0.5 ln((1 - e) / e) from its clamped error e; 0 at or above chance.
+double selectorWeight(double error)
+{
+  return error < 0.5 ? 0.5 * std::log((1.0 - error) / error) : 0.0;
 }
 
 int cubeRoot(int n)
@@ -179,7 +403,7 @@ HistogramFeatureBank::Corners HistogramFeatureBank::corners(const Box& box) cons
            at(lo[0], lo[1], hi[2]), at(lo[0], hi[1], lo[2]), at(hi[0], lo[1], lo[2]), at(lo[0], lo[1], lo[2])}};
 }
 
-double HistogramFeatureBank::boxSum(const std::vector<double>& integral, const Corners& c) const
+inline double HistogramFeatureBank::boxSum(const double* integral, const Corners& c)
 {
   const int* o = c.offset;
   return integral[o[0]] - integral[o[1]] - integral[o[2]] - integral[o[3]] + integral[o[4]] + integral[o[5]] +
@@ -212,9 +436,9 @@ bool HistogramFeatureBank::compute(const std::vector<float>& histogram, std::vec
   features.resize(features_.size());
   for (size_t f = 0; f < features_.size(); ++f)
   {
-    double value = boxSum(integral, features_[f].positive);
+    double value = boxSum(integral.data(), features_[f].positive);
     if (features_[f].has_negative)
-      value -= boxSum(integral, features_[f].negative);
+      value -= boxSum(integral.data(), features_[f].negative);
     features[f] = static_cast<float>(value);
   }
   return true;
@@ -243,7 +467,7 @@ OnlineAdaBoost::OnlineAdaBoost(int feature_count, const OnlineAdaBoostParams& pa
   correct_.assign(selectors * padded_pool_size_, 1.0);
   wrong_.assign(selectors * padded_pool_size_, 1.0);
   selected_.assign(selectors, -1);
-  alpha_.assign(selectors, 0.0);
+  error_.assign(selectors, 0.5);
   in_pool_.assign(padded_pool_size_, 0);
   std::fill(in_pool_.begin(), in_pool_.begin() + pool_size_, kEligible);
   value_.assign(padded_pool_size_, 0.0);
@@ -290,133 +514,65 @@ void OnlineAdaBoost::update(const float* features, bool positive, double importa
 {
   if (pool_size_ == 0 || !features)
     return;
-  // Every member scores the sample (before learning from it), then its Gaussian of the sample's class
-  // learns it: two members at a time, the lanes computing what the scalar formulas would.
   for (size_t m = 0; m < pool_size_; ++m)
     value_[m] = features[feature_[m]];
-  const Double2 one = {1.0, 1.0}, zero = {0.0, 0.0};
-  const Double2 uniform = {kLogUniformDensity, kLogUniformDensity};
-  const Double2 min_rate = {params_.min_learning_rate, params_.min_learning_rate};
-  const Double2 min_variance = {min_variance_, min_variance_};
-  const Double2 max_series_change = {kMaxSeriesChange, kMaxSeriesChange};
-  // Raw column pointers: the loop's stores then cannot be taken to change the vectors themselves.
-  struct Columns
-  {
-    double *mean, *variance, *log_variance, *count;
-  };
   auto columns = [](GaussianColumns& g) {
-    return Columns{g.mean.data(), g.variance.data(), g.log_variance.data(), g.count.data()};
+    return ColumnPointers{g.mean.data(), g.variance.data(), g.log_variance.data(), g.count.data()};
   };
-  const Columns positives = columns(positive_), negatives = columns(negative_);
-  const Columns learner = positive ? positives : negatives;
-  const double* values = value_.data();
-  const long long* in_pool = in_pool_.data();
-  double* hit = hit_.data();
-  double* miss = miss_.data();
-  double* age = age_.data();
-  auto log_density = [&](const Columns& g, size_t m, Double2 value)
-  {
-    return select(load2(g.count + m) == zero, uniform,
-                  gaussianLogDensity(value, load2(g.mean + m), load2(g.variance + m), load2(g.log_variance + m)));
-  };
-  for (size_t m = 0; m < padded_pool_size_; m += 2)
-  {
-    const Double2 value = load2(values + m);
-    const Mask2 says_positive = log_density(positives, m, value) >= log_density(negatives, m, value);
-    const Mask2 real = loadMask2(in_pool + m);
-    const Mask2 right = (positive ? says_positive : ~says_positive) & real;
-    store2(hit + m, select(right, one, zero));
-    store2(miss + m, select(real & ~right, one, zero));
-    store2(age + m, load2(age + m) + one);
-
-    // Running mean and variance with rate max(1 / count, min_learning_rate). The first sample needs
-    // no case of its own: mean and variance are still 0, so rate 1 sets the mean to the sample and the
-    // variance to the floor exactly, and the relative change is infinite (std::log below).
-    const Double2 count = load2(learner.count + m) + one;
-    const Double2 inverse_count = one / count;
-    const Double2 rate = select(inverse_count < min_rate, min_rate, inverse_count);
-    const Double2 mean = load2(learner.mean + m), previous = load2(learner.variance + m);
-    const Double2 d = value - mean;
-    Double2 variance = (one - rate) * (previous + rate * d * d);
-    variance = select(variance < min_variance, min_variance, variance);
-    // Most updates change the variance by a few percent: a second-order series of the log is then
-    // accurate to 1e-4 and far cheaper than std::log, which would dominate the update.
-    const Double2 relative = (variance - previous) / previous;
-    const Mask2 series = (relative < max_series_change) & (relative > -max_series_change);
-    store2(learner.count + m, count);
-    store2(learner.mean + m, mean + rate * d);
-    store2(learner.variance + m, variance);
-    store2(learner.log_variance + m, load2(learner.log_variance + m) + (relative - 0.5 * relative * relative));
-    const Mask2 needs_log = ~series & real;
-    if (anyLane(needs_log))
-      for (size_t k = m; k < m + 2; ++k)
-        if (needs_log[k - m])
-          learner.log_variance[k] = std::log(learner.variance[k]);
-  }
-
-  double lambda = std::min(std::max(importance, 1e-6), kMaxImportance);
-  std::copy(in_pool_.begin(), in_pool_.end(), eligible_.begin());
-  alpha_sum_ = 0.0;
-  for (size_t n = 0; n < selected_.size(); ++n)
-  {
-    double* correct = &correct_[n * padded_pool_size_];
-    double* wrong = &wrong_[n * padded_pool_size_];
-    // Lowest error among the untaken; any total (>= 2) beats the start.
-    double best_wrong = 1.0, best_total = 0.0;
-    int best = countAndScan<true>(correct, wrong, hit_.data(), miss_.data(), lambda, eligible_.data(),
-                                  padded_pool_size_, best_wrong, best_total);
-    if (best < 0)  // only with a NaN importance: the first untaken, as a plain scan would choose
-    {
-      best = static_cast<int>(std::find(eligible_.begin(), eligible_.end(), kEligible) - eligible_.begin());
-      best_wrong = wrong[best];
-      best_total = correct[best] + wrong[best];
-    }
-    eligible_[best] = 0;
-    selected_[n] = best;
-    const double error = std::min(std::max(best_wrong / best_total, kMinError), 1.0 - kMinError);
-    alpha_[n] = error < 0.5 ? 0.5 * std::log((1.0 - error) / error) : 0.0;
-    alpha_sum_ += alpha_[n];
-    lambda *= hit_[best] != 0.0 ? 1.0 / (2.0 * (1.0 - error)) : 1.0 / (2.0 * error);
-    lambda = std::min(lambda, kMaxImportance);
-  }
-
-  // Replace the worst unselected pool member when it is worse than chance, by its error in the first
-  // selector (which sees the samples with their plain importance, not boosted).
-  const Double2 min_age = {kMinAgeToReplace, kMinAgeToReplace};
-  for (size_t m = 0; m < padded_pool_size_; m += 2)
-    storeMask2(&eligible_[m], loadMask2(&eligible_[m]) & (load2(&age_[m]) >= min_age));
-  double worst_wrong = 1.0, worst_total = 2.0;  // error 0.5
-  const int worst = countAndScan<false>(correct_.data(), wrong_.data(), hit_.data(), miss_.data(), 0.0,
-                                        eligible_.data(), padded_pool_size_, worst_wrong, worst_total);
+  const PoolArrays pool{
+      padded_pool_size_,  selected_.size(), value_.data(),    in_pool_.data(), columns(positive_),
+      columns(negative_), age_.data(),      hit_.data(),      miss_.data(),    correct_.data(),
+      wrong_.data(),      eligible_.data(), selected_.data(), error_.data(),   params_.min_learning_rate,
+      min_variance_};
+  const int worst = learnSampleWidest(pool, positive, importance);
   if (worst >= 0)
     resetWeakClassifier(worst, randomUnusedFeature());
   ++samples_;
+}
+
+double OnlineAdaBoost::weightedVote(const float* features, double* alpha_sum) const
+{
+  double sum = 0.0;
+  *alpha_sum = 0.0;
+  for (size_t n = 0; n < selected_.size(); ++n)
+  {
+    const double alpha = selected_[n] < 0 ? 0.0 : selectorWeight(error_[n]);
+    *alpha_sum += alpha;
+    if (alpha == 0.0)
+      continue;
+    const size_t member = selected_[n];
+    sum += alpha * classify(member, features[feature_[member]]);
+  }
+  return sum;
 }
 
 double OnlineAdaBoost::margin(const float* features) const
 {
   if (!features || samples_ == 0)
     return 0.0;
-  double sum = 0.0;
-  for (size_t n = 0; n < selected_.size(); ++n)
-  {
-    if (selected_[n] < 0 || alpha_[n] == 0.0)
-      continue;
-    const size_t member = selected_[n];
-    sum += alpha_[n] * classify(member, features[feature_[member]]);
-  }
-  return sum;
+  double alpha_sum;
+  return weightedVote(features, &alpha_sum);
 }
 
 double OnlineAdaBoost::confidence(const float* features) const
 {
-  return alpha_sum_ > 0.0 ? margin(features) / alpha_sum_ : 0.0;
+  if (!features || samples_ == 0)
+    return 0.0;
+  double alpha_sum;
+  const double sum = weightedVote(features, &alpha_sum);
+  return alpha_sum > 0.0 ? sum / alpha_sum : 0.0;
 }
 
 double OnlineAdaBoost::logProbability(const float* features) const
 {
   const double x = 2.0 * margin(features);
   return x > 0.0 ? -std::log1p(std::exp(-x)) : x - std::log1p(std::exp(x));
+}
+
+bool OnlineAdaBoost::allowWideVectors(bool allow)
+{
+  wide_vectors_allowed = allow;
+  return cpuHasAvx2();
 }
 
 int OnlineAdaBoost::featureOfSelector(int selector) const
