@@ -2,8 +2,11 @@
 ci_short scenario, written as a fakenect recording (harness/fakenect_recording.py), replayed by the
 driver under Debian's fakenect library (libfreenect-bin) through `tracking.launch sensor:=kinect`.
 The graph must track the scenario's people as the bag of the same scenario does: CLEAR MOT against
-the ground truth no more than MOTA_TOLERANCE below the offline run (`track_bag`) on the bag, every
-person of the scenario found, and detections in at least 90 % of the frames.
+the ground truth no more than MOTA_TOLERANCE below the offline run (`track_bag`) on the bag played on
+the recording's timeline (stretched SLOWDOWN times: people a third as fast per second of stamp meet
+the tracker's time constants differently, 96.5 % MOTA / 0 switches at full speed, 93.6 % / 2 at a
+third), at most one ID switch more, every person of the scenario found, and detections in at least
+90 % of the frames.
 
 The recording plays at a third of its speed (a VGA depth image every 1/10 s leaves room on a busy CI machine),
 after a lead-in of the first frame while the graph comes up. Its depth is the bag's qvga depth image
@@ -21,7 +24,7 @@ from ros_graph_support import require_ros_graph
 
 SLOWDOWN = 3.0
 LEAD_IN = 5.0            # s of the first frame before the scenario: the graph comes up meanwhile
-MOTA_TOLERANCE = 0.1     # live (wall clock, fakenect pace) vs offline (every frame, deterministic)
+MOTA_TOLERANCE = 0.05    # live (wall clock, fakenect pace) vs offline (every frame, deterministic)
 MIN_DETECTED_FRAMES = 0.9
 CAMERA_INFO = '/camera/depth_registered/camera_info'
 TOPICS = ['/tracker/results', '/detector/output', CAMERA_INFO]
@@ -73,9 +76,13 @@ def test_fakenect_recording_through_the_graph_tracks_like_the_bag(tmp_path):
     sensor = Scene(load_scenario('ci_short')).sensors[0]
     sensor_pose = sensor.t_base_link @ sensor.t_link_optical  # the robot stands at the odom origin
 
+    from rgbd_people_tracking_tooling.harness.bag_timeline import stretch_timeline
+    slowed_bag = tmp_path / 'slowed.bag'
+    stretch_timeline(scenario.bag, slowed_bag, SLOWDOWN)
     offline_file = tmp_path / 'offline.tracks.txt'
-    subprocess.run(['rosrun', 'rgbd_people_tracking', 'track_bag', str(scenario.bag), '--out', str(offline_file),
+    subprocess.run(['rosrun', 'rgbd_people_tracking', 'track_bag', str(slowed_bag), '--out', str(offline_file),
                     '--quiet'], check=True, timeout=120)
+    slowed_bag.unlink()
     offline = score(scenario, mot_files.read_tracks(offline_file))
 
     from rgbd_people_tracking_tooling.harness.geometry import quaternion_from_matrix
@@ -124,6 +131,7 @@ def test_fakenect_recording_through_the_graph_tracks_like_the_bag(tmp_path):
     people = {row.id for row in mot_files.read_ground_truth(scenario.ground_truth)}
     assert len({row.id for row in live.rows}) >= len(people), scores
     assert live_score.mota >= offline.mota - MOTA_TOLERANCE, scores
+    assert live_score.num_switches <= offline.num_switches + 1, scores
 
 
 def test_without_a_kinect_the_driver_says_so_and_keeps_trying(tmp_path):
