@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `make test` after the build: the gtests and rostests (catkin's run_tests, one after another) and
-# the pytest suite, as two streams side by side, then flake8 / clang-format and one summary.
+# the pytest suite, as two streams side by side, then the few pytest tests that measure real time
+# (marker realtime) alone, then flake8 / clang-format and one summary.
 #
 # The two streams run at once because each spends most of its time waiting (for a master, a bag
 # playing at real time, a timeout that must expire), not computing: on a 2-core machine the whole
@@ -28,12 +29,17 @@ show rostest $rostests "$artifacts/run_tests.log" '^\[ *(FAILED|SKIPPED|PASSED) 
 show_rostest=$!
 if [ "${TEST_STREAMS:-2}" = 1 ]; then wait "$rostests" "$show_rostest"; fi
 : > "$artifacts/pytest.log"
-python -u -m pytest -q test/python --junitxml="$results/rgbd_people_tracking/pytest.xml" -p no:cacheprovider \
-  > "$artifacts/pytest.log" 2>&1 &
+python -u -m pytest -q test/python -m 'not realtime' --junitxml="$results/rgbd_people_tracking/pytest.xml" \
+  -p no:cacheprovider > "$artifacts/pytest.log" 2>&1 &
 pytests=$!
 show pytest $pytests "$artifacts/pytest.log" '\[ *[0-9]+%\]|^(FAILED|ERROR)|passed|failed' &
 show_pytest=$!
 wait "$rostests" "$pytests" "$show_rostest" "$show_pytest"
+# The tests that count frames against real time (pytest.ini, marker realtime), with the machine to
+# themselves.
+python -u -m pytest -q test/python -m realtime --junitxml="$results/rgbd_people_tracking/pytest-realtime.xml" \
+  -p no:cacheprovider 2>&1 | tee -a "$artifacts/pytest.log" | grep --line-buffered -E '\[ *[0-9]+%\]|passed|failed' |
+  sed -u 's/^/pytest (realtime) | /'
 echo "tests ran in $((SECONDS - start)) s"
 
 lint=0

@@ -270,6 +270,33 @@ void TrackerRos::imageCallback(const ros::MessageEvent<const sensor_msgs::Image>
     recent_images_.pop_front();
 }
 
+// The boxes of people a sensor should see but did not detect need sensor <- fixed frame at the
+// detections' stamp. On a busy machine that transform can arrive just after the detections (offline
+// it is always there), and the boxes, so the tracks rows, would then differ from an offline run. So
+// a sensor whose frames have had the transform waits for it a little (wall time, never on a
+// stopped simulated clock); one that never had it pays nothing and gets the "no_transform" warning.
+bool TrackerRos::waitForTransform(const DetectionArray& detections)
+{
+  constexpr double kTransformWait = 0.1;  // wall s
+  const std::string& sensor = detections.sensor_frame;
+  bool had_transform = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto known = sensors_.find(sensor);
+    had_transform = known != sensors_.end() && known->second.had_transform;
+  }
+  const auto available = [&]
+  { return tf_buffer_.canTransform(sensor, detections.header.frame_id, detections.header.stamp); };
+  bool found = available();
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(kTransformWait);
+  while (!found && had_transform && ros::WallTime::now() < until)
+  {
+    ros::WallDuration(0.002).sleep();
+    found = available();
+  }
+  return found;
+}
+
 void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
 {
   ROS_DEBUG_NAMED("zero_copy", "tracker: receive detections %p stamp %lu", static_cast<const void*>(detections.get()),
@@ -283,6 +310,7 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
                    detections->sensor_frame.c_str(), detections->header.frame_id.c_str(), fixed_frame_.c_str());
     return;
   }
+  const bool have_transform = waitForTransform(*detections);
   TrackedFrame tracked;
   int next_track_id = 0;
   std::unique_ptr<std::vector<std::string>> sensor_names;  // set when a new sensor appears
@@ -296,6 +324,7 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
       sensor_names->push_back(detections->sensor_frame);
     }
     SensorStatus& sensor = sensors_[detections->sensor_frame];
+    sensor.had_transform = sensor.had_transform || have_transform;
     sensor.last_arrival = ros::WallTime::now();
     ++sensor.frames;
     const ros::Time now = ros::Time::now();  // zero while a simulated clock has not started

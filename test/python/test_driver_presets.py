@@ -102,7 +102,9 @@ def test_realsense2_names_give_tracks(tmp_path):
         ros.wait_for_subscriptions(list(REALSENSE_NAMES.values()), watch=[graph])
         ros.record('recorder', ['/tracker/results', '/detector/output'], tmp_path / 'out.bag')
         time.sleep(1.0)
-        player = ros.start('player', ['rosbag', 'play', '--clock', '--quiet', str(bag)] +
+        # --delay: the graph connects to the player's topics before the first frame (on a busy machine
+        # the first second of frames went by before it had).
+        player = ros.start('player', ['rosbag', 'play', '--clock', '--quiet', '--delay=1', str(bag)] +
                            [f'{ours}:={theirs}' for ours, theirs in REALSENSE_NAMES.items()])
         ros.wait_player(player, timeout=60)
         time.sleep(2.0)

@@ -30,6 +30,7 @@ def publisher_addresses(ros, topic):
     return sorted(text.split())
 
 
+@pytest.mark.realtime  # three sensors' frames through virtual networks, counted against real time
 def test_modules_on_three_hosts_track_like_one_host(tmp_path):
     require_ros_graph()
     available, why = network_namespaces_available()

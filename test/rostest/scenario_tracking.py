@@ -56,7 +56,9 @@ class ScenarioTracking(unittest.TestCase):
             recorded_file = os.path.join(tmp, 'live.tracks.txt')
             recorder = subprocess.Popen(['rosrun', PKG, 'record_tracks', f'_frames_file:={self.scenario.frames}',
                                          f'_tracks_file:={recorded_file}', '__name:=record_tracks_under_test'])
-            time.sleep(1.0)
+            # Subscribed before the bag plays (a fixed wait was too short on a busy machine).
+            wait_for_graph(subscribed_by=[('/tracker/results', '/record_tracks_under_test')])
+            time.sleep(0.5)  # its connection to the tracker
             rate = str(rospy.get_param('~rate', 0.5))
             subprocess.run(['rosbag', 'play', '--clock', '--quiet', '--rate', rate, str(self.scenario.bag)], check=True)
             time.sleep(2.0)  # the last frames leave the pipeline

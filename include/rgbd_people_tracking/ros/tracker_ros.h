@@ -70,7 +70,9 @@ private:
     ros::WallTime last_arrival;
     size_t frames = 0;
     size_t frames_at_last_report = 0;
+    bool had_transform = false;  // a frame of it found sensor <- fixed frame in tf (see waitForTransform)
   };
+  bool waitForTransform(const DetectionArray& detections);  // whether the transform is there
   std::map<std::string, SensorStatus> sensors_;
   ros::WallTime started_;
   std::string restart_report_;

@@ -34,10 +34,10 @@ def master_up(uri):
         return False
 
 
-def missing_subscriptions(uri, topics):
-    """The topics of `topics` that nobody subscribes to yet."""
+def missing_subscriptions(uri, topics, node=None):
+    """The topics of `topics` that nobody (or, with `node`, not that node) subscribes to yet."""
     _, subscribers = system_state(uri)
-    return [topic for topic in topics if not subscribers.get(topic)]
+    return [topic for topic in topics if not subscribers.get(topic) or (node and node not in subscribers[topic])]
 
 
 def wait_for_subscriptions(uri, topics, timeout=60.0):

@@ -15,12 +15,21 @@ _TICKS = os.sysconf('SC_CLK_TCK')
 _PAGE = os.sysconf('SC_PAGE_SIZE')
 
 
+def _stat_fields(pid):
+    with open(f'/proc/{pid}/stat') as stream:
+        # The command name (field 2) may hold spaces: the fields go on after its closing parenthesis.
+        return stream.read().rsplit(')', 1)[1].split()
+
+
 def cpu_seconds(pid):
     """User + system CPU time of `pid` so far (its threads included)."""
-    with open(f'/proc/{pid}/stat') as stream:
-        # The command name (field 2) may hold spaces: the numbers start after its closing parenthesis.
-        fields = stream.read().rsplit(')', 1)[1].split()
+    fields = _stat_fields(pid)
     return (int(fields[11]) + int(fields[12])) / _TICKS
+
+
+def is_zombie(pid):
+    """True when `pid` has ended but is not reaped yet: /proc still lists it, with no memory."""
+    return _stat_fields(pid)[0] == 'Z'
 
 
 def rss_mb(pid):
@@ -39,6 +48,9 @@ class ProcessSampler:
 
     def _sample(self):
         try:
+            if is_zombie(self.pid):  # ended: its RSS reads 0, which is no sample of it
+                self._stop.set()
+                return
             self.samples.append((time.monotonic(), cpu_seconds(self.pid), rss_mb(self.pid)))
         except (OSError, IndexError, ValueError):  # the process ended (or was restarted under another pid)
             self._stop.set()

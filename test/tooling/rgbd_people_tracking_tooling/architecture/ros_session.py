@@ -124,11 +124,20 @@ class RosSession:
             raise LookupError(text)
         return int(text.split()[-1])
 
-    def record(self, name, topics, bag_path, host=None):
-        """rosbag record of `topics` into bag_path (message times: the ROS clock, sim time with a bag)."""
+    def record(self, name, topics, bag_path, host=None, timeout=30.0):
+        """rosbag record of `topics` into bag_path (message times: the ROS clock, sim time with a bag).
+        Returns once the recorder subscribes to every topic (on one host), so nothing played after it
+        is missed: a busy machine can take seconds to start it."""
         recorder = self.start(name, ['rosbag', 'record', '--quiet', '--tcpnodelay', '-O', str(bag_path), *topics,
                                      f'__name:={name}'], host=host)
         self._recorders.append((recorder, Path(bag_path)))
+        if self.hosts is None:
+            deadline = time.monotonic() + timeout
+            while master_client.missing_subscriptions(self.master_uri, topics, node=f'/{name}'):
+                if not recorder.running() or time.monotonic() > deadline:
+                    raise RuntimeError(f'{name} did not subscribe to {topics}; log:\n{recorder.log_tail()}')
+                time.sleep(0.1)
+            time.sleep(0.3)  # its connections to the publishers
         return recorder
 
     def stop_recorders(self):
