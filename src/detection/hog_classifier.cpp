@@ -115,11 +115,18 @@ void completeBySymmetry(cv::Mat& source, cv::Rect& window)
   if (!cut || axis < 0 || axis >= source.cols)
     return;
   const int first = std::min(window.x, 0), last = std::max(window.x + window.width, source.cols);
-  cv::Mat completed(source.rows, last - first, source.type());
-  for (int x = first; x < last; ++x)
+  cv::Mat completed(source.rows, last - first, CV_8UC3);
+  const int inside = source.cols;  // source is the BGR image (CV_8UC3)
+  // Row by row: copying a cv::Mat column costs a call per pixel.
+  for (int r = 0; r < source.rows; ++r)
   {
-    const int from = (x >= 0 && x < source.cols) ? x : std::clamp(2 * axis - 1 - x, 0, source.cols - 1);
-    source.col(from).copyTo(completed.col(x - first));
+    const cv::Vec3b* in = source.ptr<cv::Vec3b>(r);
+    cv::Vec3b* out = completed.ptr<cv::Vec3b>(r);
+    for (int x = first; x < 0; ++x)
+      *out++ = in[std::clamp(2 * axis - 1 - x, 0, inside - 1)];
+    out = std::copy(in, in + inside, out);
+    for (int x = inside; x < last; ++x)
+      *out++ = in[std::clamp(2 * axis - 1 - x, 0, inside - 1)];
   }
   source = completed;
   window.x -= first;
