@@ -141,16 +141,17 @@ public:
     }
     return i;
   }
-  void unite(int a, int b)
+  // Joins root `a`'s set with `b`'s; returns the joined set's root.
+  int uniteWithRoot(int a, int b)
   {
-    a = find(a);
     b = find(b);
     if (a == b)
-      return;
+      return a;
     if (size_[a] < size_[b])
       std::swap(a, b);
     parent_[b] = a;
     size_[a] += size_[b];
+    return a;
   }
 
 private:
@@ -203,31 +204,68 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
         close[found] = b;
         found += dx * dx + dy * dy + dz * dz <= tol2;
       }
+      if (found == 0)
+        continue;
+      int root = sets.find(a);
       for (int k = 0; k < found; ++k)
-        sets.unite(a, close[k]);
+        root = sets.uniteWithRoot(root, close[k]);
     }
   };
+  // Each occupied cell's bounding box (stored at its first sorted point): two cells whose boxes are
+  // farther apart than the tolerance hold no close pair (float rounding is monotonic, so the box
+  // distance computed as the pair distance is never larger than any pair's), and are skipped.
+  std::vector<float> box_lo(3 * n), box_hi(3 * n);
+  for (std::size_t begin = 0; begin < n;)
+  {
+    const int cell = index.cell_of_point[index.sorted_points[begin]];
+    const std::size_t end = std::size_t(index.cell_start[cell + 1]);
+    float* lo = &box_lo[3 * begin];
+    float* hi = &box_hi[3 * begin];
+    lo[0] = hi[0] = xs[begin];
+    lo[1] = hi[1] = ys[begin];
+    lo[2] = hi[2] = zs[begin];
+    for (std::size_t k = begin + 1; k < end; ++k)
+    {
+      lo[0] = std::min(lo[0], xs[k]);
+      hi[0] = std::max(hi[0], xs[k]);
+      lo[1] = std::min(lo[1], ys[k]);
+      hi[1] = std::max(hi[1], ys[k]);
+      lo[2] = std::min(lo[2], zs[k]);
+      hi[2] = std::max(hi[2], zs[k]);
+    }
+    begin = end;
+  }
+  auto boxesApart = [&](int a, int b)
+  {
+    const float* a_lo = &box_lo[3 * std::size_t(a)];
+    const float* a_hi = &box_hi[3 * std::size_t(a)];
+    const float* b_lo = &box_lo[3 * std::size_t(b)];
+    const float* b_hi = &box_hi[3 * std::size_t(b)];
+    float gap[3];
+    for (int k = 0; k < 3; ++k)
+      gap[k] = std::max(0.0f, std::max(b_lo[k] - a_hi[k], a_lo[k] - b_hi[k]));
+    return gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2] > tol2;
+  };
+  // The occupied cells in increasing cell order (the order of the sorted points).
   const int nx = index.nx, ny = index.ny, nz = index.nz;
-  for (int cz = 0; cz < nz; ++cz)
-    for (int cy = 0; cy < ny; ++cy)
-      for (int cx = 0; cx < nx; ++cx)
-      {
-        const int cell = index.cellOf(cx, cy, cz);
-        const int begin = index.cell_start[cell], end = index.cell_start[cell + 1];
-        if (begin == end)
-          continue;
-        linkRanges(begin, end, begin, end);
-        for (const auto& d : kForward)
-        {
-          const int x = cx + d[0], y = cy + d[1], z = cz + d[2];
-          if (x < 0 || y < 0 || x >= nx || y >= ny || z >= nz)
-            continue;
-          const int other = index.cellOf(x, y, z);
-          const int other_begin = index.cell_start[other], other_end = index.cell_start[other + 1];
-          if (other_begin != other_end)
-            linkRanges(begin, end, other_begin, other_end);
-        }
-      }
+  for (std::size_t first = 0; first < n;)
+  {
+    const int cell = index.cell_of_point[index.sorted_points[first]];
+    const int begin = index.cell_start[cell], end = index.cell_start[cell + 1];
+    first = std::size_t(end);
+    const int cx = cell % nx, cy = (cell / nx) % ny, cz = cell / (nx * ny);
+    linkRanges(begin, end, begin, end);
+    for (const auto& d : kForward)
+    {
+      const int x = cx + d[0], y = cy + d[1], z = cz + d[2];
+      if (x < 0 || y < 0 || x >= nx || y >= ny || z >= nz)
+        continue;
+      const int other = index.cellOf(x, y, z);
+      const int other_begin = index.cell_start[other], other_end = index.cell_start[other + 1];
+      if (other_begin != other_end && !boxesApart(begin, other_begin))
+        linkRanges(begin, end, other_begin, other_end);
+    }
+  }
 
   std::vector<int> cluster_of_root(n, -1);
   std::vector<std::vector<int>> clusters;
