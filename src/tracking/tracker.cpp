@@ -598,14 +598,19 @@ struct Tracker::Impl
     return true;
   }
 
-  // A re-identified track (tracker.h): its filter restarts at the detection, as a new track's would.
+  // A re-identified track (tracker.h): its filter restarts at the detection, as a new track's does.
   void relocate(Track& track, const ValidDetection& v, double stamp, const std::string& sensor_frame)
   {
-    track.filter.initialize(v.detection->position, params.measurement_noise, params.initial_velocity_sigma);
-    track.filter_time = stamp;
-    track.prediction = track.filter.predictMeasurement(0.0);
+    startFilterAt(track, v.detection->position, stamp);
     recordDetection(track, *v.detection, stamp, sensor_frame);
     ++statistics.tracks_reidentified;
+  }
+
+  // The filter at `position`, still, with the initial uncertainty (a new or re-identified track).
+  void startFilterAt(Track& track, const Eigen::Vector2d& position, double stamp) const
+  {
+    track.filter.initialize(position, params.measurement_noise, params.initial_velocity_sigma);
+    track.filter_time = stamp;
   }
 
   void recordDetection(Track& track, const TrackerDetection& d, double stamp, const std::string& sensor_frame)
@@ -631,8 +636,7 @@ struct Tracker::Impl
     Track track;
     track.id = next_id++;
     track.filter = UnscentedKalmanFilter(params.process_noise_acceleration, params.measurement_noise);
-    track.filter.initialize(d.position, params.measurement_noise, params.initial_velocity_sigma);
-    track.filter_time = stamp;
+    startFilterAt(track, d.position, stamp);
     track.created = stamp;
     track.last_detection_time = stamp;
     track.detections = 1;

@@ -96,15 +96,16 @@ class RosSession:
         argv = ['roslaunch', '--wait', PACKAGE, launch_file] + [f'{k}:={v}' for k, v in (args or {}).items()]
         return self.start(name, argv, host=host, env=self.env(host, env_extra))
 
-    def wait_for_subscriptions(self, topics, timeout=90.0, watch=()):
-        """Until each topic has a subscriber (the nodes are loaded); `watch` processes must stay up."""
+    def wait_for_subscriptions(self, topics, timeout=90.0, watch=(), node=None):
+        """Until each topic has a subscriber (with `node`, on one host: that node); `watch`
+        processes must stay up."""
         deadline = time.monotonic() + timeout
         while True:
             for process in watch:
                 if not process.running():
                     raise RuntimeError(f'{process.name} exited; log {process.log_path}:\n{process.log_tail()}')
             if self.hosts is None:
-                missing = master_client.missing_subscriptions(self.master_uri, topics)
+                missing = master_client.missing_subscriptions(self.master_uri, topics, node=node)
                 if not missing:
                     return
             else:
@@ -132,11 +133,7 @@ class RosSession:
                                      f'__name:={name}'], host=host)
         self._recorders.append((recorder, Path(bag_path)))
         if self.hosts is None:
-            deadline = time.monotonic() + timeout
-            while master_client.missing_subscriptions(self.master_uri, topics, node=f'/{name}'):
-                if not recorder.running() or time.monotonic() > deadline:
-                    raise RuntimeError(f'{name} did not subscribe to {topics}; log:\n{recorder.log_tail()}')
-                time.sleep(0.1)
+            self.wait_for_subscriptions(topics, timeout=timeout, watch=[recorder], node=f'/{name}')
             time.sleep(0.3)  # its connections to the publishers
         return recorder
 

@@ -58,6 +58,7 @@ import json
 import math
 import threading
 import time
+from typing import NamedTuple
 
 import rospy
 import tf2_ros
@@ -75,6 +76,12 @@ from rgbd_people_tracking.node_help import exit_if_help
 WARMUP_STEP_NS = 10_000_000  # simulated time per /clock message while waiting for the graph (10 ms)
 WARMUP_WALL_PERIOD = 0.02  # wall s between them (half real time)
 POSE_WAIT = 0.05           # wall s to wait for the base's transform at one clock value
+
+
+class FollowerLockstep(NamedTuple):
+    subscriber: rospy.Subscriber  # the follower's ~status
+    period: float                 # s between its control steps
+    timeout: float                # wall s a clock step waits for it (and the base)
 
 
 def _time(ns):
@@ -144,7 +151,7 @@ class SyntheticSensorNode:
                                             queue_size=1) for topic in self.wait_for]
 
     def _follower_lockstep(self):
-        """(status subscriber, control period, step timeout) of the follower to keep in step with, or None."""
+        """The follower to keep in step with (FollowerLockstep), or None."""
         topic = rospy.get_param('~follower_status', '')
         if not topic:
             return None
@@ -159,7 +166,7 @@ class SyntheticSensorNode:
         self._follower_time = None
         self._follower_changed = threading.Condition()
         subscriber = rospy.Subscriber(resolved, String, self._on_follower_status, queue_size=10)
-        return subscriber, 1.0 / rate, timeout
+        return FollowerLockstep(subscriber, 1.0 / rate, timeout)
 
     # Callbacks -----------------------------------------------------------------------------------
 
@@ -167,7 +174,7 @@ class SyntheticSensorNode:
         try:
             step_time = float(json.loads(message.data)['time'])
         except (ValueError, KeyError, TypeError):
-            rospy.logwarn_throttle(5.0, f'{rospy.get_name()}: a status on {self._follower[0].resolved_name} '
+            rospy.logwarn_throttle(5.0, f'{rospy.get_name()}: a status on {self._follower.subscriber.resolved_name} '
                                         f'without a "time": cannot keep in step with the follower')
             return
         with self._follower_changed:
@@ -198,24 +205,30 @@ class SyntheticSensorNode:
             if self._follower is not None and not self._caught_up(ns):
                 stats['step_timeouts'] += 1
                 rospy.logwarn_throttle(5.0, f'{rospy.get_name()}: the base or the follower did not act on the '
-                                            f'clock at {ns * 1e-9:.3f} within {self._follower[2]:g} wall s; going on')
+                                            f'clock at {ns * 1e-9:.3f} within {self._follower.timeout:g} wall s; '
+                                            'going on')
 
     def _caught_up(self, ns):
         """Waits until the base's pose at `ns` is known and the follower has made the control step due
         by then (its newest status is less than one period old): True, or False after the timeout."""
-        _, period, timeout = self._follower
-        deadline = time.monotonic() + timeout
-        stamp, now = _time(ns), ns * 1e-9
-        while not self._tf_buffer.can_transform(self.fixed_frame, self.base_frame, stamp):
-            if time.monotonic() >= deadline or rospy.is_shutdown():
-                return False
-            time.sleep(0.0005)
+        deadline = time.monotonic() + self._follower.timeout
+        now = ns * 1e-9
+        if not self._base_pose_known(_time(ns), deadline):
+            return False
         with self._follower_changed:
-            while self._follower_time is None or self._follower_time <= now - period:
+            while self._follower_time is None or self._follower_time <= now - self._follower.period:
                 remaining = deadline - time.monotonic()
                 if remaining <= 0 or rospy.is_shutdown():
                     return False
                 self._follower_changed.wait(min(remaining, 0.05))
+        return True
+
+    def _base_pose_known(self, stamp, deadline):
+        """Waits (until the monotonic `deadline`) for the base's transform at `stamp`: whether it came."""
+        while not self._tf_buffer.can_transform(self.fixed_frame, self.base_frame, stamp):
+            if time.monotonic() >= deadline or rospy.is_shutdown():
+                return False
+            time.sleep(0.001)
         return True
 
     def _missing_for_start(self):
@@ -274,11 +287,8 @@ class SyntheticSensorNode:
         published that far. Returns (pose, exact)."""
         stamp = _time(stamp_ns)
         while not rospy.is_shutdown():
-            deadline = time.monotonic() + POSE_WAIT
-            while time.monotonic() < deadline:
-                if self._tf_buffer.can_transform(self.fixed_frame, self.base_frame, stamp):
-                    return self._lookup(stamp), True
-                time.sleep(0.001)
+            if self._base_pose_known(stamp, time.monotonic() + POSE_WAIT):
+                return self._lookup(stamp), True
             if self._clock_ns + clock.max_step_ns > last_ns:
                 break
             self._set_clock(self._clock_ns + clock.max_step_ns)
