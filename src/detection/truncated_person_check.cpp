@@ -36,6 +36,14 @@ float rowOf(const CameraIntrinsics& k, const Eigen::Vector3f& p)
   return float(k.fy * p.y() / p.z() + k.cy);
 }
 
+// How many rows above a voxel's centroid its cell can reach. The cell is voxel_size deep as well
+// as high, and near the image's top or bottom the rays are oblique, so it spans
+// voxel_px * (1 + |y / z|) rows there; its points (a neck, a collar) may all lie at its far end.
+float cellRowsAbove(const CameraIntrinsics& k, float voxel_size, const Eigen::Vector3f& p)
+{
+  return voxelPixels(k, voxel_size, p.z()) * (1.0f + std::fabs(p.y() / p.z()));
+}
+
 // Floor coordinates of a cluster relative to the line of sight through its mean: across the view
 // and along it (distance from the sensor).
 struct SightAxes
@@ -274,7 +282,7 @@ bool touchesTopBorder(const std::vector<FloorPoint>& points, const std::vector<i
     const Eigen::Vector3f& p = points[i].position;
     if (!(p.z() > 1e-3f))
       continue;
-    if (rowOf(intrinsics, p) - 0.75f * voxelPixels(intrinsics, params.voxel_size, p.z()) <= params.border_margin_px)
+    if (rowOf(intrinsics, p) - cellRowsAbove(intrinsics, params.voxel_size, p) <= params.border_margin_px)
       return true;
   }
   return false;

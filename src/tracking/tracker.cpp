@@ -21,6 +21,8 @@ namespace
 constexpr double kHeightRate = 0.2;
 // Detections a track's classifier must have learnt from before it may re-identify its person.
 constexpr int kMinReidentifySamples = 10;
+// m: a standing person's measured height varies by about a voxel (0.06 m) from frame to frame.
+constexpr double kSameHeight = 0.1;
 constexpr double kLog2 = 0.6931471805599453;
 
 // ln(2 sigmoid(x)): 0 at x = 0, -> ln 2 for large x, ~ x for very negative x.
@@ -579,13 +581,35 @@ struct Tracker::Impl
   // not weak itself and keeps the track's mean evidence at the confirmation bound: detections of
   // static furniture (just above the classifier's threshold) then cannot keep a track alive or pull
   // it away from a person who went behind the furniture; the track coasts and is deleted unseen.
+  //
+  // A weak detection that is the track's person by height and by appearance (the model as sure as
+  // re-identification needs) still supports it: a person standing still, side-on or with the head at
+  // the image's top, scores low with HOG for seconds. Furniture where a person went out of sight is
+  // seldom as tall as them and does not look like them (its candidates were the model's negatives).
   bool supportsTrack(const Track& track, const ValidDetection& v) const
   {
     if (track.state == TrackState::New)
       return true;
     const double evidence = v.detection->evidence;
-    return evidence >= params.min_evidence_update &&
-           meanEvidence(track, 1, evidence) >= params.min_mean_evidence_to_confirm;
+    if (evidence >= params.min_evidence_update &&
+        meanEvidence(track, 1, evidence) >= params.min_mean_evidence_to_confirm)
+      return true;
+    return evidence > 0.0 && !v.detection->truncated && !track.truncated &&
+           std::abs(v.detection->height - track.height) <= kSameHeight && isTracksPersonByAppearance(track, v);
+  }
+
+  // sigmoid(2 F) >= reidentify_probability  <=>  F >= logit(p) / 2, for the track's classifier F.
+  double reidentifyMargin() const
+  {
+    const double p = std::max(params.reidentify_probability, 0.5);
+    return 0.5 * std::log(p / (1.0 - p));
+  }
+
+  bool isTracksPersonByAppearance(const Track& track, const ValidDetection& v) const
+  {
+    return params.appearance_weight > 0.0 && params.reidentify_probability < 1.0 && !v.features.empty() &&
+           track.classifier && track.classifier->samples() >= kMinReidentifySamples &&
+           track.classifier->margin(v.features.data()) >= reidentifyMargin();
   }
 
   // Returns whether the detection updated the track (see supportsTrack).
@@ -788,9 +812,7 @@ struct Tracker::Impl
   {
     if (params.appearance_weight <= 0.0 || params.reidentify_probability >= 1.0)
       return;
-    // sigmoid(2 F) >= p  <=>  F >= logit(p) / 2
-    const double p = std::max(params.reidentify_probability, 0.5);
-    const double min_margin = 0.5 * std::log(p / (1.0 - p));
+    const double min_margin = reidentifyMargin();
     const double max_distance_squared = params.max_association_distance * params.max_association_distance;
     std::vector<char> taken(tracks.size(), 0);
     for (int i : track_of_detection)

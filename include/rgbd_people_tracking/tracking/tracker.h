@@ -46,7 +46,11 @@
 //            static furniture scoring just above the threshold cannot keep a track alive or pull
 //            it off a person who went behind it (the track coasts, goes Occluded and is deleted
 //            after delete_after), while a person who stands still keeps the track for as long as
-//            they look like a person on average, however long that is.
+//            they look like a person on average, however long that is. A weaker detection (evidence
+//            above 0) still supports a track when it is the track's person by height (within
+//            0.1 m, full-body detections) and by appearance (the track's classifier as sure as
+//            re-identification needs, below): people standing side-on close to the camera score
+//            just above the threshold for seconds; furniture does not look like the person it hid.
 // The detector term of the association (above) still uses the raw confidence.
 //
 // Re-identification: a detection no track took (outside every gate) that lies within

@@ -8,10 +8,12 @@ $RGBD_PT_ARTIFACTS/bench/accuracy (default ./artifacts/bench/accuracy).
     benchmark_accuracy [--scenarios simple complex obstacles three_sensors crossing side_by_side close_range]
                        [--frames N] [--no-ablation] [--generated evaluation|tuning|both|none]
 
-Generated scenes (harness/scenario_generator.py): one scenario per seed, nobody tuned on. The
-evaluation seeds are only ever scored; the tuning seeds are the ones to look at while changing the
-detector or the tracker. Their table gives mean and worst MOTA per seed set, their picture one bar
-per seed (generated_seeds.png).
+Generated scenes (harness/scenario_generator.py): one scenario per seed, of two families (open
+scenes; close-range scenes with people 0.6-2 m from a front camera). The evaluation seeds are only
+ever scored; the tuning seeds are the ones to look at while changing the detector or the tracker.
+Each family's table gives mean and worst MOTA per seed set (the close-range one also the share of
+head-out-of-view boxes missed), its picture one bar per seed (generated_seeds.png,
+generated_close_range_seeds.png).
 
 Ablation (paper: "motion only, motion + detector confidence, all three terms"): the tracker's
 association weights are switched off through `track_bag --set tracker.KEY=VALUE`. `crossing` and
@@ -133,34 +135,59 @@ def main(argv=None):
 
 
 def generated_scenes_report(which, frames, out):
-    """Score the generated scenes of the chosen seed set(s); markdown lines and a picture."""
+    """Score the generated scenes of the chosen seed set(s) of both families (the open scenes and
+    the close-range ones); markdown lines and a picture per family."""
+    from .harness import scenario_generator as generator
+
+    families = [('Generated scenes', 'generated_seeds.png', False,
+                 (('tuning', generator.TUNING_SEEDS), ('evaluation', generator.EVALUATION_SEEDS))),
+                ('Generated close-range scenes (people 0.6-2 m from a front camera, the head out of view)',
+                 'generated_close_range_seeds.png', True,
+                 (('tuning', generator.CLOSE_RANGE_TUNING_SEEDS),
+                  ('evaluation', generator.CLOSE_RANGE_EVALUATION_SEEDS)))]
+    chosen = [[(label, seeds) for label, seeds in sets if which in (label, 'both')] for *_, sets in families]
+    progress = {'done': 0, 'total': sum(len(seeds) for sets in chosen for _, seeds in sets)}
+    lines = []
+    for (title, picture, close_range, _), sets in zip(families, chosen):
+        lines += _generated_family_report(title, sets, frames, out, out / picture, close_range, progress)
+    return lines
+
+
+def _generated_family_report(title, sets, frames, out, picture, close_range, progress):
     from .harness import clear_mot, mot_files, plots
     from .harness.scenario_cache import rendered_scenario
-    from .harness.scenario_generator import EVALUATION_SEEDS, TUNING_SEEDS, generated_scenario_file
+    from .harness.scenario_generator import generated_scenario_file
 
-    sets = [(label, seeds) for label, seeds in (('tuning', TUNING_SEEDS), ('evaluation', EVALUATION_SEEDS))
-            if which in (label, 'both')]
-    total = sum(len(seeds) for _, seeds in sets)
-    scored_sets, done = [], 0
+    scored_sets, head_out = [], {}
     for label, seeds in sets:
         scored = []
         for seed in seeds:
-            done += 1
-            print(f'[generated {done}/{total}] {label} seed {seed}: rendering (cached when unchanged), tracking',
-                  file=sys.stderr, flush=True)
+            progress['done'] += 1
+            print(f'[generated {progress["done"]}/{progress["total"]}] {label} seed {seed}: rendering (cached when '
+                  'unchanged), tracking', file=sys.stderr, flush=True)
             scenario = rendered_scenario(str(generated_scenario_file(seed)), frames=frames, progress=False)
             tracks_path = out / f'generated_{seed}.tracks.txt'
             run_track_bag(scenario.bag, tracks_path, [])
-            scored.append((seed, clear_mot.evaluate_sequence(
-                mot_files.read_ground_truth(scenario.ground_truth), mot_files.read_tracks(tracks_path),
-                name=f'generated_{seed}', frames=[f.frame for f in mot_files.read_frames_file(scenario.frames)])))
+            ground_truth = mot_files.read_ground_truth(scenario.ground_truth)
+            evaluated = [f.frame for f in mot_files.read_frames_file(scenario.frames)]
+            result = clear_mot.evaluate_sequence(ground_truth, mot_files.read_tracks(tracks_path),
+                                                 name=f'generated_{seed}', frames=evaluated)
+            scored.append((seed, result))
+            head_out[seed] = head_out_of_view_misses(ground_truth, result, evaluated)
         scored_sets.append((label, scored))
-    picture = out / 'generated_seeds.png'
-    plots.save_seed_scores(picture, scored_sets, title='MOTA per generated scene (offline track_bag, defaults)')
+    plots.save_seed_scores(picture, scored_sets,
+                           title=f'{title.split(" (")[0]}: MOTA per seed (offline track_bag, defaults)')
     print(f'    wrote {picture}', file=sys.stderr, flush=True)
-    lines = ['## Generated scenes (seeds never tuned on: `evaluation`; looked at while tuning: `tuning`)', '',
-             '| seeds | scenes | mean MOTA % | worst MOTA % (seed) | mean MOTP % | FP % | FN % | ID sw |',
-             '|---|---:|---:|---:|---:|---:|---:|---:|']
+
+    def share(seeds):
+        boxes = sum(head_out[s][0] for s in seeds)
+        missed = sum(head_out[s][1] for s in seeds)
+        return f'{100.0 * missed / boxes:.1f} ({missed}/{boxes})' if boxes else '-'
+
+    extra = ' head-out-of-view missed % |' if close_range else ''
+    lines = [f'## {title}', '', '(seeds never tuned on: `evaluation`; looked at while tuning: `tuning`)', '',
+             '| seeds | scenes | mean MOTA % | worst MOTA % (seed) | mean MOTP % | FP % | FN % | ID sw |' + extra,
+             '|---|---:|---:|---:|---:|---:|---:|---:|' + ('---:|' if close_range else '')]
     for label, scored in scored_sets:
         results = [r for _, r in scored]
         worst_seed, worst = min(scored, key=lambda item: item[1].mota)
@@ -170,13 +197,15 @@ def generated_scenes_report(which, frames, out):
                      f'{mean_mota:.1f} | {100 * worst.mota:.1f} ({worst_seed}) | '
                      f'{100 * sum(r.motp for r in results) / len(results):.1f} | '
                      f'{100 * total_result.false_positive_rate:.1f} | {100 * total_result.miss_rate:.1f} | '
-                     f'{total_result.num_switches} |')
-    lines += ['', '| seed | set | people | MOTA % | FP % | FN % | ID sw |', '|---|---|---:|---:|---:|---:|---:|']
+                     f'{total_result.num_switches} |' + (f' {share([s for s, _ in scored])} |' if close_range else ''))
+    lines += ['', '| seed | set | people | MOTA % | FP % | FN % | ID sw |' + extra,
+              '|---|---|---:|---:|---:|---:|---:|' + ('---:|' if close_range else '')]
     for label, scored in scored_sets:
         for seed, r in scored:
             lines.append(f'| {seed} | {label} | {r.num_gt_tracks} | {100 * r.mota:.1f} | '
-                         f'{100 * r.false_positive_rate:.1f} | {100 * r.miss_rate:.1f} | {r.num_switches} |')
-    return lines
+                         f'{100 * r.false_positive_rate:.1f} | {100 * r.miss_rate:.1f} | {r.num_switches} |' +
+                         (f' {share([seed])} |' if close_range else ''))
+    return lines + ['']
 
 
 if __name__ == '__main__':

@@ -85,6 +85,40 @@ TEST(TruncatedPerson, PeopleWithTheHeadOutOfViewAreFoundOnTheirFloorPosition)
   EXPECT_GE(checked, 10);  // every distance is checked with the head out of view
 }
 
+// Seen side-on, a slim person's trunk is about 0.2 m across the view: three 6 cm voxel columns.
+TEST(TruncatedPerson, ASlimPersonSeenSideOnIsFound)
+{
+  for (float pitch : kPitches)
+    for (float z : {1.0f, 1.4f})
+    {
+      if (test::visibleTop(z, kCameraHeight, pitch) > 1.6f - 0.22f)
+        continue;  // head in view
+      CloseScene scene;
+      scene.addPerson(0.05f, z, 1.6f, 1.5708f, 0.85f);
+      const std::vector<PersonDetection> people = detectIn(scene, pitch);
+      const std::string where =
+          "at " + std::to_string(z) + " m, pitch " + std::to_string(pitch) + ": " + describe(people);
+      ASSERT_EQ(people.size(), 1u) << where;
+      EXPECT_TRUE(people[0].truncated) << where;
+      EXPECT_LT((people[0].bottom - test::closeRangeFloorPoint(0.05f, z, kCameraHeight, pitch)).norm(), 0.15f) << where;
+    }
+}
+
+// Thinner than any trunk: a lamp post or a coat stand's pole that ends below the view's top.
+TEST(TruncatedPerson, AThinPoleIsNotAPerson)
+{
+  for (float pitch : kPitches)
+    for (float z : kDistances)
+      for (float radius : {0.04f, 0.06f, 0.08f})
+      {
+        CloseScene scene;
+        scene.addPole(0.05f, z, radius, 2.0f);
+        const std::vector<PersonDetection> people = detectIn(scene, pitch);
+        EXPECT_TRUE(people.empty()) << "pole of radius " << radius << " at " << z << " m, pitch " << pitch << ": "
+                                    << describe(people);
+      }
+}
+
 TEST(TruncatedPerson, TwoPeopleSideBySideAreTwoDetections)
 {
   for (float z : {1.0f, 1.5f})

@@ -589,6 +589,48 @@ TEST(Tracker, APersonStandingStillForAMinuteKeepsTheTrack)
   EXPECT_EQ(tracker.statistics().tracks_created, 2);  // the person, and a New track on the rack
 }
 
+// Share of the frames from `from_stamp` on in which the track `id` was updated by a detection.
+double updatedFraction(const TrackedRun& run, const std::vector<Frame>& frames, int id, double from_stamp)
+{
+  int updated = 0, total = 0;
+  for (size_t k = 0; k < frames.size(); ++k)
+  {
+    if (frames[k].stamp < from_stamp)
+      continue;
+    ++total;
+    const TrackOutput* t = findTrack(run.outputs[k], id);
+    updated += t && t->time_since_detection == 0.0;
+  }
+  return total ? double(updated) / total : 0.0;
+}
+
+TEST(Tracker, APersonWhoStopsAndScoresWeaklyWhileStandingKeepsTheTrack)
+{
+  // Walks up and stands side-on 1.3 m from the camera for 6 s: HOG scores such a person just above
+  // its threshold (evidence 0.1-0.2) the whole time. The track keeps taking the person's detections:
+  // same height, same appearance. Without the appearance model they cannot hold it; it coasts.
+  SimPerson person;
+  person.path = [](double t) -> Eigen::Vector2d { return {1.0 + 0.5 * std::min(t, 3.0), 0.0}; };
+  setEvidence(person, [](double t) { return t < 3.0 ? 1.0 : 0.1 + 0.1 * std::fmod(t, 1.0); });
+  const std::vector<SimPerson> scene = {person};
+  for (unsigned seed : {21u, 22u})
+  {
+    const std::vector<Frame> frames = makeFrames(scene, 9.0, seed);
+    Tracker tracker;
+    const TrackedRun run = runFrames(tracker, frames, scene);
+    EXPECT_EQ(run.switches(0), 0) << "seed " << seed;
+    const int id = run.ids[0][60];
+    ASSERT_GT(id, 0) << "seed " << seed;
+    EXPECT_GT(updatedFraction(run, frames, id, 3.0), 0.99) << "seed " << seed;
+
+    TrackerParams no_appearance;
+    no_appearance.appearance_weight = 0.0;
+    Tracker without(no_appearance);
+    const TrackedRun run_without = runFrames(without, frames, scene);
+    EXPECT_LT(updatedFraction(run_without, frames, run_without.ids[0][60], 3.0), 0.5) << "seed " << seed;
+  }
+}
+
 TEST(Tracker, SingleFalsePositiveNeverBecomesVisible)
 {
   Tracker tracker;

@@ -8,9 +8,15 @@ speed and path, and 0-3 pieces of furniture away from the paths, sometimes a rob
 Paths are of the kinds the built-in scenarios lack: people entering and leaving through the image
 border, crossing the view, walking toward the sensor and away, standing, walking past furniture.
 
-Two disjoint seed sets: TUNING_SEEDS may be looked at while changing the detector or the tracker;
-EVALUATION_SEEDS are only ever scored (benchmark_accuracy --generated), never tuned on. The same seed
-gives the same yaml on every machine (random.Random(seed), no other source of randomness).
+A second family, close range (issue 13): a robot with its camera on the front (1.0-1.2 m high,
+nearly level, so a standing person's head is out of view closer than about 2 m) and people who come
+to 0.6-2 m of it: walking up to it and turning away, passing beside it, standing in front of it, two
+side by side, and the robot driving off to follow one of them at about 1.3 m.
+
+Each family has two disjoint seed sets: the tuning seeds may be looked at while changing the detector
+or the tracker; the evaluation seeds are only ever scored (benchmark_accuracy --generated), never
+tuned on. `generate_scenario(seed)` picks the family from the seed. The same seed gives the same yaml
+on every machine (random.Random(seed), no other source of randomness).
 """
 import math
 import random
@@ -20,6 +26,8 @@ import yaml
 
 TUNING_SEEDS = tuple(range(1000, 1010))
 EVALUATION_SEEDS = tuple(range(2000, 2010))
+CLOSE_RANGE_TUNING_SEEDS = tuple(range(3000, 3005))
+CLOSE_RANGE_EVALUATION_SEEDS = tuple(range(4000, 4005))
 
 HALF_FOV = math.radians(28.5)       # Kinect v1, horizontal
 NEAREST, FARTHEST = 2.2, 8.5        # metres ahead of the sensor (closer: the close-range scenarios)
@@ -104,8 +112,40 @@ def _furniture(rng, kind, at):
     return item
 
 
+def _person(rng, person_id, path, speed, start_time):
+    """A person walking `path`; `speed` and `start_time` are a value or a (low, high) range to draw from."""
+    person = {'id': person_id, 'height': round(rng.uniform(1.55, 1.95), 2),
+              'build': round(rng.uniform(0.85, 1.2), 2), 'shirt': rng.choice(SHIRTS),
+              'trousers': rng.choice(TROUSERS), 'skin': rng.choice(SKINS), 'hair': rng.choice(HAIRS),
+              'sleeves': rng.choice(('long', 'short'))}
+    person['speed'] = round(rng.uniform(*speed), 2) if isinstance(speed, tuple) else speed
+    person['start_time'] = round(rng.uniform(*start_time), 1) if isinstance(start_time, tuple) else start_time
+    person['path'] = path
+    return person
+
+
+def _room(rng, points, x_min):
+    half_width = max(abs(p[1]) for p in points) + rng.uniform(0.8, 2.0)
+    return {'x': [x_min, round(max(p[0] for p in points) + rng.uniform(1.5, 3.5), 2)],
+            'y': [round(-half_width, 2), round(half_width, 2)], 'height': round(rng.uniform(2.6, 3.5), 2),
+            'carpet': [rng.randint(60, 170) for _ in range(3)], 'wall': [rng.randint(150, 235) for _ in range(3)]}
+
+
+def _place_furniture(rng, count, paths, kinds, near, far):
+    obstacles = []
+    for _ in range(count):
+        for _attempt in range(50):
+            at = _in_view(rng, rng.uniform(near, far), inside=0.9)
+            if _clear_of_paths(at, paths) and all(math.dist(at, o['at']) > 1.2 for o in obstacles):
+                obstacles.append(_furniture(rng, rng.choice(kinds), at))
+                break
+    return obstacles
+
+
 def generate_scenario(seed):
-    """The scenario mapping (test/tooling/scenarios schema) of one seed."""
+    """The scenario mapping (test/tooling/scenarios schema) of one seed, of the family the seed is in."""
+    if seed in CLOSE_RANGE_TUNING_SEEDS or seed in CLOSE_RANGE_EVALUATION_SEEDS:
+        return generate_close_range_scenario(seed)
     rng = random.Random(seed)
     count = rng.randint(2, 5)
     kinds = ('cross', 'enter', 'leave', 'toward', 'wander', 'stand')
@@ -113,31 +153,16 @@ def generate_scenario(seed):
     for index in range(count):
         path = _path(rng, rng.choices(kinds, weights=(3, 2, 2, 2, 2, 1))[0])
         paths.append(path)
-        people.append({
-            'id': index + 1, 'height': round(rng.uniform(1.55, 1.95), 2), 'build': round(rng.uniform(0.85, 1.2), 2),
-            'shirt': rng.choice(SHIRTS), 'trousers': rng.choice(TROUSERS), 'skin': rng.choice(SKINS),
-            'hair': rng.choice(HAIRS), 'sleeves': rng.choice(('long', 'short')),
-            'speed': round(rng.uniform(0.6, 1.4), 2), 'start_time': round(rng.uniform(0.0, 4.0), 1),
-            'path': path})
+        people.append(_person(rng, index + 1, path, (0.6, 1.4), (0.0, 4.0)))
         if len(path) == 1:
             people[-1]['facing'] = rng.randrange(0, 360, 30)
-    obstacles = []
-    for _ in range(rng.randint(0, 3)):
-        for _attempt in range(50):
-            at = _in_view(rng, inside=0.9)
-            if _clear_of_paths(at, paths) and all(math.dist(at, o['at']) > 1.2 for o in obstacles):
-                obstacles.append(_furniture(rng, rng.choice(FURNITURE), at))
-                break
+    obstacles = _place_furniture(rng, rng.randint(0, 3), paths, FURNITURE, NEAREST, FARTHEST)
     mount = [0.1, 0.0, round(rng.uniform(0.9, 1.4), 2)]
     drive = round(rng.uniform(1.0, 2.0), 2) if rng.random() < 0.3 else 0.0
     if drive:  # the robot drives forward a little: everything starts that much farther away
         for item in [point for path in paths for point in _waypoints(path)] + [o['at'] for o in obstacles]:
             item[0] = round(item[0] + drive, 2)
-    points = [p for path in paths for p in _waypoints(path)]
-    half_width = max(abs(p[1]) for p in points) + rng.uniform(0.8, 2.0)
-    room = {'x': [-2.0, round(max(p[0] for p in points) + rng.uniform(1.5, 3.5), 2)],
-            'y': [round(-half_width, 2), round(half_width, 2)], 'height': round(rng.uniform(2.6, 3.5), 2),
-            'carpet': [rng.randint(60, 170) for _ in range(3)], 'wall': [rng.randint(150, 235) for _ in range(3)]}
+    room = _room(rng, [p for path in paths for p in _waypoints(path)], -2.0)
     scenario = {
         'name': f'generated_{seed}',
         'description': f'Generated from seed {seed}: {count} people, {len(obstacles)} piece(s) of furniture'
@@ -149,6 +174,101 @@ def generate_scenario(seed):
     }
     scenario['robot'] = {'path': [[0.0, 0.0], [drive, 0.0]], 'speed': round(rng.uniform(0.2, 0.4), 2),
                          'start_time': round(rng.uniform(0.0, 3.0), 1)} if drive else {'pose': [0.0, 0.0, 0.0]}
+    return scenario
+
+
+CLOSE_RANGE_FRAMES, CLOSE_RANGE_RATE = 450, 15.0
+CAMERA_AHEAD = 0.15                 # the camera on the front of the base, metres ahead of the robot centre
+# A person's centre behind their front: close-range distances are to the front (a Kinect v1 sees
+# nothing nearer than about 0.5 m, the voxel filter's min_depth).
+BODY_HALF_DEPTH = 0.15
+CLOSE_RANGE_KINDS = ('approach', 'beside', 'stand', 'pair')
+CLOSE_RANGE_FURNITURE = ('cabinet', 'chair', 'pole', 'coat_rack', 'box')
+
+
+def _ahead(distance, lateral):
+    """A floor point `distance` in front of the (still) camera and `lateral` to its left."""
+    return [round(CAMERA_AHEAD + distance, 2), round(lateral, 2)]
+
+
+def _beyond_border(distance, side, rng):
+    """A floor point `distance` in front of the camera, just outside its view on `side` (1 left, -1 right)."""
+    return _ahead(distance, side * (distance * math.tan(HALF_FOV) + rng.uniform(0.7, 1.2)))
+
+
+def _close_range_event(rng, kind, start, first_id):
+    """People of one close-range event starting at `start` seconds, and the time the next may start
+    (when these have come closest and are turning away)."""
+    side = rng.choice((-1, 1))
+    speed = round(rng.uniform(0.8, 1.2), 2)
+    far = rng.uniform(4.5, 6.0)
+    if kind == 'approach':       # walks up until its front is 0.6-1.15 m away, waits, turns away, leaves
+        near, back = rng.uniform(0.6, 1.15) + BODY_HALF_DEPTH, rng.uniform(3.0, 4.5)
+        wait = round(rng.uniform(1.0, 3.0), 1)
+        path = [_ahead(far, rng.uniform(-1.0, 1.0)), {'at': _ahead(near, rng.uniform(-0.25, 0.25)), 'wait': wait},
+                _ahead(back, side * rng.uniform(0.6, 1.2)), _beyond_border(back, side, rng)]
+        return [_person(rng, first_id, path, speed, start)], start + (far - near) / speed + wait
+    if kind == 'beside':         # walks past the camera 0.45-0.8 m to one side and out behind it
+        lateral = side * rng.uniform(0.45, 0.8)
+        path = [_ahead(far, lateral + side * rng.uniform(-0.3, 0.3)), _ahead(-1.8, lateral)]
+        return [_person(rng, first_id, path, speed, start)], start + (far - 1.0) / speed
+    if kind == 'stand':          # comes in from the side, stands 0.8-2 m in front, leaves the other way
+        distance = rng.uniform(0.8, 2.0)
+        wait = round(rng.uniform(3.0, 6.0), 1)
+        entry = _beyond_border(distance, side, rng)
+        path = [entry, {'at': _ahead(distance, rng.uniform(-0.2, 0.2)), 'wait': wait},
+                _beyond_border(distance, -side, rng)]
+        return [_person(rng, first_id, path, speed, start)], start + abs(entry[1]) / speed + wait
+    # 'pair': two side by side up to 1.2-2 m, a pause, then one to each side
+    near, gap = rng.uniform(1.2, 2.0), rng.uniform(0.3, 0.4)
+    wait = round(rng.uniform(1.0, 2.5), 1)
+    people = [_person(rng, first_id + index, [_ahead(far, s * gap), {'at': _ahead(near, s * gap), 'wait': wait},
+                                              _beyond_border(near, s, rng)], speed, start)
+              for index, s in enumerate((1, -1))]
+    return people, start + (far - near) / speed + wait
+
+
+def generate_close_range_scenario(seed):
+    """A close-range scene (see the module doc): 2-3 events one after the other in front of the still
+    robot, and in half of the seeds the robot then following one person who stops 1.2-1.5 m ahead."""
+    rng = random.Random(seed)
+    duration = CLOSE_RANGE_FRAMES / CLOSE_RANGE_RATE
+    people, t = [], round(rng.uniform(0.0, 1.5), 1)
+    follow = rng.random() < 0.5
+    kinds = rng.sample(CLOSE_RANGE_KINDS, rng.randint(2, 3) if not follow else 2)
+    for kind in kinds:
+        event, t_next = _close_range_event(rng, kind, t, len(people) + 1)
+        people += event
+        t = round(t_next + rng.uniform(0.5, 2.0), 1)
+    for person in people:
+        person['vanish'] = True  # every path ends outside the view
+    robot = {'pose': [0.0, 0.0, 0.0]}
+    if follow:                   # the target comes in from a side, stops ahead, then walks off followed
+        side, distance = rng.choice((-1, 1)), rng.uniform(1.2, 1.5)
+        speed, wait = round(rng.uniform(0.5, 0.7), 2), round(rng.uniform(1.0, 2.0), 1)
+        lateral = rng.uniform(-0.1, 0.15)
+        entry = _ahead(distance, side * rng.uniform(2.0, 3.0))
+        leaves = t + abs(entry[1] - lateral) / speed + wait
+        drive = round(speed * (duration - leaves + 1.0), 2)
+        at = _ahead(distance, lateral)
+        target = _person(rng, len(people) + 1, [entry, {'at': at, 'wait': wait}, [round(at[0] + drive, 2), at[1]]],
+                         speed, t)
+        people.append(target)
+        robot = {'path': [{'at': [0.0, 0.0], 'wait': round(leaves, 2)}, [drive, 0.0]], 'speed': speed}
+    paths = [p['path'] for p in people]
+    obstacles = _place_furniture(rng, rng.randint(0, 2), paths, CLOSE_RANGE_FURNITURE, 1.5, 3.5)
+    points = [p for path in paths for p in _waypoints(path)] + [o['at'] for o in obstacles]
+    scenario = {
+        'name': f'generated_{seed}',
+        'description': f'Generated close-range scene from seed {seed}: {len(people)} people 0.6-2 m from a front '
+                       f'camera ({", ".join(kinds)}{", then the robot following one" if follow else ""}), '
+                       f'{len(obstacles)} piece(s) of furniture',
+        'seed': seed, 'frames': CLOSE_RANGE_FRAMES, 'rate': CLOSE_RANGE_RATE, 'depth_resolution': 'qvga',
+        'room': _room(rng, points, -3.0),
+        'sensors': [{'name': 'camera', 'mount': [CAMERA_AHEAD, 0.0, round(rng.uniform(1.0, 1.2), 2)],
+                     'tilt': round(rng.uniform(0.0, 3.0), 1)}],
+        'robot': robot, 'obstacles': obstacles, 'people': people,
+    }
     return scenario
 
 
