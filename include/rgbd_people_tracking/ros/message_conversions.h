@@ -51,18 +51,10 @@ geometry_msgs::PoseArray confirmedTrackPoses(const TrackArray& tracks);
 ImageBox projectPersonBox(const Eigen::Vector2d& floor_position, double height,
                           const Eigen::Isometry3d& sensor_from_fixed, const CameraIntrinsics& intrinsics);
 
-// A confirmed track unseen for longer than predicted_box_timeout keeps its predicted box while a
-// person seen in the same frame stands in front of it (nearer to the sensor by more than a body's
-// depth, kOccluderMinDepthGap) and covers at least kHiddenShare of that box: a person more than
-// half hidden behind another is not expected to be detected, and is still there. With nothing in
-// front, an unseen person may have left or stopped being detectable, and the box goes.
-constexpr double kOccluderMinDepthGap = 0.3;  // m
-constexpr double kHiddenShare = 0.5;
-
 // The tracks as published after one sensor frame: a track has a box in that sensor's image only,
 // its associated detection's box, or else (confirmed tracks unseen for at most
-// `predicted_box_timeout` s, or hidden behind a person seen in this frame (above), when
-// `sensor_from_fixed` is known) the box its predicted position projects to (box_predicted).
+// `predicted_box_timeout` s, when `sensor_from_fixed` is known) the box its predicted position
+// projects to (box_predicted).
 TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const DetectionArray& frame,
                             const Eigen::Isometry3d* sensor_from_fixed, double predicted_box_timeout);
 }  // namespace rgbd_people_tracking

@@ -1,13 +1,12 @@
 // The frame pipeline's rules shared by the nodelets and track_bag: the cloud/image pairing, the
-// tracks-file rows (the same bytes as harness/mot_files.write_mot_file), the predicted boxes of
-// people hidden behind others, and the per-instance log throttle.
+// tracks-file rows (the same bytes as harness/mot_files.write_mot_file), and the per-instance log
+// throttle.
 #include <gtest/gtest.h>
 
 #include <pcl_conversions/pcl_conversions.h>
 
 #include "rgbd_people_tracking/ros/frame_pipeline.h"
 #include "rgbd_people_tracking/ros/log_throttle.h"
-#include "rgbd_people_tracking/ros/message_conversions.h"
 
 using namespace rgbd_people_tracking;
 
@@ -82,60 +81,6 @@ TEST(TracksFileRows, ConfirmedTracksWithABoxOnlyInTheEvaluatorsFormat)
   EXPECT_EQ(rows[0].frame, 3u);
   EXPECT_EQ(rows[0].id, 7u);
   EXPECT_EQ(rows[0].line, "3,7,12.0,30.0,40.0,100.0,0.1,1.5,-0.25,0.0\n");
-}
-
-// A person hidden behind a nearer one keeps a predicted box for as long as the tracker keeps the
-// track; one with nobody in front loses it after predicted_box_timeout, and so does one "behind" a
-// person at the same depth (side by side: that one hides nothing).
-TEST(TracksAfterFrame, APersonHiddenBehindASeenOneKeepsThePredictedBox)
-{
-  // Camera 1 m over the fixed frame's origin, looking along +x (optical: x right, y down, z forward).
-  Eigen::Isometry3d sensor_from_fixed = Eigen::Isometry3d::Identity();
-  sensor_from_fixed.linear() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
-  sensor_from_fixed.translation() = Eigen::Vector3d(0.0, 1.0, 0.0);
-  DetectionArray frame;
-  frame.sensor_frame = "camera_rgb_optical_frame";
-  frame.intrinsics = {525.0, 0.0, 319.5, 0.0, 525.0, 239.5, 0.0, 0.0, 1.0};
-  frame.image_width = 640;
-  frame.image_height = 480;
-  CameraIntrinsics k;
-
-  TrackOutput front;
-  front.id = 1;
-  front.state = TrackState::Visible;
-  front.position = Eigen::Vector2d(3.0, 0.0);
-  front.height = 1.7;
-  front.has_box = true;
-  front.sensor_frame = frame.sensor_frame;
-  front.box = projectPersonBox(front.position, front.height, sensor_from_fixed, k);
-  TrackOutput behind = front;
-  behind.id = 2;
-  behind.state = TrackState::Occluded;
-  behind.position = Eigen::Vector2d(5.0, 0.05);
-  behind.has_box = false;
-  behind.time_since_detection = 1.5;
-  TrackOutput alone = behind, beside = behind;
-  alone.id = 3;
-  alone.position = Eigen::Vector2d(5.0, 2.0);
-  beside.id = 4;
-  beside.position = Eigen::Vector2d(3.1, 0.05);
-
-  const double timeout = 0.6;
-  const TrackArray out = tracksAfterFrame({front, behind, alone, beside}, frame, &sensor_from_fixed, timeout);
-  ASSERT_EQ(out.tracks.size(), 4u);
-  EXPECT_TRUE(out.tracks[0].has_box);
-  EXPECT_FALSE(out.tracks[0].box_predicted);
-  EXPECT_TRUE(out.tracks[1].has_box);
-  EXPECT_TRUE(out.tracks[1].box_predicted);
-  EXPECT_FALSE(out.tracks[2].has_box);
-  EXPECT_FALSE(out.tracks[3].has_box);
-
-  // Within the timeout every confirmed unseen track keeps its predicted box, hidden or not.
-  alone.time_since_detection = 0.3;
-  const TrackArray recent = tracksAfterFrame({front, alone}, frame, &sensor_from_fixed, timeout);
-  EXPECT_TRUE(recent.tracks[1].has_box);
-  // Without the camera pose there is nothing to predict a box with.
-  EXPECT_FALSE(tracksAfterFrame({front, behind}, frame, nullptr, timeout).tracks[1].has_box);
 }
 
 TEST(FrameAssembler, PairsTheNearestImageWithinTheBoundInEitherOrder)
