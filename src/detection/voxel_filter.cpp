@@ -5,6 +5,14 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define RGBD_PT_AVX2_PATH 1
+#endif
 
 namespace rgbd_people_tracking
 {
@@ -129,36 +137,189 @@ struct CloudRow
   }
 };
 
-// One row of a registered depth image and of its BGR image. The point of pixel (u, v) is the one
-// depth_image_proc::convert computes, with the same operations in the same order (so the same
-// floats): x = (u - cx) * depth * constant_x, z = depth in metres; no depth (0 mm, NaN) is NaN.
-template <class Depth>
-struct DepthRow
+inline bool hasDepth(std::uint16_t d) { return d != 0; }
+inline bool hasDepth(float) { return true; }  // NaN and inf fail the depth range test
+inline float toMetres(std::uint16_t d) { return d * 0.001f; }
+inline float toMetres(float d) { return d; }
+}  // namespace
+
+namespace detail
 {
-  const Depth* depth;
-  const unsigned char* bgr;  // the RGB row of this depth row
-  std::size_t bgr_stride;    // bytes from one depth pixel's colour to the next one's
-  float center_x, v_minus_center_y, constant_x, constant_y;
-
-  static bool valid(std::uint16_t d) { return d != 0; }
-  static bool valid(float d) { return std::isfinite(d); }
-  static float toMetres(std::uint16_t d) { return d * 0.001f; }
-  static float toMetres(float d) { return d; }
-
-  float z(std::size_t u) const
-  {
-    return valid(depth[u]) ? toMetres(depth[u]) : std::numeric_limits<float>::quiet_NaN();
-  }
-  float x(std::size_t u) const { return (float(int(u)) - center_x) * depth[u] * constant_x; }
-  float y(std::size_t u) const { return v_minus_center_y * depth[u] * constant_y; }
-  void addColour(std::size_t u, std::uint32_t& r, std::uint32_t& g, std::uint32_t& b) const
-  {
-    const unsigned char* c = bgr + bgr_stride * u;
-    r += c[2];
-    g += c[1];
-    b += c[0];
-  }
+// depth_image_proc's constants, in its types, so that every point is the very float it computes:
+// x = (u - center_x) * depth * constant_x, y likewise, z = depth * 0.001f (mm) or depth (m).
+struct DepthImageConstants
+{
+  float center_x, center_y, constant_x, constant_y;
+  double unit;  // metres per depth unit, as the float depth_image_proc scales z by
+  float inv_voxel, min_depth, max_depth;
 };
+}  // namespace detail
+
+namespace
+{
+// The voxel keys of pixels [begin, end) of one depth image row (kEmptyKey without a point), one at
+// a time: the reference the SSE2 version follows operation for operation, and the row's tail.
+template <class Depth>
+void rowKeysScalar(const Depth* depth, std::size_t begin, std::size_t end, const detail::DepthImageConstants& k,
+                   float v_minus_center_y, std::uint64_t* keys)
+{
+  for (std::size_t u = begin; u < end; ++u)
+  {
+    const Depth d = depth[u];
+    const float z = toMetres(d);
+    const float fx = (float(int(u)) - k.center_x) * d * k.constant_x * k.inv_voxel;
+    const float fy = v_minus_center_y * d * k.constant_y * k.inv_voxel;
+    const float fz = z * k.inv_voxel;
+    // NaN fails every comparison, so this also drops points without depth.
+    const bool inside = hasDepth(d) && z >= k.min_depth && z <= k.max_depth && std::fabs(fx) < kMaxVoxelCoordinate &&
+                        std::fabs(fy) < kMaxVoxelCoordinate && std::fabs(fz) < kMaxVoxelCoordinate;
+    keys[u] = inside ? packKey(floorToInt(fx), floorToInt(fy), floorToInt(fz)) : kEmptyKey;
+  }
+}
+
+#ifdef __SSE2__
+inline __m128 depthsAsFloats(const std::uint16_t* d)
+{
+  return _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(d)), _mm_setzero_si128()));
+}
+inline __m128 depthsAsFloats(const float* d) { return _mm_loadu_ps(d); }
+inline __m128 hasDepthMask(const std::uint16_t*, __m128 d) { return _mm_cmpneq_ps(d, _mm_setzero_ps()); }
+inline __m128 hasDepthMask(const float*, __m128) { return _mm_castsi128_ps(_mm_set1_epi32(-1)); }
+
+inline __m128i floorToInt(__m128 v)  // floorToInt() of four floats
+{
+  const __m128i i = _mm_cvttps_epi32(v);
+  return _mm_add_epi32(i, _mm_castps_si128(_mm_cmplt_ps(v, _mm_cvtepi32_ps(i))));
+}
+
+inline __m128 absBelow(__m128 v, __m128 limit)
+{
+  return _mm_cmplt_ps(_mm_and_ps(v, _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff))), limit);
+}
+
+// Four pixels at a time: the same float operations in the same order as rowKeysScalar.
+template <class Depth>
+void rowKeys(const Depth* depth, std::size_t width, const detail::DepthImageConstants& k, float v_minus_center_y,
+             std::uint64_t* keys)
+{
+  const __m128 center_x = _mm_set1_ps(k.center_x), constant_x = _mm_set1_ps(k.constant_x);
+  const __m128 y_factor = _mm_set1_ps(v_minus_center_y), constant_y = _mm_set1_ps(k.constant_y);
+  const __m128 inv = _mm_set1_ps(k.inv_voxel), min_depth = _mm_set1_ps(k.min_depth);
+  const __m128 max_depth = _mm_set1_ps(k.max_depth), max_cell = _mm_set1_ps(kMaxVoxelCoordinate);
+  const __m128 metres = _mm_set1_ps(0.001f);
+  const __m128i offset = _mm_set1_epi32(1 << 20);  // packKey's
+  __m128 u4 = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
+  std::size_t u = 0;
+  for (; u + 4 <= width; u += 4, u4 = _mm_add_ps(u4, _mm_set1_ps(4.0f)))
+  {
+    const __m128 d = depthsAsFloats(depth + u);
+    const __m128 z = std::is_same<Depth, std::uint16_t>::value ? _mm_mul_ps(d, metres) : d;
+    const __m128 fx = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(_mm_sub_ps(u4, center_x), d), constant_x), inv);
+    const __m128 fy = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(y_factor, d), constant_y), inv);
+    const __m128 fz = _mm_mul_ps(z, inv);
+    const __m128 inside =
+        _mm_and_ps(_mm_and_ps(hasDepthMask(depth, d), _mm_and_ps(_mm_cmpge_ps(z, min_depth), _mm_cmple_ps(z, max_depth))),
+                   _mm_and_ps(absBelow(fx, max_cell), _mm_and_ps(absBelow(fy, max_cell), absBelow(fz, max_cell))));
+    const __m128i ix = _mm_add_epi32(floorToInt(fx), offset), iy = _mm_add_epi32(floorToInt(fy), offset);
+    const __m128i iz = _mm_add_epi32(floorToInt(fz), offset);
+    const __m128i outside = _mm_xor_si128(_mm_castps_si128(inside), _mm_set1_epi32(-1));
+    // packKey's low and high 32 bits, kEmptyKey outside.
+    const __m128i low = _mm_or_si128(_mm_or_si128(_mm_slli_epi32(iy, 21), iz), outside);
+    const __m128i high = _mm_or_si128(_mm_or_si128(_mm_slli_epi32(ix, 10), _mm_srli_epi32(iy, 11)), outside);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + u), _mm_unpacklo_epi32(low, high));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + u + 2), _mm_unpackhi_epi32(low, high));
+  }
+  rowKeysScalar(depth, u, width, k, v_minus_center_y, keys);
+}
+#else
+template <class Depth>
+void rowKeys(const Depth* depth, std::size_t width, const detail::DepthImageConstants& k, float v_minus_center_y,
+             std::uint64_t* keys)
+{
+  rowKeysScalar(depth, 0, width, k, v_minus_center_y, keys);
+}
+#endif
+
+#ifdef RGBD_PT_AVX2_PATH
+__attribute__((target("avx2"))) inline __m256 depthsAsFloatsAvx2(const std::uint16_t* d)
+{
+  return _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(d))));
+}
+__attribute__((target("avx2"))) inline __m256 depthsAsFloatsAvx2(const float* d) { return _mm256_loadu_ps(d); }
+
+__attribute__((target("avx2"))) inline __m256 absBelowAvx2(__m256 v, __m256 limit)
+{
+  return _mm256_cmp_ps(_mm256_and_ps(v, _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff))), limit, _CMP_LT_OQ);
+}
+
+// Eight pixels at a time, as rowKeys: the same float operations in the same order (the floor is
+// exact either way for the cells kept, all well within int range).
+template <class Depth>
+__attribute__((target("avx2"))) void rowKeysAvx2(const Depth* depth, std::size_t width,
+                                                 const detail::DepthImageConstants& k, float v_minus_center_y,
+                                                 std::uint64_t* keys)
+{
+  const __m256 center_x = _mm256_set1_ps(k.center_x), constant_x = _mm256_set1_ps(k.constant_x);
+  const __m256 y_factor = _mm256_set1_ps(v_minus_center_y), constant_y = _mm256_set1_ps(k.constant_y);
+  const __m256 inv = _mm256_set1_ps(k.inv_voxel), min_depth = _mm256_set1_ps(k.min_depth);
+  const __m256 max_depth = _mm256_set1_ps(k.max_depth), max_cell = _mm256_set1_ps(kMaxVoxelCoordinate);
+  const __m256 metres = _mm256_set1_ps(0.001f);
+  const __m256i offset = _mm256_set1_epi32(1 << 20);  // packKey's
+  __m256 u8 = _mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+  std::size_t u = 0;
+  for (; u + 8 <= width; u += 8, u8 = _mm256_add_ps(u8, _mm256_set1_ps(8.0f)))
+  {
+    const __m256 d = depthsAsFloatsAvx2(depth + u);
+    const bool millimetres = std::is_same<Depth, std::uint16_t>::value;
+    const __m256 z = millimetres ? _mm256_mul_ps(d, metres) : d;
+    const __m256 fx = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(_mm256_sub_ps(u8, center_x), d), constant_x), inv);
+    const __m256 fy = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(y_factor, d), constant_y), inv);
+    const __m256 fz = _mm256_mul_ps(z, inv);
+    const __m256 has_depth =
+        millimetres ? _mm256_cmp_ps(d, _mm256_setzero_ps(), _CMP_NEQ_OQ) : _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    const __m256 in_range = _mm256_and_ps(_mm256_cmp_ps(z, min_depth, _CMP_GE_OQ), _mm256_cmp_ps(z, max_depth, _CMP_LE_OQ));
+    const __m256 inside =
+        _mm256_and_ps(_mm256_and_ps(has_depth, in_range),
+                      _mm256_and_ps(absBelowAvx2(fx, max_cell), _mm256_and_ps(absBelowAvx2(fy, max_cell), absBelowAvx2(fz, max_cell))));
+    const __m256i ix = _mm256_add_epi32(_mm256_cvtps_epi32(_mm256_floor_ps(fx)), offset);
+    const __m256i iy = _mm256_add_epi32(_mm256_cvtps_epi32(_mm256_floor_ps(fy)), offset);
+    const __m256i iz = _mm256_add_epi32(_mm256_cvtps_epi32(_mm256_floor_ps(fz)), offset);
+    const __m256i outside = _mm256_xor_si256(_mm256_castps_si256(inside), _mm256_set1_epi32(-1));
+    // packKey's low and high 32 bits, kEmptyKey outside.
+    const __m256i low = _mm256_or_si256(_mm256_or_si256(_mm256_slli_epi32(iy, 21), iz), outside);
+    const __m256i high = _mm256_or_si256(_mm256_or_si256(_mm256_slli_epi32(ix, 10), _mm256_srli_epi32(iy, 11)), outside);
+    // Interleaved within each 128-bit lane (keys 0 1 4 5 and 2 3 6 7), then put in order.
+    const __m256i keys_0145 = _mm256_unpacklo_epi32(low, high), keys_2367 = _mm256_unpackhi_epi32(low, high);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + u), _mm256_permute2x128_si256(keys_0145, keys_2367, 0x20));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + u + 4),
+                        _mm256_permute2x128_si256(keys_0145, keys_2367, 0x31));
+  }
+  rowKeysScalar(depth, u, width, k, v_minus_center_y, keys);
+}
+
+bool cpuHasAvx2()
+{
+  // (__builtin_cpu_init: in case the first call runs in a static constructor, before libgcc's.)
+  static const bool has_avx2 = []
+  {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has_avx2;
+}
+#endif
+
+// rowKeys in the widest vectors the CPU has.
+template <class Depth>
+void rowKeysWidest(const Depth* depth, std::size_t width, const detail::DepthImageConstants& k, float v_minus_center_y,
+                   std::uint64_t* keys)
+{
+#ifdef RGBD_PT_AVX2_PATH
+  if (cpuHasAvx2())
+    return rowKeysAvx2(depth, width, k, v_minus_center_y, keys);
+#endif
+  rowKeys(depth, width, k, v_minus_center_y, keys);
+}
 
 void checkParams(const VoxelFilterParams& p)
 {
@@ -225,7 +386,7 @@ void VoxelFilter::filterDepthImage(const cv::Mat& depth, const CameraIntrinsics&
   const std::string problem = depthImageProblem(depth, intrinsics, bgr);
   if (!problem.empty())
     throw std::invalid_argument("voxel filter: " + problem);
-  const std::size_t width = std::size_t(depth.cols), rows = std::size_t(depth.rows);
+  const std::size_t width = std::size_t(depth.cols);
   const unsigned char* black = nullptr;
   if (bgr.empty())
   {
@@ -235,26 +396,21 @@ void VoxelFilter::filterDepthImage(const cv::Mat& depth, const CameraIntrinsics&
   // An RGB image k times the depth image's size: pixel (u, v) takes the colour at (k u, k v).
   const std::size_t k = bgr.empty() ? 1 : std::size_t(bgr.cols) / width;
   const std::size_t bgr_stride = black ? 0 : 3 * k;
-  // depth_image_proc's constants, in its types, so that every point is the very float it computes.
   const bool millimetres = depth.type() == CV_16UC1;
-  const double unit = millimetres ? double(0.001f) : 1.0;
-  const float constant_x = float(unit / intrinsics.fx), constant_y = float(unit / intrinsics.fy);
-  const float center_x = float(intrinsics.cx), center_y = float(intrinsics.cy);
+  detail::DepthImageConstants constants;
+  constants.unit = millimetres ? double(0.001f) : 1.0;
+  constants.constant_x = float(constants.unit / intrinsics.fx);
+  constants.constant_y = float(constants.unit / intrinsics.fy);
+  constants.center_x = float(intrinsics.cx);
+  constants.center_y = float(intrinsics.cy);
+  constants.inv_voxel = 1.0f / params_.voxel_size;
+  constants.min_depth = params_.min_depth;
+  constants.max_depth = params_.max_depth;
   auto colours = [&](std::size_t v) { return black ? black : bgr.ptr<unsigned char>(int(k * v)); };
   if (millimetres)
-    accumulate(rows, width, true,
-               [&](std::size_t v)
-               {
-                 return DepthRow<std::uint16_t>{depth.ptr<std::uint16_t>(int(v)), colours(v), bgr_stride, center_x,
-                                                float(int(v)) - center_y,         constant_x, constant_y};
-               });
+    accumulateDepthImage<std::uint16_t>(depth, constants, bgr_stride, colours);
   else
-    accumulate(rows, width, true,
-               [&](std::size_t v)
-               {
-                 return DepthRow<float>{depth.ptr<float>(int(v)), colours(v), bgr_stride, center_x,
-                                        float(int(v)) - center_y, constant_x, constant_y};
-               });
+    accumulateDepthImage<float>(depth, constants, bgr_stride, colours);
   writeVoxels(output);
   output.header = pcl::PCLHeader();
 }
@@ -373,6 +529,114 @@ void VoxelFilter::accumulate(std::size_t rows, std::size_t width, bool organized
     }
     if (current >= 0)
       addTo(voxels[current], sx, sy, sz, sr, sg, sb, sn);
+  }
+}
+
+template <class Depth, class ColourRowAt>
+void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::DepthImageConstants& k,
+                                       std::size_t bgr_stride, ColourRowAt&& colour_row_at) const
+{
+  // A run's points are summed as the sums of its depths and of u times them (exact integers for
+  // millimetres), a few integer adds per pixel; its x, y and z follow from them once per run
+  // (x = constant_x (sum(u d) - center_x sum(d)), ...), equal to the sums of the points' floats
+  // within float rounding.
+  using DepthSum = std::conditional_t<std::is_same<Depth, std::uint16_t>::value, std::int64_t, double>;
+  constexpr std::uint64_t kColourMask = (1u << 21) - 1;
+  const std::size_t width = std::size_t(depth.cols), rows = std::size_t(depth.rows);
+  std::vector<VoxelSum>& voxels = sums_;
+  voxels.clear();
+  VoxelTable table(slot_keys_, slot_voxels_, voxels);
+  row_keys_.resize(width);
+  std::uint64_t* const keys = row_keys_.data();
+  std::vector<detail::DepthRun>& runs = runs_;
+  std::vector<detail::DepthRun>& above_runs = above_runs_;
+  runs.resize(width);  // at most one run per pixel
+  above_runs.resize(width);
+  // The run of each pixel (of an earlier one for pixels without a point; -1 before the first),
+  // in this row and the row above.
+  std::vector<std::int32_t>& run_of = run_of_;
+  std::vector<std::int32_t>& above_run_of = above_run_of_;
+  run_of.resize(width);
+  above_run_of.assign(width, -1);
+
+  for (std::size_t v = 0; v < rows; ++v)
+  {
+    const Depth* row = depth.ptr<Depth>(int(v));
+    const float v_minus_center_y = float(int(v)) - k.center_y;
+    rowKeysWidest(row, width, k, v_minus_center_y, keys);
+
+    // The row's runs, in a loop with no call (so its sums stay in registers).
+    const unsigned char* colour = colour_row_at(v);
+    std::int32_t n_runs = 0;
+    DepthSum sum_d = 0, sum_ud = 0;
+    std::uint64_t sum_bgr = 0;
+    std::int32_t sum_n = 0;
+    auto closeRun = [&](std::size_t end)
+    {
+      detail::DepthRun& run = runs[std::size_t(n_runs - 1)];
+      run.sum_d = double(sum_d);
+      run.sum_ud = double(sum_ud);
+      run.sum_bgr = sum_bgr;
+      run.n = sum_n;
+      run.end = std::int32_t(end);
+      sum_d = sum_ud = 0;
+      sum_bgr = 0;
+      sum_n = 0;
+    };
+    std::uint64_t run_key = kEmptyKey;
+    std::size_t last_end = 0;
+    for (std::size_t u = 0; u < width; ++u)
+    {
+      const std::uint64_t key = keys[u];
+      if (key != run_key && key != kEmptyKey)
+      {
+        if (n_runs > 0)
+          closeRun(last_end);
+        runs[std::size_t(n_runs)].key = run_key = key;
+        runs[std::size_t(n_runs)].start = std::int32_t(u);
+        ++n_runs;
+      }
+      run_of[u] = n_runs - 1;
+      if (key == kEmptyKey)
+        continue;
+      last_end = u + 1;
+      const Depth d = row[u];
+      sum_d += d;
+      sum_ud += DepthSum(u) * d;
+      const unsigned char* c = colour + bgr_stride * u;
+      sum_bgr += std::uint64_t(c[0]) | (std::uint64_t(c[1]) << 21) | (std::uint64_t(c[2]) << 42);
+      ++sum_n;
+    }
+    if (n_runs > 0)
+      closeRun(last_end);
+
+    // Their voxels: a run usually lies in the voxel of the run above its first or last pixel, or
+    // of the run before the previous one (depth noise flips points between two voxels), which
+    // needs no hash look-up.
+    auto voxelAbove = [&](std::int32_t u, std::uint64_t key)
+    {
+      const std::int32_t a = above_run_of[std::size_t(u)];
+      return a >= 0 && above_runs[std::size_t(a)].key == key ? above_runs[std::size_t(a)].voxel : -1;
+    };
+    for (std::int32_t r = 0; r < n_runs; ++r)
+    {
+      detail::DepthRun& s = runs[std::size_t(r)];
+      std::int32_t voxel = voxelAbove(s.start, s.key);
+      if (voxel < 0)
+        voxel = voxelAbove(s.end - 1, s.key);
+      if (voxel < 0 && r >= 2 && runs[std::size_t(r - 2)].key == s.key)
+        voxel = runs[std::size_t(r - 2)].voxel;
+      if (voxel < 0)
+        voxel = table.find(s.key);
+      s.voxel = voxel;
+      const double x = double(k.constant_x) * (s.sum_ud - double(k.center_x) * s.sum_d);
+      const double y = double(k.constant_y) * double(v_minus_center_y) * s.sum_d;
+      addTo(voxels[std::size_t(voxel)], float(x), float(y), float(k.unit * s.sum_d),
+            std::uint32_t((s.sum_bgr >> 42) & kColourMask), std::uint32_t((s.sum_bgr >> 21) & kColourMask),
+            std::uint32_t(s.sum_bgr & kColourMask), std::uint32_t(s.n));
+    }
+    std::swap(runs, above_runs);
+    std::swap(run_of, above_run_of);
   }
 }
 

@@ -17,6 +17,15 @@ struct VoxelSum  // a voxel's running sums while filtering
   float x = 0.0f, y = 0.0f, z = 0.0f;
   std::uint32_t r = 0, g = 0, b = 0, n = 0;
 };
+struct DepthImageConstants;  // depth_image_proc's constants for one depth image
+struct DepthRun  // pixels of a depth image row in one voxel, one after the other but for pixels without depth
+{
+  std::uint64_t key = 0;
+  double sum_d = 0.0, sum_ud = 0.0;  // of the depths and of u times them
+  std::uint64_t sum_bgr = 0;         // blue, green and red sums in bits 0, 21 and 42
+  std::int32_t start = 0, end = 0;   // pixels [start, end)
+  std::int32_t n = 0, voxel = -1;
+};
 }  // namespace detail
 
 struct VoxelFilterParams
@@ -64,6 +73,11 @@ private:
   // addColour of pixel u).
   template <class RowAt>
   void accumulate(std::size_t rows, std::size_t width, bool organized, RowAt&& row_at) const;
+  // The depth image's own pass: the cells of a row's pixels first, then its runs of pixels in one
+  // cell; colour_row_at(v) gives the colour of pixel (0, v), the next pixel's bgr_stride bytes on.
+  template <class Depth, class ColourRowAt>
+  void accumulateDepthImage(const cv::Mat& depth, const detail::DepthImageConstants& constants,
+                            std::size_t bgr_stride, ColourRowAt&& colour_row_at) const;
   void writeVoxels(Cloud& output) const;  // the accumulated sums as centroids and mean colours
 
   VoxelFilterParams params_;
@@ -73,6 +87,11 @@ private:
   mutable std::vector<detail::VoxelSum> sums_;
   mutable std::vector<std::uint64_t> above_key_;
   mutable std::vector<std::int32_t> above_voxel_;
+  // The depth image pass's: the voxel keys of a row's pixels, the runs of this row and of the
+  // row above, and the run of each of their pixels.
+  mutable std::vector<std::uint64_t> row_keys_;
+  mutable std::vector<detail::DepthRun> runs_, above_runs_;
+  mutable std::vector<std::int32_t> run_of_, above_run_of_;
   mutable std::vector<unsigned char> black_row_;  // colours of a depth image without RGB
 };
 
