@@ -6,9 +6,6 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 #define RGBD_PT_AVX2_PATH 1
@@ -158,7 +155,7 @@ struct DepthImageConstants
 namespace
 {
 // The voxel keys of pixels [begin, end) of one depth image row (kEmptyKey without a point), one at
-// a time: the reference the SSE2 version follows operation for operation, and the row's tail.
+// a time: the reference the AVX2 version follows operation for operation, and the row's tail.
 template <class Depth>
 void rowKeysScalar(const Depth* depth, std::size_t begin, std::size_t end, const detail::DepthImageConstants& k,
                    float v_minus_center_y, std::uint64_t* keys)
@@ -177,69 +174,6 @@ void rowKeysScalar(const Depth* depth, std::size_t begin, std::size_t end, const
   }
 }
 
-#ifdef __SSE2__
-inline __m128 depthsAsFloats(const std::uint16_t* d)
-{
-  return _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(d)), _mm_setzero_si128()));
-}
-inline __m128 depthsAsFloats(const float* d) { return _mm_loadu_ps(d); }
-inline __m128 hasDepthMask(const std::uint16_t*, __m128 d) { return _mm_cmpneq_ps(d, _mm_setzero_ps()); }
-inline __m128 hasDepthMask(const float*, __m128) { return _mm_castsi128_ps(_mm_set1_epi32(-1)); }
-
-inline __m128i floorToInt(__m128 v)  // floorToInt() of four floats
-{
-  const __m128i i = _mm_cvttps_epi32(v);
-  return _mm_add_epi32(i, _mm_castps_si128(_mm_cmplt_ps(v, _mm_cvtepi32_ps(i))));
-}
-
-inline __m128 absBelow(__m128 v, __m128 limit)
-{
-  return _mm_cmplt_ps(_mm_and_ps(v, _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff))), limit);
-}
-
-// Four pixels at a time: the same float operations in the same order as rowKeysScalar.
-template <class Depth>
-void rowKeys(const Depth* depth, std::size_t width, const detail::DepthImageConstants& k, float v_minus_center_y,
-             std::uint64_t* keys)
-{
-  const __m128 center_x = _mm_set1_ps(k.center_x), constant_x = _mm_set1_ps(k.constant_x);
-  const __m128 y_factor = _mm_set1_ps(v_minus_center_y), constant_y = _mm_set1_ps(k.constant_y);
-  const __m128 inv = _mm_set1_ps(k.inv_voxel), min_depth = _mm_set1_ps(k.min_depth);
-  const __m128 max_depth = _mm_set1_ps(k.max_depth), max_cell = _mm_set1_ps(kMaxVoxelCoordinate);
-  const __m128 metres = _mm_set1_ps(0.001f);
-  const __m128i offset = _mm_set1_epi32(1 << 20);  // packKey's
-  __m128 u4 = _mm_setr_ps(0.0f, 1.0f, 2.0f, 3.0f);
-  std::size_t u = 0;
-  for (; u + 4 <= width; u += 4, u4 = _mm_add_ps(u4, _mm_set1_ps(4.0f)))
-  {
-    const __m128 d = depthsAsFloats(depth + u);
-    const __m128 z = std::is_same<Depth, std::uint16_t>::value ? _mm_mul_ps(d, metres) : d;
-    const __m128 fx = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(_mm_sub_ps(u4, center_x), d), constant_x), inv);
-    const __m128 fy = _mm_mul_ps(_mm_mul_ps(_mm_mul_ps(y_factor, d), constant_y), inv);
-    const __m128 fz = _mm_mul_ps(z, inv);
-    const __m128 inside =
-        _mm_and_ps(_mm_and_ps(hasDepthMask(depth, d), _mm_and_ps(_mm_cmpge_ps(z, min_depth), _mm_cmple_ps(z, max_depth))),
-                   _mm_and_ps(absBelow(fx, max_cell), _mm_and_ps(absBelow(fy, max_cell), absBelow(fz, max_cell))));
-    const __m128i ix = _mm_add_epi32(floorToInt(fx), offset), iy = _mm_add_epi32(floorToInt(fy), offset);
-    const __m128i iz = _mm_add_epi32(floorToInt(fz), offset);
-    const __m128i outside = _mm_xor_si128(_mm_castps_si128(inside), _mm_set1_epi32(-1));
-    // packKey's low and high 32 bits, kEmptyKey outside.
-    const __m128i low = _mm_or_si128(_mm_or_si128(_mm_slli_epi32(iy, 21), iz), outside);
-    const __m128i high = _mm_or_si128(_mm_or_si128(_mm_slli_epi32(ix, 10), _mm_srli_epi32(iy, 11)), outside);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + u), _mm_unpacklo_epi32(low, high));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(keys + u + 2), _mm_unpackhi_epi32(low, high));
-  }
-  rowKeysScalar(depth, u, width, k, v_minus_center_y, keys);
-}
-#else
-template <class Depth>
-void rowKeys(const Depth* depth, std::size_t width, const detail::DepthImageConstants& k, float v_minus_center_y,
-             std::uint64_t* keys)
-{
-  rowKeysScalar(depth, 0, width, k, v_minus_center_y, keys);
-}
-#endif
-
 #ifdef RGBD_PT_AVX2_PATH
 __attribute__((target("avx2"))) inline __m256 depthsAsFloatsAvx2(const std::uint16_t* d)
 {
@@ -252,8 +186,8 @@ __attribute__((target("avx2"))) inline __m256 absBelowAvx2(__m256 v, __m256 limi
   return _mm256_cmp_ps(_mm256_and_ps(v, _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff))), limit, _CMP_LT_OQ);
 }
 
-// Eight pixels at a time, as rowKeys: the same float operations in the same order (the floor is
-// exact either way for the cells kept, all well within int range).
+// Eight pixels at a time: the same float operations in the same order as rowKeysScalar (whose
+// floor it takes in one instruction: the same for the cells kept, all well within int range).
 template <class Depth>
 __attribute__((target("avx2"))) void rowKeysAvx2(const Depth* depth, std::size_t width,
                                                  const detail::DepthImageConstants& k, float v_minus_center_y,
@@ -309,16 +243,16 @@ bool cpuHasAvx2()
 }
 #endif
 
-// rowKeys in the widest vectors the CPU has.
+// The voxel keys of a row, eight pixels at a time when the CPU has AVX2.
 template <class Depth>
-void rowKeysWidest(const Depth* depth, std::size_t width, const detail::DepthImageConstants& k, float v_minus_center_y,
-                   std::uint64_t* keys)
+void rowKeys(const Depth* depth, std::size_t width, const detail::DepthImageConstants& k, float v_minus_center_y,
+             std::uint64_t* keys)
 {
 #ifdef RGBD_PT_AVX2_PATH
   if (cpuHasAvx2())
     return rowKeysAvx2(depth, width, k, v_minus_center_y, keys);
 #endif
-  rowKeys(depth, width, k, v_minus_center_y, keys);
+  rowKeysScalar(depth, 0, width, k, v_minus_center_y, keys);
 }
 
 void checkParams(const VoxelFilterParams& p)
@@ -563,7 +497,7 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
   {
     const Depth* row = depth.ptr<Depth>(int(v));
     const float v_minus_center_y = float(int(v)) - k.center_y;
-    rowKeysWidest(row, width, k, v_minus_center_y, keys);
+    rowKeys(row, width, k, v_minus_center_y, keys);
 
     // The row's runs, in a loop with no call (so its sums stay in registers).
     const unsigned char* colour = colour_row_at(v);
