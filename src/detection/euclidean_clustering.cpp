@@ -61,6 +61,7 @@ bool buildCellIndex(const std::vector<Eigen::Vector3f>& points, float cell, Cell
   return true;
 }
 
+// The clusters (each with its point indices in ascending order) within the size limits, largest first.
 std::vector<std::vector<int>> finish(std::vector<std::vector<int>> clusters, int min_size, int max_size)
 {
   std::vector<std::vector<int>> kept;
@@ -68,7 +69,6 @@ std::vector<std::vector<int>> finish(std::vector<std::vector<int>> clusters, int
   {
     if (int(c.size()) < min_size || int(c.size()) > max_size)
       continue;
-    std::sort(c.begin(), c.end());
     kept.push_back(std::move(c));
   }
   std::stable_sort(kept.begin(), kept.end(),
@@ -119,6 +119,7 @@ std::vector<std::vector<int>> clusterWithHash(const std::vector<Eigen::Vector3f>
               }
           }
     }
+    std::sort(cluster.begin(), cluster.end());
     clusters.push_back(std::move(cluster));
   }
   return clusters;
@@ -144,6 +145,8 @@ public:
   // Joins root `a`'s set with `b`'s; returns the joined set's root.
   int uniteWithRoot(int a, int b)
   {
+    if (parent_[b] == a)  // already joined: most close pairs are
+      return a;
     b = find(b);
     if (a == b)
       return a;
@@ -181,14 +184,8 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
   }
   const float tol2 = tolerance * tolerance;
   DisjointSets sets(n);
-  // Every pair of points closer than the tolerance lies in one cell or in two adjacent ones:
-  // each cell is paired with itself and with the 13 neighbours "after" it, so each pair of
-  // cells is visited once, for all the points they hold.
-  static const int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
-                                      {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
-                                      {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
-  // Within one cell (same range twice) each pair once; between two cells all pairs. The close
-  // partners are collected without a branch (a quarter of the tests succeed, at random), then
+  // Within one cell (same range twice) each pair once; between two ranges all pairs. The close
+  // partners are collected without a branch (a good part of the tests succeed, at random), then
   // joined.
   std::vector<int> close(n);
   auto linkRanges = [&](int a_begin, int a_end, int b_begin, int b_end)
@@ -211,42 +208,12 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
         root = sets.uniteWithRoot(root, close[k]);
     }
   };
-  // Each occupied cell's bounding box (stored at its first sorted point): two cells whose boxes are
-  // farther apart than the tolerance hold no close pair (float rounding is monotonic, so the box
-  // distance computed as the pair distance is never larger than any pair's), and are skipped.
-  std::vector<float> box_lo(3 * n), box_hi(3 * n);
-  for (std::size_t begin = 0; begin < n;)
-  {
-    const int cell = index.cell_of_point[index.sorted_points[begin]];
-    const std::size_t end = std::size_t(index.cell_start[cell + 1]);
-    float* lo = &box_lo[3 * begin];
-    float* hi = &box_hi[3 * begin];
-    lo[0] = hi[0] = xs[begin];
-    lo[1] = hi[1] = ys[begin];
-    lo[2] = hi[2] = zs[begin];
-    for (std::size_t k = begin + 1; k < end; ++k)
-    {
-      lo[0] = std::min(lo[0], xs[k]);
-      hi[0] = std::max(hi[0], xs[k]);
-      lo[1] = std::min(lo[1], ys[k]);
-      hi[1] = std::max(hi[1], ys[k]);
-      lo[2] = std::min(lo[2], zs[k]);
-      hi[2] = std::max(hi[2], zs[k]);
-    }
-    begin = end;
-  }
-  auto boxesApart = [&](int a, int b)
-  {
-    const float* a_lo = &box_lo[3 * std::size_t(a)];
-    const float* a_hi = &box_hi[3 * std::size_t(a)];
-    const float* b_lo = &box_lo[3 * std::size_t(b)];
-    const float* b_hi = &box_hi[3 * std::size_t(b)];
-    float gap[3];
-    for (int k = 0; k < 3; ++k)
-      gap[k] = std::max(0.0f, std::max(b_lo[k] - a_hi[k], a_lo[k] - b_hi[k]));
-    return gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2] > tol2;
-  };
-  // The occupied cells in increasing cell order (the order of the sorted points).
+  // Every pair of points closer than the tolerance lies in one cell or in two adjacent ones:
+  // each cell is paired with itself and with the 13 neighbours "after" it, so each pair of
+  // cells is visited once, for all the points they hold. Cells next to each other in x hold
+  // consecutive sorted points, so those neighbours are five ranges of points, (x+1, y, z),
+  // (x-1..x+1, y+1, z) and (x-1..x+1, y-1..y+1, z+1): a few long loops rather than 13 short ones.
+  // The occupied cells come in increasing cell order (the order of the sorted points).
   const int nx = index.nx, ny = index.ny, nz = index.nz;
   for (std::size_t first = 0; first < n;)
   {
@@ -254,31 +221,46 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
     const int begin = index.cell_start[cell], end = index.cell_start[cell + 1];
     first = std::size_t(end);
     const int cx = cell % nx, cy = (cell / nx) % ny, cz = cell / (nx * ny);
-    linkRanges(begin, end, begin, end);
-    for (const auto& d : kForward)
+    auto linkCells = [&](int x_first, int x_last, int y, int z)
     {
-      const int x = cx + d[0], y = cy + d[1], z = cz + d[2];
-      if (x < 0 || y < 0 || x >= nx || y >= ny || z >= nz)
-        continue;
-      const int other = index.cellOf(x, y, z);
-      const int other_begin = index.cell_start[other], other_end = index.cell_start[other + 1];
-      if (other_begin != other_end && !boxesApart(begin, other_begin))
+      x_first = std::max(x_first, 0);
+      x_last = std::min(x_last, nx - 1);
+      if (y < 0 || y >= ny || z >= nz || x_first > x_last)
+        return;
+      const int other_begin = index.cell_start[index.cellOf(x_first, y, z)];
+      const int other_end = index.cell_start[index.cellOf(x_last, y, z) + 1];
+      if (other_begin != other_end)
         linkRanges(begin, end, other_begin, other_end);
-    }
+    };
+    linkRanges(begin, end, begin, end);
+    linkCells(cx + 1, cx + 1, cy, cz);
+    linkCells(cx - 1, cx + 1, cy + 1, cz);
+    for (int dy = -1; dy <= 1; ++dy)
+      linkCells(cx - 1, cx + 1, cy + dy, cz + 1);
   }
 
+  // The clusters numbered in cell order (the order their sizes tie in), then filled in point
+  // order, so each one's indices come out ascending without a sort.
   std::vector<int> cluster_of_root(n, -1);
-  std::vector<std::vector<int>> clusters;
+  std::vector<int> cluster_sizes;
   for (std::size_t s = 0; s < n; ++s)
   {
     const int root = sets.find(int(s));
     if (cluster_of_root[root] < 0)
     {
-      cluster_of_root[root] = int(clusters.size());
-      clusters.emplace_back();
+      cluster_of_root[root] = int(cluster_sizes.size());
+      cluster_sizes.push_back(0);
     }
-    clusters[cluster_of_root[root]].push_back(index.sorted_points[s]);
+    ++cluster_sizes[cluster_of_root[root]];
   }
+  std::vector<std::vector<int>> clusters(cluster_sizes.size());
+  for (std::size_t c = 0; c < clusters.size(); ++c)
+    clusters[c].reserve(std::size_t(cluster_sizes[c]));
+  std::vector<int> sorted_position(n);
+  for (std::size_t s = 0; s < n; ++s)
+    sorted_position[std::size_t(index.sorted_points[s])] = int(s);
+  for (std::size_t i = 0; i < n; ++i)
+    clusters[cluster_of_root[sets.find(sorted_position[i])]].push_back(int(i));
   return finish(std::move(clusters), min_size, max_size);
 }
 }  // namespace rgbd_people_tracking
