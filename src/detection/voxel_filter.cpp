@@ -20,6 +20,8 @@ using detail::VoxelSum;
 // Voxel coordinates are packed in 21 bits each: +-2^20 voxels is +-63 km at 6 cm.
 constexpr float kMaxVoxelCoordinate = float(1 << 20) - 1.0f;
 constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
+// The depth image pass packs a run's colour sums in 21 bits each: at most 8224 pixels of 255.
+constexpr int kMaxDepthImageWidth = 8192;
 
 inline int floorToInt(float v)
 {
@@ -358,6 +360,9 @@ std::string depthImageProblem(const cv::Mat& depth, const CameraIntrinsics& intr
   if (!(std::isfinite(intrinsics.fx) && intrinsics.fx > 0.0 && std::isfinite(intrinsics.fy) && intrinsics.fy > 0.0 &&
         std::isfinite(intrinsics.cx) && std::isfinite(intrinsics.cy)))
     return "the intrinsics need finite positive fx, fy and finite cx, cy";
+  if (depth.cols > kMaxDepthImageWidth)
+    return "the depth image is " + std::to_string(depth.cols) + " pixels wide, more than the " +
+           std::to_string(kMaxDepthImageWidth) + " the voxel filter takes";
   if (intrinsics.width != depth.cols || intrinsics.height != depth.rows)
     return "the depth image is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
            ", its intrinsics are for " + std::to_string(intrinsics.width) + "x" + std::to_string(intrinsics.height);
@@ -503,7 +508,7 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
     const unsigned char* colour = colour_row_at(v);
     std::int32_t n_runs = 0;
     DepthSum sum_d = 0, sum_ud = 0;
-    std::uint64_t sum_bgr = 0;
+    std::uint64_t sum_bgr = 0;  // blue, green and red sums in bits 0, 21 and 42: one add per pixel
     std::int32_t sum_n = 0;
     auto closeRun = [&](std::size_t end)
     {

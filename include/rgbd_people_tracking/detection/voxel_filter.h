@@ -18,7 +18,7 @@ struct VoxelSum  // a voxel's running sums while filtering
   std::uint32_t r = 0, g = 0, b = 0, n = 0;
 };
 struct DepthImageConstants;  // depth_image_proc's constants for one depth image
-struct DepthRun  // pixels of a depth image row in one voxel, one after the other but for pixels without depth
+struct DepthRun  // consecutive pixels of a depth image row in one voxel (pixels without a point aside)
 {
   std::uint64_t key = 0;
   double sum_d = 0.0, sum_ud = 0.0;  // of the depths and of u times them
@@ -73,8 +73,8 @@ private:
   // addColour of pixel u).
   template <class RowAt>
   void accumulate(std::size_t rows, std::size_t width, bool organized, RowAt&& row_at) const;
-  // The depth image's own pass: the cells of a row's pixels first, then its runs of pixels in one
-  // cell; colour_row_at(v) gives the colour of pixel (0, v), the next pixel's bgr_stride bytes on.
+  // The depth image's own pass: the voxel keys of a row's pixels first, then its runs of pixels in
+  // one voxel; colour_row_at(v) gives the colour of pixel (0, v), the next pixel's bgr_stride bytes on.
   template <class Depth, class ColourRowAt>
   void accumulateDepthImage(const cv::Mat& depth, const detail::DepthImageConstants& constants,
                             std::size_t bgr_stride, ColourRowAt&& colour_row_at) const;
@@ -95,8 +95,8 @@ private:
   mutable std::vector<unsigned char> black_row_;  // colours of a depth image without RGB
 };
 
-// Why filterDepthImage cannot read these images (empty, wrong type, sizes that disagree,
-// intrinsics that are not finite and positive), or an empty string when it can.
+// Why filterDepthImage cannot read these images (empty, wrong type, wider than 8192 pixels, sizes
+// that disagree, intrinsics that are not finite and positive), or an empty string when it can.
 std::string depthImageProblem(const cv::Mat& depth, const CameraIntrinsics& intrinsics, const cv::Mat& bgr);
 
 // The registered depth image of an organized cloud (each pixel's z): CV_32FC1 in metres (NaN
