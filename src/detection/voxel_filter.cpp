@@ -136,10 +136,23 @@ struct CloudRow
   }
 };
 
-inline bool hasDepth(std::uint16_t d) { return d != 0; }
-inline bool hasDepth(float) { return true; }  // NaN and inf fail the depth range test
-inline float toMetres(std::uint16_t d) { return d * 0.001f; }
-inline float toMetres(float d) { return d; }
+inline bool hasDepth(std::uint16_t d)
+{
+  return d != 0;
+}
+// A float depth without a point (NaN, inf) fails the depth range test instead.
+inline bool hasDepth(float)
+{
+  return true;
+}
+inline float toMetres(std::uint16_t d)
+{
+  return d * 0.001f;
+}
+inline float toMetres(float d)
+{
+  return d;
+}
 }  // namespace
 
 namespace detail
@@ -181,7 +194,10 @@ __attribute__((target("avx2"))) inline __m256 depthsAsFloatsAvx2(const std::uint
 {
   return _mm256_cvtepi32_ps(_mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(d))));
 }
-__attribute__((target("avx2"))) inline __m256 depthsAsFloatsAvx2(const float* d) { return _mm256_loadu_ps(d); }
+__attribute__((target("avx2"))) inline __m256 depthsAsFloatsAvx2(const float* d)
+{
+  return _mm256_loadu_ps(d);
+}
 
 __attribute__((target("avx2"))) inline __m256 absBelowAvx2(__m256 v, __m256 limit)
 {
@@ -213,17 +229,20 @@ __attribute__((target("avx2"))) void rowKeysAvx2(const Depth* depth, std::size_t
     const __m256 fz = _mm256_mul_ps(z, inv);
     const __m256 has_depth =
         millimetres ? _mm256_cmp_ps(d, _mm256_setzero_ps(), _CMP_NEQ_OQ) : _mm256_castsi256_ps(_mm256_set1_epi32(-1));
-    const __m256 in_range = _mm256_and_ps(_mm256_cmp_ps(z, min_depth, _CMP_GE_OQ), _mm256_cmp_ps(z, max_depth, _CMP_LE_OQ));
+    const __m256 in_range =
+        _mm256_and_ps(_mm256_cmp_ps(z, min_depth, _CMP_GE_OQ), _mm256_cmp_ps(z, max_depth, _CMP_LE_OQ));
     const __m256 inside =
         _mm256_and_ps(_mm256_and_ps(has_depth, in_range),
-                      _mm256_and_ps(absBelowAvx2(fx, max_cell), _mm256_and_ps(absBelowAvx2(fy, max_cell), absBelowAvx2(fz, max_cell))));
+                      _mm256_and_ps(absBelowAvx2(fx, max_cell),
+                                    _mm256_and_ps(absBelowAvx2(fy, max_cell), absBelowAvx2(fz, max_cell))));
     const __m256i ix = _mm256_add_epi32(_mm256_cvtps_epi32(_mm256_floor_ps(fx)), offset);
     const __m256i iy = _mm256_add_epi32(_mm256_cvtps_epi32(_mm256_floor_ps(fy)), offset);
     const __m256i iz = _mm256_add_epi32(_mm256_cvtps_epi32(_mm256_floor_ps(fz)), offset);
     const __m256i outside = _mm256_xor_si256(_mm256_castps_si256(inside), _mm256_set1_epi32(-1));
     // packKey's low and high 32 bits, kEmptyKey outside.
     const __m256i low = _mm256_or_si256(_mm256_or_si256(_mm256_slli_epi32(iy, 21), iz), outside);
-    const __m256i high = _mm256_or_si256(_mm256_or_si256(_mm256_slli_epi32(ix, 10), _mm256_srli_epi32(iy, 11)), outside);
+    const __m256i high =
+        _mm256_or_si256(_mm256_or_si256(_mm256_slli_epi32(ix, 10), _mm256_srli_epi32(iy, 11)), outside);
     // Interleaved within each 128-bit lane (keys 0 1 4 5 and 2 3 6 7), then put in order.
     const __m256i keys_0145 = _mm256_unpacklo_epi32(low, high), keys_2367 = _mm256_unpackhi_epi32(low, high);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + u), _mm256_permute2x128_si256(keys_0145, keys_2367, 0x20));

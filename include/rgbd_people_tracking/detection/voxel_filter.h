@@ -18,7 +18,8 @@ struct VoxelSum  // a voxel's running sums while filtering
   std::uint32_t r = 0, g = 0, b = 0, n = 0;
 };
 struct DepthImageConstants;  // depth_image_proc's constants for one depth image
-struct DepthRun  // consecutive pixels of a depth image row in one voxel (pixels without a point aside)
+// Consecutive pixels of a depth image row in one voxel (pixels without a point aside).
+struct DepthRun
 {
   std::uint64_t key = 0;
   double sum_d = 0.0, sum_ud = 0.0;  // of the depths and of u times them
@@ -76,8 +77,8 @@ private:
   // The depth image's own pass: the voxel keys of a row's pixels first, then its runs of pixels in
   // one voxel; colour_row_at(v) gives the colour of pixel (0, v), the next pixel's bgr_stride bytes on.
   template <class Depth, class ColourRowAt>
-  void accumulateDepthImage(const cv::Mat& depth, const detail::DepthImageConstants& constants,
-                            std::size_t bgr_stride, ColourRowAt&& colour_row_at) const;
+  void accumulateDepthImage(const cv::Mat& depth, const detail::DepthImageConstants& constants, std::size_t bgr_stride,
+                            ColourRowAt&& colour_row_at) const;
   void writeVoxels(Cloud& output) const;  // the accumulated sums as centroids and mean colours
 
   VoxelFilterParams params_;
