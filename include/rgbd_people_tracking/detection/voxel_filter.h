@@ -17,6 +17,16 @@ struct VoxelSum  // a voxel's running sums while filtering
   float x = 0.0f, y = 0.0f, z = 0.0f;
   std::uint32_t r = 0, g = 0, b = 0, n = 0;
 };
+struct DepthImageConstants;  // depth_image_proc's constants for one depth image
+// Consecutive pixels of a depth image row in one voxel (pixels without a point aside).
+struct DepthRun
+{
+  std::uint64_t key = 0;
+  double sum_d = 0.0, sum_ud = 0.0;  // of the depths and of u times them
+  std::uint64_t sum_bgr = 0;         // blue, green and red sums in bits 0, 21 and 42
+  std::int32_t start = 0, end = 0;   // pixels [start, end)
+  std::int32_t n = 0, voxel = -1;
+};
 }  // namespace detail
 
 struct VoxelFilterParams
@@ -64,6 +74,11 @@ private:
   // addColour of pixel u).
   template <class RowAt>
   void accumulate(std::size_t rows, std::size_t width, bool organized, RowAt&& row_at) const;
+  // The depth image's own pass: the voxel keys of a row's pixels first, then its runs of pixels in
+  // one voxel; colour_row_at(v) gives the colour of pixel (0, v), the next pixel's bgr_stride bytes on.
+  template <class Depth, class ColourRowAt>
+  void accumulateDepthImage(const cv::Mat& depth, const detail::DepthImageConstants& constants, std::size_t bgr_stride,
+                            ColourRowAt&& colour_row_at) const;
   void writeVoxels(Cloud& output) const;  // the accumulated sums as centroids and mean colours
 
   VoxelFilterParams params_;
@@ -73,11 +88,16 @@ private:
   mutable std::vector<detail::VoxelSum> sums_;
   mutable std::vector<std::uint64_t> above_key_;
   mutable std::vector<std::int32_t> above_voxel_;
+  // The depth image pass's: the voxel keys of a row's pixels, the runs of this row and of the
+  // row above, and the run of each of their pixels.
+  mutable std::vector<std::uint64_t> row_keys_;
+  mutable std::vector<detail::DepthRun> runs_, above_runs_;
+  mutable std::vector<std::int32_t> run_of_, above_run_of_;
   mutable std::vector<unsigned char> black_row_;  // colours of a depth image without RGB
 };
 
-// Why filterDepthImage cannot read these images (empty, wrong type, sizes that disagree,
-// intrinsics that are not finite and positive), or an empty string when it can.
+// Why filterDepthImage cannot read these images (empty, wrong type, wider than 8192 pixels, sizes
+// that disagree, intrinsics that are not finite and positive), or an empty string when it can.
 std::string depthImageProblem(const cv::Mat& depth, const CameraIntrinsics& intrinsics, const cv::Mat& bgr);
 
 // The registered depth image of an organized cloud (each pixel's z): CV_32FC1 in metres (NaN
