@@ -45,4 +45,4 @@ max_person_height: 3.0           # m
 max_detections_per_frame: 50     # more are refused: each track's nearest kept, then the most confident
 max_tracks: 100                  # no new track while this many are alive
 sensor_timeout: 1.0                # wall-clock s without detections before /diagnostics calls a sensor stale
-predicted_box_timeout: 0.6       # s: a confirmed track unseen this long still gets a (thin) box where it is predicted
+predicted_box_timeout: 0.6       # s: a confirmed track unseen this long still gets a (thin) box where it is predicted (longer while a person seen in front hides it)

@@ -193,7 +193,7 @@ DetectedFrame detectFrame(const PeopleDetector& detector, const AssembledFrame& 
 }
 
 TrackedFrame trackFrame(Tracker& tracker, const DetectionArray& detections, const tf2::BufferCore& tf,
-                        double predicted_box_timeout, double receive_time)
+                        double predicted_box_timeout, double receive_time, BoxesShown& boxes_shown)
 {
   TrackedFrame result;
   Eigen::Isometry3d sensor_from_fixed;  // for the boxes of people this sensor should see but did not detect
@@ -216,12 +216,15 @@ TrackedFrame trackFrame(Tracker& tracker, const DetectionArray& detections, cons
   tracker.processFrame(detections.header.stamp.toSec(), detections.sensor_frame, trackerDetectionsFromMsg(detections),
                        receive_time);
   result.reset = tracker.statistics().resets != resets_before;
+  if (result.reset)
+    boxes_shown.clear();  // a reset tracker starts its ids again
   // A frame dropped or held for its stamp gets no output: results stamped 1 s back or days ahead
   // would look like a clock jump to consumers (the follower stops on one).
   result.processed = tracker.statistics().frames_processed != processed_before;
   if (result.processed)
-    result.tracks = boost::make_shared<TrackArray>(tracksAfterFrame(
-        tracker.tracks(), detections, have_transform ? &sensor_from_fixed : nullptr, predicted_box_timeout));
+    result.tracks = boost::make_shared<TrackArray>(tracksAfterFrame(tracker.tracks(), detections,
+                                                                    have_transform ? &sensor_from_fixed : nullptr,
+                                                                    predicted_box_timeout, &boxes_shown));
   return result;
 }
 

@@ -1,5 +1,6 @@
 #include "rgbd_people_tracking/ros/message_conversions.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "rgbd_people_tracking/detection/people_detector.h"
@@ -169,8 +170,26 @@ ImageBox projectPersonBox(const Eigen::Vector2d& floor_position, double height,
   return x1 > x0 && y1 > y0 ? ImageBox{x0, y0, x1 - x0, y1 - y0} : ImageBox();
 }
 
+namespace
+{
+struct SeenPerson
+{
+  ImageBox box;
+  double depth;  // of the floor point along the optical axis (m)
+};
+
+// The rule of kHiddenShare (message_conversions.h): someone seen nearer by more than
+// kOccluderMinDepthGap covers at least kHiddenShare of `box`.
+bool hiddenBehind(const ImageBox& box, double depth, const std::vector<SeenPerson>& seen)
+{
+  return std::any_of(seen.begin(), seen.end(),
+                     [&](const SeenPerson& s)
+                     { return s.depth < depth - kOccluderMinDepthGap && coveredShare(box, s.box) >= kHiddenShare; });
+}
+}  // namespace
+
 TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const DetectionArray& frame,
-                            const Eigen::Isometry3d* sensor_from_fixed, double predicted_box_timeout)
+                            const Eigen::Isometry3d* sensor_from_fixed, double predicted_box_timeout, BoxesShown* shown)
 {
   std_msgs::Header header;
   header.stamp = frame.header.stamp;
@@ -178,19 +197,41 @@ TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const Detect
   TrackArray out = trackArrayToMsg(tracks, header);
   const CameraIntrinsics k = intrinsicsFromMatrix(frame.intrinsics, frame.image_width, frame.image_height);
   for (Track& t : out.tracks)
-  {
     t.has_box = t.has_box && t.sensor_frame == frame.sensor_frame;
-    if (t.has_box || t.state == Track::NEW || !sensor_from_fixed || k.fx <= 0.0 ||
-        t.time_since_detection > predicted_box_timeout)
-      continue;
-    const ImageBox box = projectPersonBox(Eigen::Vector2d(t.position.x, t.position.y), t.height > 0.5f ? t.height : 1.7,
-                                          *sensor_from_fixed, k);
-    if (box.empty())
-      continue;
-    t.has_box = true;
-    t.box_predicted = true;
-    t.sensor_frame = frame.sensor_frame;
-    t.box = toRoi(box);
+  if (sensor_from_fixed && k.fx > 0.0)
+  {
+    static const std::set<uint32_t> kNone;
+    const std::set<uint32_t>& shown_before = shown ? (*shown)[frame.sensor_frame] : kNone;
+    auto depth = [&](const Track& t)
+    { return (*sensor_from_fixed * Eigen::Vector3d(t.position.x, t.position.y, 0.0)).z(); };
+    std::vector<SeenPerson> seen;  // in this frame's detections: they may stand in front of the others
+    for (const Track& t : out.tracks)
+      if (t.has_box)
+        seen.push_back(
+            {ImageBox{int(t.box.x_offset), int(t.box.y_offset), int(t.box.width), int(t.box.height)}, depth(t)});
+    for (Track& t : out.tracks)
+    {
+      if (t.has_box || t.state == Track::NEW)
+        continue;
+      const ImageBox box = projectPersonBox(Eigen::Vector2d(t.position.x, t.position.y),
+                                            t.height > 0.5f ? t.height : 1.7, *sensor_from_fixed, k);
+      const bool still_hidden =
+          shown_before.count(t.id) && depth(t) <= kHiddenMaxDepth && hiddenBehind(box, depth(t), seen);
+      if (box.empty() || (t.time_since_detection > predicted_box_timeout && !still_hidden))
+        continue;
+      t.has_box = true;
+      t.box_predicted = true;
+      t.sensor_frame = frame.sensor_frame;
+      t.box = toRoi(box);
+    }
+  }
+  if (shown)
+  {
+    std::set<uint32_t>& now_shown = (*shown)[frame.sensor_frame];
+    now_shown.clear();
+    for (const Track& t : out.tracks)
+      if (t.has_box)
+        now_shown.insert(t.id);
   }
   return out;
 }

@@ -310,7 +310,8 @@ const ParamTable<TrackerNodeParams>& trackerParamTable()
       param<P>("sensor_timeout", &P::sensor_timeout, 0.05, 3600.0, kStartup,
                "wall-clock s without detections before /diagnostics calls a sensor stale"),
       param<P>("predicted_box_timeout", &P::predicted_box_timeout, 0.0, 3600.0, kStartup,
-               "s: a confirmed track unseen this long still gets a (thin) box where it is predicted"),
+               "s: a confirmed track unseen this long still gets a (thin) box where it is predicted "
+               "(longer while a person seen in front hides it)"),
   };
   return table;
 }

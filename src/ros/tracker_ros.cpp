@@ -329,7 +329,7 @@ void TrackerRos::detectionsCallback(const DetectionArray::ConstPtr& detections)
     ++sensor.frames;
     const ros::Time now = ros::Time::now();  // zero while a simulated clock has not started
     tracked = trackFrame(tracker_, *detections, tf_buffer_, predicted_box_timeout_,
-                         now.isZero() ? std::numeric_limits<double>::quiet_NaN() : now.toSec());
+                         now.isZero() ? std::numeric_limits<double>::quiet_NaN() : now.toSec(), boxes_shown_);
     if (tracked.reset)
       trails_.clear();  // the core reset itself (time went backwards); the trails follow
     if (tracked.processed)

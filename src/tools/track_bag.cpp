@@ -311,6 +311,7 @@ int main(int argc, char** argv)
   size_t image_count = 0, frames_done = 0;
   std::map<const sensor_msgs::Image*, size_t> image_index;  // frame index of each image in the bag
   DetectionTimings timings_sum;
+  BoxesShown boxes_shown;  // the tracker nodelet's state for the boxes of hidden people
   const auto start = std::chrono::steady_clock::now();
 
   // The nodelets' work on one frame (frame_pipeline.h), with the floor from tf (ground:=tf).
@@ -339,8 +340,8 @@ int main(int argc, char** argv)
         detections_out << frame_index << ',' << d.bottom.x << ',' << d.bottom.y << ',' << d.height << ','
                        << d.confidence << ',' << d.evidence << ',' << d.box.x_offset << ',' << d.box.y_offset << ','
                        << d.box.width << ',' << d.box.height << ',' << int(d.fully_visible) << '\n';
-    const TrackedFrame tracked =
-        trackFrame(tracker, *detected.detections, tf, predicted_box_timeout, std::numeric_limits<double>::quiet_NaN());
+    const TrackedFrame tracked = trackFrame(tracker, *detected.detections, tf, predicted_box_timeout,
+                                            std::numeric_limits<double>::quiet_NaN(), boxes_shown);
     if (tracked.problem)
       warn("tracker", *tracked.problem);
     if (tracked.processed)

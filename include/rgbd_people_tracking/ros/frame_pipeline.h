@@ -23,6 +23,7 @@
 #include "rgbd_people_tracking/TrackArray.h"
 #include "rgbd_people_tracking/detection/people_detector.h"
 #include "rgbd_people_tracking/detection/voxel_filter.h"
+#include "rgbd_people_tracking/ros/message_conversions.h"
 #include "rgbd_people_tracking/ros/cloud_types.h"
 #include "rgbd_people_tracking/tracking/tracker.h"
 
@@ -111,9 +112,10 @@ struct TrackedFrame
 
 // Feeds one DetectionArray to the tracker. Predicted boxes of tracks unseen in this frame use the
 // sensor's pose from tf at the array's stamp (none when tf lacks it: then `problem` says so).
-// `receive_time`: the clock time the array arrived (NaN offline).
+// `receive_time`: the clock time the array arrived (NaN offline). `boxes_shown`: the caller's state
+// for the boxes of people hidden behind others (tracksAfterFrame), kept from frame to frame.
 TrackedFrame trackFrame(Tracker& tracker, const DetectionArray& detections, const tf2::BufferCore& tf,
-                        double predicted_box_timeout, double receive_time);
+                        double predicted_box_timeout, double receive_time, BoxesShown& boxes_shown);
 
 // The tracks file (architecture.md, "Files the harness exchanges"; read and written by
 // harness/mot_files.py, filled from TrackArray messages by harness/evaluate.tracks_from_messages):

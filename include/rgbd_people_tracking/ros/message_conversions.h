@@ -4,7 +4,9 @@
 
 #include <Eigen/Geometry>
 #include <geometry_msgs/PoseArray.h>
+#include <map>
 #include <sensor_msgs/CameraInfo.h>
+#include <set>
 #include <std_msgs/Header.h>
 #include <string>
 #include <vector>
@@ -51,10 +53,30 @@ geometry_msgs::PoseArray confirmedTrackPoses(const TrackArray& tracks);
 ImageBox projectPersonBox(const Eigen::Vector2d& floor_position, double height,
                           const Eigen::Isometry3d& sensor_from_fixed, const CameraIntrinsics& intrinsics);
 
+// A confirmed track unseen for longer than predicted_box_timeout keeps its predicted box while a
+// person seen in the same frame stands in front of it (nearer to the sensor by more than a body's
+// depth, kOccluderMinDepthGap) and covers at least kHiddenShare of that box: a person more than
+// half hidden behind another is not expected to be detected, and is still there. Only while the
+// chain is unbroken, though: the track had a box in every frame of that sensor since it was last
+// detected (BoxesShown). A person who walked out of the depth range or the image, with nobody in
+// front, loses the box after the timeout and does not get it back when someone later passes in
+// front of where they are predicted. Nor does a person predicted farther than kHiddenMaxDepth:
+// a Kinect's depth noise grows with the square of the distance (about 0.1 m at 8 m), so the
+// walking speed estimated there carries the box off the person within a second.
+constexpr double kOccluderMinDepthGap = 0.3;  // m
+constexpr double kHiddenShare = 0.5;
+constexpr double kHiddenMaxDepth = 8.0;  // m, along the optical axis
+
+// Per sensor frame, the ids of the tracks that had a box (detected or predicted) in its last frame.
+using BoxesShown = std::map<std::string, std::set<uint32_t>>;
+
 // The tracks as published after one sensor frame: a track has a box in that sensor's image only,
 // its associated detection's box, or else (confirmed tracks unseen for at most
-// `predicted_box_timeout` s, when `sensor_from_fixed` is known) the box its predicted position
-// projects to (box_predicted).
+// `predicted_box_timeout` s, or hidden behind a person seen in this frame as above, when
+// `sensor_from_fixed` is known) the box its predicted position projects to (box_predicted).
+// `shown` carries the chain from frame to frame (updated here); without it, no hidden person keeps
+// a box past the timeout.
 TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const DetectionArray& frame,
-                            const Eigen::Isometry3d* sensor_from_fixed, double predicted_box_timeout);
+                            const Eigen::Isometry3d* sensor_from_fixed, double predicted_box_timeout,
+                            BoxesShown* shown = nullptr);
 }  // namespace rgbd_people_tracking

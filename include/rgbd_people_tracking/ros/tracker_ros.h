@@ -20,6 +20,7 @@
 #include "rgbd_people_tracking/ros/parameters.h"
 #include "rgbd_people_tracking/ros/reconfigure_forwarder.h"
 #include "rgbd_people_tracking/ros/log_throttle.h"
+#include "rgbd_people_tracking/ros/message_conversions.h"
 #include "rgbd_people_tracking/ros/track_visualization.h"
 #include "rgbd_people_tracking/tracking/tracker.h"
 
@@ -64,6 +65,7 @@ private:
   std::mutex mutex_;
   Tracker tracker_;
   TrackTrails trails_;
+  BoxesShown boxes_shown_;  // per sensor, the tracks with a box in its last frame (hidden people)
   std::deque<sensor_msgs::ImageConstPtr> recent_images_;
   struct SensorStatus
   {

@@ -1,12 +1,13 @@
 // The frame pipeline's rules shared by the nodelets and track_bag: the cloud/image pairing, the
-// tracks-file rows (the same bytes as harness/mot_files.write_mot_file), and the per-instance log
-// throttle.
+// tracks-file rows (the same bytes as harness/mot_files.write_mot_file), the predicted boxes of
+// people hidden behind others, and the per-instance log throttle.
 #include <gtest/gtest.h>
 
 #include <pcl_conversions/pcl_conversions.h>
 
 #include "rgbd_people_tracking/ros/frame_pipeline.h"
 #include "rgbd_people_tracking/ros/log_throttle.h"
+#include "rgbd_people_tracking/ros/message_conversions.h"
 
 using namespace rgbd_people_tracking;
 
@@ -81,6 +82,87 @@ TEST(TracksFileRows, ConfirmedTracksWithABoxOnlyInTheEvaluatorsFormat)
   EXPECT_EQ(rows[0].frame, 3u);
   EXPECT_EQ(rows[0].id, 7u);
   EXPECT_EQ(rows[0].line, "3,7,12.0,30.0,40.0,100.0,0.1,1.5,-0.25,0.0\n");
+}
+
+// A person hidden behind a nearer one keeps a predicted box for as long as they stay hidden, from
+// before predicted_box_timeout ran out; one with nobody in front loses it after the timeout, and so
+// does one "behind" a person at the same depth (side by side: that one hides nothing). A person who
+// lost the box does not get it back when someone later passes in front of where they are predicted
+// (they may have walked out of range long ago).
+TEST(TracksAfterFrame, APersonHiddenBehindASeenOneKeepsThePredictedBoxWhileHidden)
+{
+  // Camera 1 m over the fixed frame's origin, looking along +x (optical: x right, y down, z forward).
+  Eigen::Isometry3d sensor_from_fixed = Eigen::Isometry3d::Identity();
+  sensor_from_fixed.linear() << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  sensor_from_fixed.translation() = Eigen::Vector3d(0.0, 1.0, 0.0);
+  DetectionArray frame;
+  frame.sensor_frame = "camera_rgb_optical_frame";
+  frame.intrinsics = {525.0, 0.0, 319.5, 0.0, 525.0, 239.5, 0.0, 0.0, 1.0};
+  frame.image_width = 640;
+  frame.image_height = 480;
+  CameraIntrinsics k;
+
+  TrackOutput front;
+  front.id = 1;
+  front.state = TrackState::Visible;
+  front.position = Eigen::Vector2d(3.0, 0.0);
+  front.height = 1.7;
+  front.has_box = true;
+  front.sensor_frame = frame.sensor_frame;
+  front.box = projectPersonBox(front.position, front.height, sensor_from_fixed, k);
+  TrackOutput behind = front;
+  behind.id = 2;
+  behind.state = TrackState::Occluded;
+  behind.position = Eigen::Vector2d(5.0, 0.05);
+  behind.has_box = false;
+  TrackOutput alone = behind, beside = behind, returning = behind, far = behind;
+  alone.id = 3;
+  alone.position = Eigen::Vector2d(5.0, 2.0);
+  beside.id = 4;
+  beside.position = Eigen::Vector2d(3.1, 0.05);
+  returning.id = 5;
+  returning.position = Eigen::Vector2d(5.0, 2.0);  // unseen and alone: it loses its box
+  far.id = 7;
+  far.position = Eigen::Vector2d(kHiddenMaxDepth + 1.0, 0.1);  // hidden, but beyond a trustworthy prediction
+
+  const double timeout = 0.6;
+  BoxesShown shown;
+  // Within the timeout every confirmed unseen track keeps its predicted box, hidden or not.
+  for (TrackOutput* t : {&behind, &alone, &beside, &returning, &far})
+    t->time_since_detection = 0.3;
+  TrackArray out =
+      tracksAfterFrame({front, behind, alone, beside, returning, far}, frame, &sensor_from_fixed, timeout, &shown);
+  for (const Track& t : out.tracks)
+    EXPECT_TRUE(t.has_box) << "track " << t.id;
+  EXPECT_EQ(shown[frame.sensor_frame], (std::set<uint32_t>{1, 2, 3, 4, 5, 7}));
+
+  for (TrackOutput* t : {&behind, &alone, &beside, &returning, &far})
+    t->time_since_detection = 1.0;
+  out = tracksAfterFrame({front, behind, alone, beside, returning, far}, frame, &sensor_from_fixed, timeout, &shown);
+  EXPECT_TRUE(out.tracks[0].has_box);
+  EXPECT_FALSE(out.tracks[0].box_predicted);
+  EXPECT_TRUE(out.tracks[1].has_box);
+  EXPECT_TRUE(out.tracks[1].box_predicted);
+  EXPECT_FALSE(out.tracks[2].has_box);
+  EXPECT_FALSE(out.tracks[3].has_box);
+  EXPECT_FALSE(out.tracks[4].has_box);
+  EXPECT_FALSE(out.tracks[5].has_box);
+
+  // Later someone stands in front of where `returning` is predicted: it stays without a box,
+  // while `behind`, hidden all along, keeps its own.
+  TrackOutput front2 = front;
+  front2.id = 6;
+  front2.position = Eigen::Vector2d(3.0, 1.2);
+  front2.box = projectPersonBox(front2.position, front2.height, sensor_from_fixed, k);
+  behind.time_since_detection = returning.time_since_detection = 1.5;
+  out = tracksAfterFrame({front, behind, returning, front2}, frame, &sensor_from_fixed, timeout, &shown);
+  EXPECT_TRUE(out.tracks[1].has_box);
+  EXPECT_FALSE(out.tracks[2].has_box);
+
+  // Without the state (nobody carries the chain) or without the camera pose, no hidden box.
+  EXPECT_FALSE(tracksAfterFrame({front, behind}, frame, &sensor_from_fixed, timeout).tracks[1].has_box);
+  EXPECT_FALSE(tracksAfterFrame({front, behind}, frame, nullptr, timeout, &shown).tracks[1].has_box);
+  EXPECT_EQ(shown[frame.sensor_frame], (std::set<uint32_t>{1}));
 }
 
 TEST(FrameAssembler, PairsTheNearestImageWithinTheBoundInEitherOrder)
