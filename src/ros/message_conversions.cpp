@@ -198,10 +198,11 @@ TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const Detect
   const CameraIntrinsics k = intrinsicsFromMatrix(frame.intrinsics, frame.image_width, frame.image_height);
   for (Track& t : out.tracks)
     t.has_box = t.has_box && t.sensor_frame == frame.sensor_frame;
+  std::set<uint32_t> shown_before;  // this sensor's, from its last frame
+  if (shown)
+    shown_before.swap((*shown)[frame.sensor_frame]);
   if (sensor_from_fixed && k.fx > 0.0)
   {
-    static const std::set<uint32_t> kNone;
-    const std::set<uint32_t>& shown_before = shown ? (*shown)[frame.sensor_frame] : kNone;
     auto depth = [&](const Track& t)
     { return (*sensor_from_fixed * Eigen::Vector3d(t.position.x, t.position.y, 0.0)).z(); };
     std::vector<SeenPerson> seen;  // in this frame's detections: they may stand in front of the others
@@ -209,15 +210,18 @@ TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const Detect
       if (t.has_box)
         seen.push_back(
             {ImageBox{int(t.box.x_offset), int(t.box.y_offset), int(t.box.width), int(t.box.height)}, depth(t)});
+    auto stillHidden = [&](const Track& t, const ImageBox& box)
+    {
+      const double z = depth(t);
+      return shown_before.count(t.id) && z <= kHiddenMaxDepth && hiddenBehind(box, z, seen);
+    };
     for (Track& t : out.tracks)
     {
       if (t.has_box || t.state == Track::NEW)
         continue;
       const ImageBox box = projectPersonBox(Eigen::Vector2d(t.position.x, t.position.y),
                                             t.height > 0.5f ? t.height : 1.7, *sensor_from_fixed, k);
-      const bool still_hidden =
-          shown_before.count(t.id) && depth(t) <= kHiddenMaxDepth && hiddenBehind(box, depth(t), seen);
-      if (box.empty() || (t.time_since_detection > predicted_box_timeout && !still_hidden))
+      if (box.empty() || (t.time_since_detection > predicted_box_timeout && !stillHidden(t, box)))
         continue;
       t.has_box = true;
       t.box_predicted = true;
@@ -228,7 +232,6 @@ TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const Detect
   if (shown)
   {
     std::set<uint32_t>& now_shown = (*shown)[frame.sensor_frame];
-    now_shown.clear();
     for (const Track& t : out.tracks)
       if (t.has_box)
         now_shown.insert(t.id);

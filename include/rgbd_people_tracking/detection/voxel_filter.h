@@ -70,8 +70,8 @@ public:
                         Cloud& output) const;
 
 private:
-  // The one pass over the points of both inputs: row_at(v) gives row v's reader (z, x, y and
-  // addColour of pixel u).
+  // The cloud's pass over its points: row_at(v) gives row v's reader (z, x, y and addColour of
+  // pixel u; CloudRow, the only reader since the depth image has a pass of its own).
   template <class RowAt>
   void accumulate(std::size_t rows, std::size_t width, bool organized, RowAt&& row_at) const;
   // The depth image's own pass: the voxel keys of a row's pixels first, then its runs of pixels in
