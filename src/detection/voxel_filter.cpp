@@ -494,11 +494,9 @@ template <class Depth, class ColourRowAt>
 void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::DepthImageConstants& k,
                                        std::size_t bgr_stride, ColourRowAt&& colour_row_at) const
 {
-  // A run's points are summed as the sums of its depths and of u times them (exact integers for
-  // millimetres), a few integer adds per pixel; its x, y and z follow from them once per run
-  // (x = constant_x (sum(u d) - center_x sum(d)), ...), equal to the sums of the points' floats
-  // within float rounding.
-  using DepthSum = std::conditional_t<std::is_same<Depth, std::uint16_t>::value, std::int64_t, double>;
+  // A run's points are summed as the sums of its depths and of u times them, a few adds per
+  // pixel; its x, y and z follow from them once per run (x = constant_x (sum(u d) - center_x
+  // sum(d)), ...), equal to the sums of the points' floats within float rounding.
   constexpr std::uint64_t kColourMask = (1u << 21) - 1;
   const std::size_t width = std::size_t(depth.cols), rows = std::size_t(depth.rows);
   std::vector<VoxelSum>& voxels = sums_;
@@ -508,14 +506,23 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
   std::uint64_t* const keys = row_keys_.data();
   std::vector<detail::DepthRun>& runs = runs_;
   std::vector<detail::DepthRun>& above_runs = above_runs_;
-  runs.resize(width);  // at most one run per pixel
-  above_runs.resize(width);
+  runs.resize(width + 1);  // at most one run per pixel, and the row's end
+  above_runs.resize(width + 1);
   // The run of each pixel (of an earlier one for pixels without a point; -1 before the first),
   // in this row and the row above.
   std::vector<std::int32_t>& run_of = run_of_;
   std::vector<std::int32_t>& above_run_of = above_run_of_;
   run_of.resize(width);
   above_run_of.assign(width, -1);
+  // The row's sums before each pixel (in doubles: exact integers for millimetres, far below 2^53).
+  prefix_d_.resize(width + 1);
+  prefix_ud_.resize(width + 1);
+  prefix_bgr_.resize(width + 1);
+  prefix_n_.resize(width + 1);
+  double* const prefix_d = prefix_d_.data();
+  double* const prefix_ud = prefix_ud_.data();
+  std::uint64_t* const prefix_bgr = prefix_bgr_.data();
+  std::int32_t* const prefix_n = prefix_n_.data();
 
   for (std::size_t v = 0; v < rows; ++v)
   {
@@ -523,50 +530,56 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
     const float v_minus_center_y = float(int(v)) - k.center_y;
     rowKeys(row, width, k, v_minus_center_y, keys);
 
-    // The row's runs, in a loop with no call (so its sums stay in registers).
+    // The row's runs (pixels of one voxel; pixels without a point between them belong to none),
+    // without a branch: runs are often only a few pixels long (far walls, floors seen at a grazing
+    // angle), so a branch on "a new run starts" would mispredict at nearly every one. The row's
+    // sums up to each pixel go into prefix arrays, each pixel writes its key and position into
+    // the slot of the next run, which becomes a run only where the key changes, and a run's sums
+    // are then the differences of the prefix sums at its start and at the next run's.
     const unsigned char* colour = colour_row_at(v);
+    detail::DepthRun* const slots = runs.data();
+    std::int32_t* const run_of_pixel = run_of.data();
     std::int32_t n_runs = 0;
-    DepthSum sum_d = 0, sum_ud = 0;
+    double sum_d = 0.0, sum_ud = 0.0;
     std::uint64_t sum_bgr = 0;  // blue, green and red sums in bits 0, 21 and 42: one add per pixel
     std::int32_t sum_n = 0;
-    auto closeRun = [&](std::size_t end)
-    {
-      detail::DepthRun& run = runs[std::size_t(n_runs - 1)];
-      run.sum_d = double(sum_d);
-      run.sum_ud = double(sum_ud);
-      run.sum_bgr = sum_bgr;
-      run.n = sum_n;
-      run.end = std::int32_t(end);
-      sum_d = sum_ud = 0;
-      sum_bgr = 0;
-      sum_n = 0;
-    };
     std::uint64_t run_key = kEmptyKey;
-    std::size_t last_end = 0;
     for (std::size_t u = 0; u < width; ++u)
     {
       const std::uint64_t key = keys[u];
-      if (key != run_key && key != kEmptyKey)
-      {
-        if (n_runs > 0)
-          closeRun(last_end);
-        runs[std::size_t(n_runs)].key = run_key = key;
-        runs[std::size_t(n_runs)].start = std::int32_t(u);
-        ++n_runs;
-      }
-      run_of[u] = n_runs - 1;
-      if (key == kEmptyKey)
-        continue;
-      last_end = u + 1;
-      const Depth d = row[u];
+      const bool has_point = key != kEmptyKey;
+      slots[n_runs].key = key;
+      slots[n_runs].start = std::int32_t(u);
+      n_runs += std::int32_t(has_point & (key != run_key));  // &, not &&: no branch
+      run_key = has_point ? key : run_key;
+      run_of_pixel[u] = n_runs - 1;
+      prefix_d[u] = sum_d;
+      prefix_ud[u] = sum_ud;
+      prefix_bgr[u] = sum_bgr;
+      prefix_n[u] = sum_n;
+      const double d = has_point ? double(row[u]) : 0.0;  // a float depth without a point is NaN
       sum_d += d;
-      sum_ud += DepthSum(u) * d;
+      sum_ud += double(u) * d;
       const unsigned char* c = colour + bgr_stride * u;
-      sum_bgr += std::uint64_t(c[0]) | (std::uint64_t(c[1]) << 21) | (std::uint64_t(c[2]) << 42);
-      ++sum_n;
+      const std::uint64_t bgr = std::uint64_t(c[0]) | (std::uint64_t(c[1]) << 21) | (std::uint64_t(c[2]) << 42);
+      sum_bgr += has_point ? bgr : 0;
+      sum_n += std::int32_t(has_point);
     }
-    if (n_runs > 0)
-      closeRun(last_end);
+    prefix_d[width] = sum_d;
+    prefix_ud[width] = sum_ud;
+    prefix_bgr[width] = sum_bgr;
+    prefix_n[width] = sum_n;
+    slots[n_runs].start = std::int32_t(width);
+    for (std::int32_t r = 0; r < n_runs; ++r)
+    {
+      detail::DepthRun& run = slots[r];
+      const std::size_t start = std::size_t(run.start), end = std::size_t(slots[r + 1].start);
+      run.sum_d = prefix_d[end] - prefix_d[start];
+      run.sum_ud = prefix_ud[end] - prefix_ud[start];
+      run.sum_bgr = prefix_bgr[end] - prefix_bgr[start];
+      run.n = prefix_n[end] - prefix_n[start];
+      run.end = std::int32_t(end);
+    }
 
     // Their voxels: a run usually lies in the voxel of the run above its first or last pixel, or
     // of the run before the previous one (depth noise flips points between two voxels), which

@@ -24,7 +24,7 @@ struct DepthRun
   std::uint64_t key = 0;
   double sum_d = 0.0, sum_ud = 0.0;  // of the depths and of u times them
   std::uint64_t sum_bgr = 0;         // blue, green and red sums in bits 0, 21 and 42
-  std::int32_t start = 0, end = 0;   // pixels [start, end)
+  std::int32_t start = 0, end = 0;   // pixels [start, end), up to the next run (those without a point: in none)
   std::int32_t n = 0, voxel = -1;
 };
 }  // namespace detail
@@ -93,6 +93,9 @@ private:
   mutable std::vector<std::uint64_t> row_keys_;
   mutable std::vector<detail::DepthRun> runs_, above_runs_;
   mutable std::vector<std::int32_t> run_of_, above_run_of_;
+  mutable std::vector<double> prefix_d_, prefix_ud_;  // a row's sums of depths and of u times them
+  mutable std::vector<std::uint64_t> prefix_bgr_;     // and of colours, before each pixel
+  mutable std::vector<std::int32_t> prefix_n_;
   mutable std::vector<unsigned char> black_row_;  // colours of a depth image without RGB
 };
 
