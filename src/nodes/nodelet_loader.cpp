@@ -32,6 +32,13 @@ bool running()
   return !stop_requested && ros::ok();
 }
 
+// The loader keeps wall time even when the graph runs on sim time: its bond runs on steady timers
+// and it reads no stamps, while a subscription to /clock would wake it at the clock's rate (a bag's
+// 100-1000 Hz) for nothing, in every loader process. It reads /use_sim_time through a remapping
+// to a parameter nobody sets.
+const std::string kUseSimTime = "/use_sim_time";
+const std::string kWallTime = "/nodelet_loader_keeps_wall_time";
+
 std::string randomSuffix()
 {
   std::random_device device;
@@ -52,6 +59,8 @@ bool loadOnce(ros::NodeHandle& nh, const std::string& name, const std::string& t
   load.request.type = type;
   for (const auto& [source, target] : ros::names::getRemappings())
   {
+    if (source == kUseSimTime)
+      continue;  // the loader's own (see main), not the nodelet's
     load.request.remap_source_args.push_back(source);
     load.request.remap_target_args.push_back(target);
   }
@@ -63,7 +72,11 @@ bool loadOnce(ros::NodeHandle& nh, const std::string& name, const std::string& t
 
 int main(int argc, char** argv)
 {
-  ros::init(argc, argv, "nodelet_loader", ros::init_options::NoSigintHandler);
+  std::vector<char*> init_argv(argv, argv + argc);
+  std::string wall_time_remap = kUseSimTime + ":=" + kWallTime;
+  init_argv.push_back(wall_time_remap.data());
+  int init_argc = int(init_argv.size());
+  ros::init(init_argc, init_argv.data(), "nodelet_loader", ros::init_options::NoSigintHandler);
   std::vector<std::string> args;
   ros::removeROSArgs(argc, argv, args);
   double heartbeat_timeout = 2.0;
