@@ -126,6 +126,11 @@ foreach(benchmark_source ${TOOLING_BENCHMARK_SOURCES})
     ${PCL_LIBRARIES} ${OpenCV_LIBS} Boost::program_options)
   list(APPEND TOOLING_EXECUTABLES ${benchmark})
 endforeach()
+# A nodelet manager that plays a bag inside its own process (the architecture benchmark's sensors
+# in the manager).
+add_executable(manager_with_player test/tooling/nodes/manager_with_player.cpp)
+target_link_libraries(manager_with_player ${catkin_LIBRARIES} Boost::program_options)
+list(APPEND TOOLING_EXECUTABLES manager_with_player)
 file(GLOB TOOLING_SCRIPTS CONFIGURE_DEPENDS test/tooling/scripts/*)
 catkin_add_env_hooks(60.rgbd_people_tracking_tooling SHELLS sh DIRECTORY ${PROJECT_SOURCE_DIR}/cmake SKIP_INSTALL)
 if(INSTALL_TOOLING)

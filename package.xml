@@ -58,6 +58,7 @@
   <test_depend>rosnode</test_depend>
   <test_depend>rostopic</test_depend>
   <test_depend>rosgraph_msgs</test_depend>
+  <build_depend>rosgraph_msgs</build_depend>  <!-- /clock of the tooling's manager_with_player -->
   <test_depend>nav_msgs</test_depend>
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-yaml</test_depend>

@@ -25,6 +25,7 @@
   <arg name="use_sim_time" default="$(eval bag != '')" doc="true when a bag (played here or elsewhere) gives /clock; default: true when bag is set"/>
   <arg name="use_nodelets" default="true" doc="true: voxel filter, detector and tracker in one nodelet manager (zero copy); false: each in its own process"/>
   <arg name="manager" default="rgbd_people_tracking_manager" doc="name of the nodelet manager (global; one per host)"/>
+  <arg name="start_manager" default="true" doc="false: load into a manager (named manager) started elsewhere, e.g. a camera driver's, for zero copy from the driver"/>
   <arg name="num_worker_threads" default="4" doc="worker threads of the nodelet manager"/>
   <arg name="fixed_frame" default="odom" doc="frame the detections and tracks are expressed in (z up, z = 0 on the floor)"/>
   <arg name="base_frame" default="base_link" doc="robot base frame whose z = 0 plane is the floor (ground:=tf)"/>
@@ -49,7 +50,7 @@
   <node if="$(eval bag != '')" pkg="rosbag" type="play" name="player" output="$(arg output)" required="true"
         args="--clock --quiet --delay=$(arg bag_delay) --rate=$(arg bag_rate) $(arg bag)"/>
 
-  <node if="$(eval use_nodelets and (modules or tracker))" pkg="nodelet" type="nodelet" name="$(arg manager)"
+  <node if="$(eval use_nodelets and start_manager and (modules or tracker))" pkg="nodelet" type="nodelet" name="$(arg manager)"
         args="manager" output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="num_worker_threads" value="$(arg num_worker_threads)"/>
   </node>

@@ -19,6 +19,7 @@
   <arg name="use_sim_time" default="$(eval bag != '')" doc="true when a bag (played here or elsewhere) gives /clock; default: true when bag is set"/>
   <arg name="use_nodelets" default="true" doc="true: voxel filter, detector and tracker in one nodelet manager (zero copy); false: each in its own process"/>
   <arg name="manager" default="rgbd_people_tracking_manager" doc="name of the nodelet manager (global; one per host)"/>
+  <arg name="start_manager" default="true" doc="false: load into a manager (named manager) started elsewhere, e.g. a camera driver's, for zero copy from the driver"/>
   <arg name="fixed_camera" default="false" doc="true: a camera that does not move (tripod, wall), no robot: the floor found by ground:= (default auto) becomes the fixed frame &lt;camera&gt;_floor, a static tf to the camera"/>
   <arg name="fixed_frame" default="$(eval camera + '_floor' if fixed_camera else 'odom')" doc="frame the detections and tracks are expressed in (z up, z = 0 on the floor); default: odom, &lt;camera&gt;_floor with fixed_camera:=true"/>
   <arg name="base_frame" default="base_link" doc="robot base frame whose z = 0 plane is the floor (ground:=tf)"/>
@@ -45,7 +46,7 @@
         required="$(arg bag_required)"
         args="$(eval '--clock --quiet --delay=%s --rate=%s %s%s' % (arg('bag_delay'), arg('bag_rate'), '--loop ' if loop else '', bag))"/>
 
-  <node if="$(arg use_nodelets)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
+  <node if="$(eval use_nodelets and start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
         output="$(arg output)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="num_worker_threads" value="4"/>
   </node>

@@ -14,7 +14,10 @@
   their own because subscribing makes the nodelets serialize).
 - Table 5: one stream vs three streams on one host vs three streams on three virtual hosts (network
   namespaces; needs root): detector and tracker rates, on the three_sensors scenario (QVGA depth), and
-  three VGA streams into one manager (registered depth images in), with the manager's CPU use.
+  three VGA streams into one manager (registered depth images in), with the manager's CPU use:
+  played by rosbag play (another process: every frame serialized, sent over TCP and deserialized),
+  and played inside the manager (tooling's manager_with_player), as camera driver nodelets in the
+  manager feed it on a robot (the paper's setup: driver, detector and tracker in one manager).
 - Soak (--soak-minutes N): five people at VGA, the bag looped for N minutes into one manager; the
   manager's resident memory sampled every 5 s, its growth reported in MB/min (after a 1-minute warm-up).
 
@@ -234,12 +237,15 @@ def measure_table5(out_dir, frames, repeats, log):
     scenarios = {'qvga': rendered_scenario('three_sensors', frames=frames),
                  'vga': rendered_scenario('three_sensors', frames=frames, resolution='vga')}
     cameras = ['cam1', 'cam2', 'cam3']
-    setups = [('one stream', ['cam1'], False, 'qvga'), ('three streams, one host', cameras, False, 'qvga'),
-              ('three streams, three hosts', cameras, True, 'qvga'),
-              ('three VGA streams, one host', cameras, False, 'vga')]
+    # (label, sensors, on three hosts, depth resolution, bag played inside the manager)
+    setups = [('one stream', ['cam1'], False, 'qvga', False),
+              ('three streams, one host', cameras, False, 'qvga', False),
+              ('three streams, three hosts', cameras, True, 'qvga', False),
+              ('three VGA streams, one host', cameras, False, 'vga', False),
+              ('three VGA streams, one host, sensors in the manager', cameras, False, 'vga', True)]
     runs = {}
     for repeat in range(repeats):
-        for label, streams, distributed, resolution in setups:
+        for label, streams, distributed, resolution, in_manager in setups:
             scenario = scenarios[resolution]
             work = out_dir / 'runs' / ('table5_' + label.replace(', ', '_').replace(' ', '_') + f'_run{repeat + 1}')
             log(f'Table 5: {label}, run {repeat + 1} of {repeats}')
@@ -255,7 +261,7 @@ def measure_table5(out_dir, frames, repeats, log):
                                            probes=[probe])
                 else:
                     run = run_scenario(scenario, work, streams, extra_args={'depth_images': 'true'}, probes=[probe],
-                                       during_play=sample_manager)
+                                       during_play=sample_manager, player_in_manager=in_manager)
                 result = rate_result(label, scenario, streams, run, arrivals)
                 if 'manager' in run.notes:
                     sampler = run.notes['manager']
