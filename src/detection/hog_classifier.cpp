@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <pcl/people/hog.h>
@@ -360,7 +361,63 @@ double HogClassifier::scoreWindow(const cv::Mat& prepared) const
   return s;
 }
 
-double HogClassifier::scorePclWindow(const cv::Mat& prepared) const
+double HogClassifier::scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat& hidden, double hidden_score) const
+{
+  if (hidden.empty() || cv::countNonZero(hidden) == 0)
+    return scoreWindow(prepared);
+  // Each descriptor value's block (its term of the linear score) and the window pixels that block
+  // describes. OpenCV: 16x16 blocks at an 8-pixel stride, column by column (index = row + rows *
+  // column), 36 values each. PCL: 8x8 cells without the border ring, each of the 36 channels a
+  // column-major plane of cells (index = row + rows * column + rows * columns * channel).
+  std::vector<float> descriptor;
+  std::vector<float> weights;
+  double bias = 0.0;
+  int block_rows = 0, block_cols = 0;
+  std::function<int(std::size_t)> block_of;
+  std::function<cv::Rect(int)> pixels_of;
+  if (usesPclSvm())
+  {
+    descriptor = pclDescriptor(prepared);
+    weights = pcl_svm_.weights;
+    bias = -double(pcl_svm_.bias);
+    block_rows = window_height_ / kPclHogCell - 2;
+    block_cols = window_width_ / kPclHogCell - 2;
+    const int plane = block_rows * block_cols;
+    block_of = [plane](std::size_t i) { return int(i % std::size_t(plane)); };
+    pixels_of = [block_rows](int b) {
+      return cv::Rect(kPclHogCell * (b / block_rows + 1), kPclHogCell * (b % block_rows + 1), kPclHogCell, kPclHogCell);
+    };
+  }
+  else
+  {
+    opencv_hog_.compute(prepared, descriptor);
+    weights.assign(opencv_weights_.begin(), opencv_weights_.end() - 1);
+    bias = opencv_weights_.back();
+    const cv::Size stride = opencv_hog_.blockStride, size = opencv_hog_.blockSize;
+    block_rows = (window_height_ - size.height) / stride.height + 1;
+    block_cols = (window_width_ - size.width) / stride.width + 1;
+    const std::size_t per_block = std::size_t(opencv_hog_.nbins) * (size.width / opencv_hog_.cellSize.width) *
+                                  (size.height / opencv_hog_.cellSize.height);
+    block_of = [per_block](std::size_t i) { return int(i / per_block); };
+    pixels_of = [block_rows, stride, size](int b)
+    { return cv::Rect(stride.width * (b / block_rows), stride.height * (b % block_rows), size.width, size.height); };
+  }
+  const int blocks = block_rows * block_cols;
+  std::vector<double> terms(std::size_t(blocks), 0.0);
+  for (std::size_t i = 0; i < descriptor.size() && i < weights.size(); ++i)
+    terms[std::size_t(block_of(i))] += double(descriptor[i]) * weights[i];
+  const double hidden_term = (hidden_score - bias) / blocks;
+  double score = bias;
+  for (int b = 0; b < blocks; ++b)
+  {
+    const cv::Rect pixels = pixels_of(b) & cv::Rect(0, 0, hidden.cols, hidden.rows);
+    const bool is_hidden = 4 * cv::countNonZero(hidden(pixels)) >= pixels.area();
+    score += is_hidden ? hidden_term : terms[std::size_t(b)];
+  }
+  return score;
+}
+
+std::vector<float> HogClassifier::pclDescriptor(const cv::Mat& prepared) const
 {
   // PersonClassifier::evaluate: channels r, g, b as column-major float planes in [0, 1].
   const int h = prepared.rows, w = prepared.cols, delta = h * w;
@@ -378,6 +435,12 @@ double HogClassifier::scorePclWindow(const cv::Mat& prepared) const
   std::vector<float> descriptor(pcl_svm_.weights.size(), 0.0f);
   pcl::people::HOG hog;
   hog.compute(image.data(), h, w, 3, kPclHogCell, kPclHogOrientations, true, descriptor.data());
+  return descriptor;
+}
+
+double HogClassifier::scorePclWindow(const cv::Mat& prepared) const
+{
+  const std::vector<float> descriptor = pclDescriptor(prepared);
   double confidence = 0.0;
   for (std::size_t i = 0; i < descriptor.size(); ++i)
     confidence += pcl_svm_.weights[i] * descriptor[i];

@@ -69,8 +69,18 @@ public:
   cv::Mat prepareWindow(const cv::Mat& bgr, const ImageBox& window_in_image, ImageRotation rotation) const;
   double scoreWindow(const cv::Mat& prepared) const;
 
+  // The score of a window whose image is partly hidden by something nearer than the person:
+  // `hidden` (CV_8U, windowHeight() x windowWidth(), non-zero where it is hidden) marks those pixels.
+  // A linear score is the bias plus one term per HOG block (OpenCV) or cell (PCL); a hidden one (a
+  // quarter of its pixels or more) shows the obstacle, or its edge, rather than the person, so its
+  // term is replaced by its share of `hidden_score` ((hidden_score - bias) / number of blocks), the
+  // score given to a window with every block hidden. The visible blocks then decide how far the
+  // score moves from there. Nothing hidden: scoreWindow(prepared).
+  double scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat& hidden, double hidden_score) const;
+
 private:
   double scorePclWindow(const cv::Mat& prepared) const;
+  std::vector<float> pclDescriptor(const cv::Mat& prepared) const;
 
   int window_width_ = 64;
   int window_height_ = 128;

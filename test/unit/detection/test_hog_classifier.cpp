@@ -341,6 +341,58 @@ TEST(HogClassifier, RealPeopleCutByTheBorderKeepTheirScore)
   EXPECT_LT(deviation_mirrored, deviation_padded);
   EXPECT_GE(above_mirrored, above_padded) << "cut people above the threshold (of 20 cuts)";
 }
+
+// Real people (five_people.pcd) with the lower 45 % of their window covered by a plain box, as a
+// cabinet nearer than them would: scored on the blocks the box leaves visible (the hidden ones at
+// their share of an all-hidden window's score, evidence -1), each scores higher than the covered
+// window does plainly, with either classifier. Nothing hidden leaves the plain score exactly, so an
+// unhidden window (a cabinet standing alone) gains nothing.
+TEST(HogClassifier, BlocksHiddenByANearerBoxAreScoredAsHidden)
+{
+  REQUIRE_FILE(kCloudFile);
+  REQUIRE_FILE(kSvmFile);
+  const cv::Mat image = imageFromOrganizedCloud(*loadPcdFile(kCloudFile));
+  const float people[][3] = {{96, 272, 400}, {190, 283, 340}, {413, 280, 320}, {342, 271, 300}, {528, 300, 450}};
+  for (const bool pcl : {false, true})
+  {
+    const HogClassifier classifier(pcl ? kSvmFile : std::string());
+    const double hidden_score =
+        pcl ? kDefaultPclSvmThreshold - kPclSvmEvidenceScale : kDefaultOpenCvHogThreshold - kOpenCvHogEvidenceScale;
+    const cv::Mat nothing_hidden = cv::Mat::zeros(classifier.windowHeight(), classifier.windowWidth(), CV_8U);
+    cv::Mat lower_hidden = nothing_hidden.clone();
+    const int box_top = int(0.55 * classifier.windowHeight());
+    lower_hidden.rowRange(box_top, lower_hidden.rows).setTo(255);
+    for (const auto& p : people)
+    {
+      const ImageBox window = personWindow(p[2], p[0], p[1], classifier.windowWidth(), classifier.windowHeight());
+      const cv::Mat prepared = classifier.prepareWindow(image, window, ImageRotation::kNone);
+      EXPECT_EQ(classifier.scoreVisibleBlocks(prepared, nothing_hidden, hidden_score),
+                classifier.scoreWindow(prepared));
+      cv::Mat covered = prepared.clone();
+      covered.rowRange(box_top, covered.rows).setTo(cv::Scalar(205, 210, 215));
+      const double plain = classifier.scoreWindow(covered);
+      const double visible = classifier.scoreVisibleBlocks(covered, lower_hidden, hidden_score);
+      std::printf("%s, person at u=%.0f: uncovered %.2f, covered %.2f, covered on its visible blocks %.2f\n",
+                  pcl ? "PCL SVM" : "OpenCV", p[0], classifier.scoreWindow(prepared), plain, visible);
+      EXPECT_GT(visible, plain) << (pcl ? "PCL SVM" : "OpenCV") << ", person at u=" << p[0];
+    }
+    // A cabinet (a plain box on a wall) with nothing nearer: the same score.
+    cv::Mat cabinet(classifier.windowHeight(), classifier.windowWidth(), CV_8UC3, cv::Scalar(150, 160, 170));
+    cv::rectangle(cabinet, cv::Rect(20, 20, 24, 92), cv::Scalar(235, 235, 235), cv::FILLED);
+    EXPECT_EQ(classifier.scoreVisibleBlocks(cabinet, nothing_hidden, hidden_score), classifier.scoreWindow(cabinet));
+    EXPECT_EQ(classifier.scoreVisibleBlocks(cabinet, cv::Mat(), hidden_score), classifier.scoreWindow(cabinet));
+  }
+}
+
+// Every block hidden: the window scores `hidden_score`, whatever it shows.
+TEST(HogClassifier, AllBlocksHiddenGiveTheHiddenScore)
+{
+  const HogClassifier classifier;
+  cv::Mat window(classifier.windowHeight(), classifier.windowWidth(), CV_8UC3);
+  cv::randu(window, 0, 255);
+  const cv::Mat all_hidden(classifier.windowHeight(), classifier.windowWidth(), CV_8U, cv::Scalar(255));
+  EXPECT_NEAR(classifier.scoreVisibleBlocks(window, all_hidden, -3.0), -3.0, 1e-9);
+}
 }  // namespace
 
 int main(int argc, char** argv)
