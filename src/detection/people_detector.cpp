@@ -312,6 +312,56 @@ ImageRotation imageRotation(const PeopleDetectorParams& params, const Eigen::Vec
   return ImageRotation::kNone;
 }
 
+// Something at least this much nearer to the camera than a cluster's nearest point hides what lies
+// behind it in the image (a person's own arms or a bag reach about 0.3 m in front of the body).
+constexpr float kNearerMargin = 0.3f;
+// The lower part of a cluster counts as hidden when nearer points cover at least this share of
+// where it would be (a person's width, from the cluster's lowest point down to its floor point).
+constexpr float kMinHiddenShare = 0.5f;
+// ... and when nearer points cover at most this share of it above that point: the obstacle hides
+// the lower part only (a cabinet, a table). A nearer person or pole standing across the whole
+// height hides a coat rack's missing legs just as well, and the coats above look like a person to
+// HOG: only the legs (none) tell them apart, so such a cluster keeps its plain score.
+constexpr float kMaxHiddenAbove = 0.1f;
+
+// Where the image shows something clearly nearer than the cluster (each voxel covering its own
+// footprint) in `region` of the upright image, as a mask of `size` pixels spread over that region
+// (non-zero: hidden). Those pixels show an obstacle or another person in front, not this cluster.
+// Empty when nothing nearer is there.
+cv::Mat hiddenByNearerPoints(const PersonCluster& c, const std::vector<FloorPoint>& points, const ImageBox& region,
+                             const cv::Size& size, const CameraIntrinsics& intrinsics, ImageRotation rotation,
+                             float voxel_size)
+{
+  cv::Mat hidden;
+  if (region.width <= 0 || region.height <= 0)
+    return hidden;
+  float nearest = std::numeric_limits<float>::max();
+  for (int i : c.indices)
+    nearest = std::min(nearest, points[i].position.z());
+  const float hiding_depth = nearest - kNearerMargin;
+  const float to_mask_x = float(size.width) / float(region.width);
+  const float to_mask_y = float(size.height) / float(region.height);
+  for (const FloorPoint& p : points)
+  {
+    Eigen::Vector2f px;
+    if (!(p.position.z() < hiding_depth) || !project(intrinsics, p.position, px))
+      continue;
+    const Eigen::Vector2f upright = rotatePixel(px, rotation, intrinsics.width, intrinsics.height);
+    const float half = 0.5f * voxel_size * float(intrinsics.fx) / p.position.z();
+    const int left = int(std::floor((upright.x() - half - float(region.x)) * to_mask_x));
+    const int right = int(std::ceil((upright.x() + half - float(region.x)) * to_mask_x));
+    const int top = int(std::floor((upright.y() - half - float(region.y)) * to_mask_y));
+    const int bottom = int(std::ceil((upright.y() + half - float(region.y)) * to_mask_y));
+    const cv::Rect footprint = cv::Rect(left, top, right - left, bottom - top) & cv::Rect(cv::Point(), size);
+    if (footprint.empty())
+      continue;
+    if (hidden.empty())
+      hidden = cv::Mat::zeros(size, CV_8U);
+    hidden(footprint).setTo(255);
+  }
+  return hidden;
+}
+
 // Head-based sub-clusters of a person's height and width, minus those the truncated-person check
 // took and those floating with no legs while the floor in front of them is in view.
 std::vector<PersonCluster> personCandidates(const std::vector<FloorPoint>& points,
@@ -393,6 +443,58 @@ std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<Floo
   return clipped;
 }
 
+// The HOG window of the candidate in the upright image (as HogClassifier::score cuts it).
+ImageBox uprightWindow(const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
+                       const Eigen::Vector2f& centre_px, ImageRotation rotation, const cv::Mat& bgr,
+                       const HogClassifier& classifier)
+{
+  const Eigen::Vector2f top = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
+  const Eigen::Vector2f bottom = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
+  const Eigen::Vector2f centre = rotatePixel(centre_px, rotation, bgr.cols, bgr.rows);
+  return personWindow(bottom.y() - top.y(), centre.x(), centre.y(), classifier.windowWidth(),
+                      classifier.windowHeight());
+}
+
+// The rows of the classifier's window (from the returned row down) that something nearer hides
+// below a cluster that shows no legs: its lowest point well above the floor (higher than
+// max_feet_height) and nearer points covering most of where its lower part would be, a person's
+// width from that point down to its floor point, and hardly any of its part above. 0 otherwise:
+// its legs are seen, nothing nearer is below it (a coat rack, a shelf standing alone), or what is
+// nearer stands across its whole height (a person passing in front).
+int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& points, const ImageBox& window,
+                        const CameraIntrinsics& intrinsics, ImageRotation rotation, const HogClassifier& classifier,
+                        const PeopleDetectorParams& params)
+{
+  if (!(c.lowest > params.max_feet_height) || !(c.height > 0.0f))
+    return 0;
+  const Eigen::Vector3f up = (c.top - c.bottom) / c.height;
+  Eigen::Vector2f lowest_px, bottom_px;
+  if (!project(intrinsics, c.bottom + up * c.lowest, lowest_px) || !project(intrinsics, c.bottom, bottom_px))
+    return 0;
+  const float to_window = float(classifier.windowHeight()) / float(window.height);
+  const float lowest_row =
+      (rotatePixel(lowest_px, rotation, intrinsics.width, intrinsics.height).y() - float(window.y)) * to_window;
+  const float bottom_row =
+      (rotatePixel(bottom_px, rotation, intrinsics.width, intrinsics.height).y() - float(window.y)) * to_window;
+  const cv::Mat nearer =
+      hiddenByNearerPoints(c, points, window, cv::Size(classifier.windowWidth(), classifier.windowHeight()), intrinsics,
+                           rotation, params.voxel_size);
+  // The person fills the middle 0.75 of the window's height (personWindow), centred across it.
+  const int width = std::max(1, int(std::lround(kPersonWidthToHeight * 0.75f * float(classifier.windowHeight()))));
+  const int first = int(std::lround(lowest_row));
+  const cv::Rect lower_part =
+      cv::Rect((classifier.windowWidth() - width) / 2, first, width, int(std::lround(bottom_row)) - first) &
+      cv::Rect(0, 0, classifier.windowWidth(), classifier.windowHeight());
+  if (nearer.empty() || lower_part.empty() ||
+      float(cv::countNonZero(nearer(lower_part))) < kMinHiddenShare * float(lower_part.area()))
+    return 0;
+  const int person_top = int(std::lround(0.125f * float(classifier.windowHeight())));
+  const cv::Rect upper_part(lower_part.x, person_top, lower_part.width, std::max(0, lower_part.y - person_top));
+  if (upper_part.empty() || float(cv::countNonZero(nearer(upper_part))) > kMaxHiddenAbove * float(upper_part.area()))
+    return 0;
+  return lower_part.y;
+}
+
 // A head-based candidate HOG accepts, as a detection; nothing when HOG refuses it or it does not
 // project into the image.
 std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::vector<FloorPoint>& points,
@@ -404,9 +506,29 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
   if (!project(intrinsics, c.top, top_px) || !project(intrinsics, c.bottom, bottom_px) ||
       !project(intrinsics, c.centre, centre_px))
     return std::nullopt;
-  const double confidence = classifier.score(bgr, top_px, bottom_px, centre_px, rotation);
+  ImageBox window_in_image;
+  double confidence = classifier.score(bgr, top_px, bottom_px, centre_px, rotation, &window_in_image);
   if (!std::isfinite(confidence))
     return std::nullopt;
+  if (params.occlusion_aware_hog)
+  {
+    // Standing behind something nearer that hides its lower part: those blocks describe the
+    // obstacle, so the visible upper body decides. Hidden blocks are not taken as neutral (the
+    // classifier's threshold) but as evidence against, as strong as a typical person's for (an
+    // all-hidden window scores at evidence -1): the upper part of a cabinet behind a box is about
+    // neutral to HOG (the legs are what it misses), a person's upper body is clearly for.
+    const ImageBox window = uprightWindow(top_px, bottom_px, centre_px, rotation, bgr, classifier);
+    const int hidden_from = hiddenFromWindowRow(c, points, window, intrinsics, rotation, classifier, params);
+    if (hidden_from > 0)
+    {
+      cv::Mat hidden = cv::Mat::zeros(classifier.windowHeight(), classifier.windowWidth(), CV_8U);
+      hidden.rowRange(hidden_from, hidden.rows).setTo(255);
+      confidence =
+          classifier.scoreVisibleBlocks(classifier.prepareWindow(bgr, window_in_image, rotation), hidden,
+                                        classifier.usesPclSvm() ? kDefaultPclSvmThreshold - kPclSvmEvidenceScale
+                                                                : kDefaultOpenCvHogThreshold - kOpenCvHogEvidenceScale);
+    }
+  }
   if (!params.keep_rejected && !(confidence > params.confidence_threshold))
     return std::nullopt;
   bool box_inside = false;

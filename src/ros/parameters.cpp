@@ -170,6 +170,9 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
                  "fully_visible needs a point of the person this close to the floor (m)"),
         param<P>("reject_floating", &P::reject_floating, 0, 0, kStartup,
                  "drop clusters with no legs while the floor in front of them is in view"),
+        param<P>("occlusion_aware_hog", &P::occlusion_aware_hog, 0, 0, kStartup,
+                 "a candidate whose lower part something nearer hides (a cabinet, a table) is scored on "
+                 "the HOG blocks that show it"),
         param<P>("detect_truncated", &P::detect_truncated, 0, 0, kStartup,
                  "people whose head is above the image (close range): a depth-shape check of the trunk "
                  "instead of HOG (truncated_person_check.h)"),

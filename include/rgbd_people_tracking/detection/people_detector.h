@@ -64,6 +64,9 @@ struct PeopleDetectorParams
   // Clusters cut by the image's top border (people closer than about 2 m to a Kinect at 1.1 m)
   // become detections flagged `truncated` when their trunk passes truncated_person_check.h.
   bool detect_truncated = true;
+  // Score a candidate whose lower part something nearer hides (a cabinet, a table; not a person
+  // or pole standing across it) on the HOG blocks that show it (HogClassifier::scoreVisibleBlocks).
+  bool occlusion_aware_hog = true;
   bool keep_rejected = false;  // also return candidates below the confidence threshold
 };
 

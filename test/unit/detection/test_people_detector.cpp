@@ -361,6 +361,32 @@ TEST(RenderedScene, ClustersWithoutLegsInPlainViewAreNotPeople)
   EXPECT_TRUE(hasCandidateNear(people, 0.0f, 4.0f, 0.15f));
 }
 
+// The occlusion-aware score (occlusion_aware_hog) changes only candidates whose lower part is
+// hidden by something nearer: a person behind a low wall is rescored, a panel standing alone (a
+// cabinet) and a person in plain view keep their plain score.
+TEST(RenderedScene, OnlyCandidatesHiddenBelowByANearerObstacleAreRescored)
+{
+  auto confidences = [](const Cloud& cloud, bool occlusion_aware)
+  {
+    PeopleDetectorParams params;
+    params.keep_rejected = true;
+    params.occlusion_aware_hog = occlusion_aware;
+    std::vector<float> out;
+    for (const PersonDetection& d :
+         PeopleDetector(params).detectOrganized(cloud, CameraIntrinsics(), kRenderedFloor, VoxelFilterParams()))
+      out.push_back(d.confidence);
+    return out;
+  };
+  const Cloud behind_wall = renderScene({{0.0f, 4.0f, 1.8f}}, 1.3f, {{-0.8f, 0.8f, 3.2f, 0.8f}});
+  const std::vector<float> plain = confidences(behind_wall, false), aware = confidences(behind_wall, true);
+  ASSERT_EQ(plain.size(), 1u);
+  ASSERT_EQ(aware.size(), 1u);
+  EXPECT_NE(plain[0], aware[0]);
+  const Cloud cabinet_and_person = renderScene({{0.8f, 3.5f, 1.75f}}, 1.3f, {{-0.9f, -0.3f, 4.0f, 1.6f}});
+  EXPECT_EQ(confidences(cabinet_and_person, false), confidences(cabinet_and_person, true));
+  EXPECT_FALSE(confidences(cabinet_and_person, true).empty());
+}
+
 // --- Bad input: no crash, no people, and a reason.
 class BadInput : public ::testing::Test
 {
