@@ -20,7 +20,7 @@ using detail::VoxelSum;
 // Voxel coordinates are packed in 21 bits each: +-2^20 voxels is +-63 km at 6 cm.
 constexpr float kMaxVoxelCoordinate = float(1 << 20) - 1.0f;
 constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
-// The depth image pass packs a run's colour sums in 21 bits each: at most 8224 pixels of 255.
+// The depth image pass packs a row's colour sums in 21 bits each: at most 8224 pixels of 255.
 constexpr int kMaxDepthImageWidth = 8192;
 
 inline int floorToInt(float v)
@@ -533,9 +533,9 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
     // The row's runs (pixels of one voxel; pixels without a point between them belong to none),
     // without a branch: runs are often only a few pixels long (far walls, floors seen at a grazing
     // angle), so a branch on "a new run starts" would mispredict at nearly every one. The row's
-    // sums up to each pixel go into prefix arrays, each pixel writes its key and position into
-    // the slot of the next run, which becomes a run only where the key changes, and a run's sums
-    // are then the differences of the prefix sums at its start and at the next run's.
+    // sums up to each pixel go into prefix arrays and each pixel writes its key and position into
+    // the slot of the next run, which becomes a run only where the key changes; a run ends where
+    // the next one starts, and its sums are the differences of the prefix sums there.
     const unsigned char* colour = colour_row_at(v);
     detail::DepthRun* const slots = runs.data();
     std::int32_t* const run_of_pixel = run_of.data();
@@ -569,17 +569,7 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
     prefix_ud[width] = sum_ud;
     prefix_bgr[width] = sum_bgr;
     prefix_n[width] = sum_n;
-    slots[n_runs].start = std::int32_t(width);
-    for (std::int32_t r = 0; r < n_runs; ++r)
-    {
-      detail::DepthRun& run = slots[r];
-      const std::size_t start = std::size_t(run.start), end = std::size_t(slots[r + 1].start);
-      run.sum_d = prefix_d[end] - prefix_d[start];
-      run.sum_ud = prefix_ud[end] - prefix_ud[start];
-      run.sum_bgr = prefix_bgr[end] - prefix_bgr[start];
-      run.n = prefix_n[end] - prefix_n[start];
-      run.end = std::int32_t(end);
-    }
+    slots[n_runs].start = std::int32_t(width);  // where the last run ends
 
     // Their voxels: a run usually lies in the voxel of the run above its first or last pixel, or
     // of the run before the previous one (depth noise flips points between two voxels), which
@@ -591,20 +581,25 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
     };
     for (std::int32_t r = 0; r < n_runs; ++r)
     {
-      detail::DepthRun& s = runs[std::size_t(r)];
+      detail::DepthRun& s = slots[r];
+      const std::int32_t end = slots[r + 1].start;
       std::int32_t voxel = voxelAbove(s.start, s.key);
       if (voxel < 0)
-        voxel = voxelAbove(s.end - 1, s.key);
-      if (voxel < 0 && r >= 2 && runs[std::size_t(r - 2)].key == s.key)
-        voxel = runs[std::size_t(r - 2)].voxel;
+        voxel = voxelAbove(end - 1, s.key);
+      if (voxel < 0 && r >= 2 && slots[r - 2].key == s.key)
+        voxel = slots[r - 2].voxel;
       if (voxel < 0)
         voxel = table.find(s.key);
       s.voxel = voxel;
-      const double x = double(k.constant_x) * (s.sum_ud - double(k.center_x) * s.sum_d);
-      const double y = double(k.constant_y) * double(v_minus_center_y) * s.sum_d;
-      addTo(voxels[std::size_t(voxel)], float(x), float(y), float(k.unit * s.sum_d),
-            std::uint32_t((s.sum_bgr >> 42) & kColourMask), std::uint32_t((s.sum_bgr >> 21) & kColourMask),
-            std::uint32_t(s.sum_bgr & kColourMask), std::uint32_t(s.n));
+      // The run's sums: the row's prefix sums at its end minus those at its start.
+      const std::size_t first = std::size_t(s.start), last = std::size_t(end);
+      const double sum_d = prefix_d[last] - prefix_d[first], sum_ud = prefix_ud[last] - prefix_ud[first];
+      const std::uint64_t sum_bgr = prefix_bgr[last] - prefix_bgr[first];
+      const double x = double(k.constant_x) * (sum_ud - double(k.center_x) * sum_d);
+      const double y = double(k.constant_y) * double(v_minus_center_y) * sum_d;
+      addTo(voxels[std::size_t(voxel)], float(x), float(y), float(k.unit * sum_d),
+            std::uint32_t((sum_bgr >> 42) & kColourMask), std::uint32_t((sum_bgr >> 21) & kColourMask),
+            std::uint32_t(sum_bgr & kColourMask), std::uint32_t(prefix_n[last] - prefix_n[first]));
     }
     std::swap(runs, above_runs);
     std::swap(run_of, above_run_of);

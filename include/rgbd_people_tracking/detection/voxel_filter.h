@@ -18,14 +18,12 @@ struct VoxelSum  // a voxel's running sums while filtering
   std::uint32_t r = 0, g = 0, b = 0, n = 0;
 };
 struct DepthImageConstants;  // depth_image_proc's constants for one depth image
-// Consecutive pixels of a depth image row in one voxel (pixels without a point aside).
+// Consecutive pixels of a depth image row in one voxel (pixels without a point aside), from
+// `start` to the next run's start; its sums come from the row's prefix sums.
 struct DepthRun
 {
   std::uint64_t key = 0;
-  double sum_d = 0.0, sum_ud = 0.0;  // of the depths and of u times them
-  std::uint64_t sum_bgr = 0;         // blue, green and red sums in bits 0, 21 and 42
-  std::int32_t start = 0, end = 0;   // pixels [start, end), up to the next run (those without a point: in none)
-  std::int32_t n = 0, voxel = -1;
+  std::int32_t start = 0, voxel = -1;
 };
 }  // namespace detail
 
