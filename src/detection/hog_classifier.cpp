@@ -310,17 +310,26 @@ std::string HogClassifier::name() const
 double HogClassifier::score(const cv::Mat& bgr, const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
                             const Eigen::Vector2f& centre_px, ImageRotation rotation, ImageBox* window) const
 {
-  const Eigen::Vector2f top = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
-  const Eigen::Vector2f bottom = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
-  const Eigen::Vector2f centre = rotatePixel(centre_px, rotation, bgr.cols, bgr.rows);
-  const float pixel_height = bottom.y() - top.y();
-  const ImageBox upright = personWindow(pixel_height, centre.x(), centre.y(), window_width_, window_height_);
+  const ImageBox upright = uprightWindow(bgr.size(), top_px, bottom_px, centre_px, rotation);
   const ImageBox in_image = unrotateBox(upright, rotation, bgr.cols, bgr.rows);
   if (window)
     *window = in_image;
-  if (!(pixel_height > 0.0f) || upright.empty())
+  if (upright.empty())
     return std::numeric_limits<double>::quiet_NaN();
   return scoreWindow(prepareWindow(bgr, in_image, rotation));
+}
+
+ImageBox HogClassifier::uprightWindow(const cv::Size& image, const Eigen::Vector2f& top_px,
+                                      const Eigen::Vector2f& bottom_px, const Eigen::Vector2f& centre_px,
+                                      ImageRotation rotation) const
+{
+  const Eigen::Vector2f top = rotatePixel(top_px, rotation, image.width, image.height);
+  const Eigen::Vector2f bottom = rotatePixel(bottom_px, rotation, image.width, image.height);
+  const Eigen::Vector2f centre = rotatePixel(centre_px, rotation, image.width, image.height);
+  const float pixel_height = bottom.y() - top.y();
+  if (!(pixel_height > 0.0f))
+    return ImageBox();
+  return personWindow(pixel_height, centre.x(), centre.y(), window_width_, window_height_);
 }
 
 cv::Mat HogClassifier::prepareWindow(const cv::Mat& bgr, const ImageBox& box, ImageRotation rotation) const

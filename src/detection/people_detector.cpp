@@ -443,18 +443,6 @@ std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<Floo
   return clipped;
 }
 
-// The HOG window of the candidate in the upright image (as HogClassifier::score cuts it).
-ImageBox uprightWindow(const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
-                       const Eigen::Vector2f& centre_px, ImageRotation rotation, const cv::Mat& bgr,
-                       const HogClassifier& classifier)
-{
-  const Eigen::Vector2f top = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
-  const Eigen::Vector2f bottom = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
-  const Eigen::Vector2f centre = rotatePixel(centre_px, rotation, bgr.cols, bgr.rows);
-  return personWindow(bottom.y() - top.y(), centre.x(), centre.y(), classifier.windowWidth(),
-                      classifier.windowHeight());
-}
-
 // The rows of the classifier's window (from the returned row down) that something nearer hides
 // below a cluster that shows no legs: its lowest point well above the floor (higher than
 // max_feet_height) and nearer points covering most of where its lower part would be, a person's
@@ -517,7 +505,7 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
     // classifier's threshold) but as evidence against, as strong as a typical person's for (an
     // all-hidden window scores at evidence -1): the upper part of a cabinet behind a box is about
     // neutral to HOG (the legs are what it misses), a person's upper body is clearly for.
-    const ImageBox window = uprightWindow(top_px, bottom_px, centre_px, rotation, bgr, classifier);
+    const ImageBox window = classifier.uprightWindow(bgr.size(), top_px, bottom_px, centre_px, rotation);
     const int hidden_from = hiddenFromWindowRow(c, points, window, intrinsics, rotation, classifier, params);
     if (hidden_from > 0)
     {

@@ -65,6 +65,10 @@ public:
   double score(const cv::Mat& bgr, const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
                const Eigen::Vector2f& centre_px, ImageRotation rotation, ImageBox* window = nullptr) const;
 
+  // The window score() cuts for that person, in the pixels of the upright image (rotated by
+  // `rotation`; unrotateBox gives it in the image's own pixels); empty when the person has no height.
+  ImageBox uprightWindow(const cv::Size& image, const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
+                         const Eigen::Vector2f& centre_px, ImageRotation rotation) const;
   // The window as the classifier sees it: windowWidth() x windowHeight(), BGR, upright.
   cv::Mat prepareWindow(const cv::Mat& bgr, const ImageBox& window_in_image, ImageRotation rotation) const;
   double scoreWindow(const cv::Mat& prepared) const;
