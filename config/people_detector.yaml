@@ -33,8 +33,8 @@ svm_file: ""                 # a PCL-format linear SVM yaml instead of OpenCV's 
                              # (e.g. PCL's trainedLinearSVMForPeopleDetectionWithHOG.yaml, threshold -1.5)
 histogram_bins_per_channel: 4  # colour histogram sent to the tracker: 4^3 = 64 floats per person
 max_feet_height: 0.35        # fully_visible needs a point of the person this close to the floor (m)
-reject_floating: true        # drop clusters with no legs while the floor in front of them is in view
-                             # (nothing hides the legs: coats on a rack, not a person)
+reject_floating: true        # drop clusters with no legs while the floor in front of them is in view and
+                             # nothing nearer hides where their legs would be (coats on a rack, not a person)
 occlusion_aware_hog: true    # a candidate whose lower part something nearer hides (a cabinet, a table)
                              # is scored on the HOG blocks that show it
 detect_truncated: true       # clusters cut by the image's top border (people closer than ~2 m, head out

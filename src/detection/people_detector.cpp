@@ -67,17 +67,14 @@ std::string sizeText(int w, int h)
   return std::to_string(w) + "x" + std::to_string(h);
 }
 
-// True when the cluster shows no legs (its points near the floor, if any, are narrower than a leg:
-// a pole) although the floor just in front of its foot point is in view: nothing hides where its
-// legs would be.
-bool floatsInView(const PersonCluster& cluster, const std::vector<FloorPoint>& points,
-                  const std::vector<Eigen::Vector3f>& floor_points, const GroundFrame& frame)
+// True when the cluster shows legs: its points near the floor span a leg's width across the view
+// (a pole's do not).
+bool showsLegs(const PersonCluster& cluster, const std::vector<FloorPoint>& points)
 {
   const float distance = cluster.floor_position.norm();  // the sensor stands at floor (0, 0)
-  if (!(distance > kStripFar))
-    return false;
-  const Eigen::Vector2f along = cluster.floor_position / distance;
-  const Eigen::Vector2f across(-along.y(), along.x());
+  if (!(distance > 0.0f))
+    return true;
+  const Eigen::Vector2f across(-cluster.floor_position.y() / distance, cluster.floor_position.x() / distance);
   float leg_min = std::numeric_limits<float>::max(), leg_max = std::numeric_limits<float>::lowest();
   for (int i : cluster.indices)
     if (points[i].height <= kLegsTop)
@@ -86,8 +83,19 @@ bool floatsInView(const PersonCluster& cluster, const std::vector<FloorPoint>& p
       leg_min = std::min(leg_min, x);
       leg_max = std::max(leg_max, x);
     }
-  if (leg_max - leg_min >= kMinLegsWidth)
+  return leg_max - leg_min >= kMinLegsWidth;
+}
+
+// True when the floor just in front of a cluster's foot point is in view (floor voxels seen in the
+// strip there).
+bool floorInFrontInView(const PersonCluster& cluster, const std::vector<Eigen::Vector3f>& floor_points,
+                        const GroundFrame& frame)
+{
+  const float distance = cluster.floor_position.norm();
+  if (!(distance > kStripFar))
     return false;
+  const Eigen::Vector2f along = cluster.floor_position / distance;
+  const Eigen::Vector2f across(-along.y(), along.x());
   const float centre_across = across.dot(cluster.floor_position);
   int seen = 0;
   for (const Eigen::Vector3f& p : floor_points)
@@ -362,13 +370,42 @@ cv::Mat hiddenByNearerPoints(const PersonCluster& c, const std::vector<FloorPoin
   return hidden;
 }
 
+// True when something nearer covers most of where a cluster's legs would be (a person's width,
+// from kLegsTop over the floor down to its floor point): a person standing behind another person
+// or an obstacle, whose legs the camera cannot see, rather than coats on a rack in plain view.
+bool legsPlaceHidden(const PersonCluster& c, const std::vector<FloorPoint>& points, const CameraIntrinsics& intrinsics,
+                     ImageRotation rotation, float voxel_size)
+{
+  if (!(c.height > 0.0f))
+    return false;
+  const Eigen::Vector3f up = (c.top - c.bottom) / c.height;
+  Eigen::Vector2f top_px, knee_px, bottom_px;
+  if (!project(intrinsics, c.top, top_px) || !project(intrinsics, c.bottom + up * kLegsTop, knee_px) ||
+      !project(intrinsics, c.bottom, bottom_px))
+    return false;
+  const Eigen::Vector2f top = rotatePixel(top_px, rotation, intrinsics.width, intrinsics.height);
+  const Eigen::Vector2f knee = rotatePixel(knee_px, rotation, intrinsics.width, intrinsics.height);
+  const Eigen::Vector2f bottom = rotatePixel(bottom_px, rotation, intrinsics.width, intrinsics.height);
+  const float width = kPersonWidthToHeight * (bottom.y() - top.y());
+  ImageBox legs;
+  legs.x = int(std::lround(bottom.x() - 0.5f * width));
+  legs.y = int(std::lround(knee.y()));
+  legs.width = int(std::lround(width));
+  legs.height = int(std::lround(bottom.y() - knee.y()));
+  const cv::Mat nearer = hiddenByNearerPoints(
+      c, points, legs, cv::Size(std::max(legs.width, 1), std::max(legs.height, 1)), intrinsics, rotation, voxel_size);
+  return !nearer.empty() && float(cv::countNonZero(nearer)) >= kMinHiddenShare * float(nearer.total());
+}
+
 // Head-based sub-clusters of a person's height and width, minus those the truncated-person check
-// took and those floating with no legs while the floor in front of them is in view.
+// took and those that float: no legs, the floor just in front of them in view, and nothing nearer
+// hiding where their legs would be (a person behind another person shows floor in front of the
+// nearer one's feet, but not its own legs).
 std::vector<PersonCluster> personCandidates(const std::vector<FloorPoint>& points,
                                             const std::vector<std::vector<int>>& clusters, const GroundFrame& frame,
                                             const std::vector<Eigen::Vector3f>& floor_points,
                                             const std::vector<char>& in_truncated, const CameraIntrinsics& intrinsics,
-                                            const TruncatedPersonParams& truncated_params,
+                                            ImageRotation rotation, const TruncatedPersonParams& truncated_params,
                                             const PeopleDetectorParams& params, DetectionReport& r)
 {
   SubclusteringParams sub;
@@ -388,7 +425,8 @@ std::vector<PersonCluster> personCandidates(const std::vector<FloorPoint>& point
     const bool wide_enough = c.width() >= params.min_width && c.width() <= params.max_width;
     if (!tall_enough || !wide_enough)
       continue;
-    if (params.reject_floating && floatsInView(c, points, floor_points, frame))
+    if (params.reject_floating && !showsLegs(c, points) && floorInFrontInView(c, floor_points, frame) &&
+        !legsPlaceHidden(c, points, intrinsics, rotation, params.voxel_size))
     {
       ++r.floating;
       continue;
@@ -641,7 +679,7 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
           ? findTruncatedPeople(points, clusters, intrinsics, truncated_params, params_.keep_rejected, in_truncated)
           : std::vector<TruncatedPerson>();
   const std::vector<PersonCluster> candidates = personCandidates(
-      points, clusters, frame, split.floor_points, in_truncated, intrinsics, truncated_params, params_, r);
+      points, clusters, frame, split.floor_points, in_truncated, intrinsics, rotation, truncated_params, params_, r);
   r.candidates = int(candidates.size() + truncated.size());
   t.subclustering_ms = msSince(stage);
 

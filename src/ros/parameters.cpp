@@ -169,7 +169,8 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
         param<P>("max_feet_height", &P::max_feet_height, 0.0, 2.0, kStartup,
                  "fully_visible needs a point of the person this close to the floor (m)"),
         param<P>("reject_floating", &P::reject_floating, 0, 0, kStartup,
-                 "drop clusters with no legs while the floor in front of them is in view"),
+                 "drop clusters with no legs while the floor in front of them is in view and nothing nearer "
+                 "hides where their legs would be"),
         param<P>("occlusion_aware_hog", &P::occlusion_aware_hog, 0, 0, kStartup,
                  "a candidate whose lower part something nearer hides (a cabinet, a table) is scored on "
                  "the HOG blocks that show it"),

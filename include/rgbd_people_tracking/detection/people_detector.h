@@ -58,8 +58,10 @@ struct PeopleDetectorParams
   int histogram_bins_per_channel = 4;
   float max_feet_height = 0.35f;  // fully visible needs a cluster point this close to the floor (m)
   // A cluster without legs (nothing in its lowest 0.6 m wider than a pole) is only a person when
-  // something hides its legs. When the floor just in front of its foot point is in plain view
-  // instead, nothing does: the cluster floats (coats on a rack, a lamp on a stand) and is dropped.
+  // something hides its legs. When the floor just in front of its foot point is in plain view and
+  // nothing nearer covers where its legs would be, nothing does: the cluster floats (coats on a
+  // rack, a lamp on a stand) and is dropped. (A person behind another person is kept: the floor
+  // shows in front of the nearer one, but the nearer one covers the legs.)
   bool reject_floating = true;
   // Clusters cut by the image's top border (people closer than about 2 m to a Kinect at 1.1 m)
   // become detections flagged `truncated` when their trunk passes truncated_person_check.h.

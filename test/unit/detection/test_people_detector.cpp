@@ -110,14 +110,15 @@ TEST_F(FivePeople, DefaultThresholdSeparatesPeopleFromTheOtherCandidatesWithMarg
     EXPECT_LT(candidates[i].confidence, kDefaultOpenCvHogThreshold - 0.5f);
   for (std::size_t i = 1; i < candidates.size(); ++i)
     EXPECT_GE(candidates[i - 1].confidence, candidates[i].confidence);
-  // One of the two far clusters shows no legs with the floor in front of it in view: by default it
-  // is not even a candidate. The people all are.
+  // One of the two far clusters shows no legs, but something nearer hides where they would be: it
+  // does not float, so the floating check keeps it for HOG, which rejects it (above). The people
+  // all stay candidates.
   params.reject_floating = true;
   DetectionReport report;
   const auto kept = PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams(),
                                                            nullptr, &report);
-  ASSERT_EQ(kept.size(), 6u);
-  EXPECT_EQ(report.floating, 1);
+  ASSERT_EQ(kept.size(), 7u);
+  EXPECT_EQ(report.floating, 0);
   for (int i = 0; i < 5; ++i)
     EXPECT_FLOAT_EQ(kept[i].confidence, candidates[i].confidence);
 }
@@ -359,6 +360,22 @@ TEST(RenderedScene, ClustersWithoutLegsInPlainViewAreNotPeople)
   EXPECT_EQ(report.floating, 0);
   EXPECT_FALSE(people[0].fully_visible);
   EXPECT_TRUE(hasCandidateNear(people, 0.0f, 4.0f, 0.15f));
+}
+
+TEST(RenderedScene, ClustersWhoseLegsANearerPersonHidesAreCandidates)
+{
+  // A tall person 0.45 m behind a shorter, slim one, in line with the camera: the legs are hidden,
+  // but the floor just in front of the rear person's foot point shows beside and in front of the
+  // front person. What hides the legs makes it a candidate for HOG to judge, not a floating shape.
+  RenderedPerson rear{0.0f, 4.0f, 1.9f};
+  rear.bottom = 0.7f;  // what the camera sees of it: nothing below the front person's hips
+  RenderedPerson front{0.0f, 3.55f, 1.55f};
+  front.radius = 0.12f;
+  DetectionReport report;
+  const auto people = candidatesIn(renderScene({front, rear}), &report);
+  EXPECT_EQ(report.floating, 0);
+  EXPECT_TRUE(hasCandidateNear(people, 0.0f, 4.0f, 0.15f));
+  EXPECT_TRUE(hasCandidateNear(people, 0.0f, 3.55f, 0.15f));
 }
 
 // The occlusion-aware score (occlusion_aware_hog) changes only candidates whose lower part is
