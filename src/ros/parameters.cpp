@@ -282,6 +282,8 @@ const ParamTable<TrackerNodeParams>& trackerParamTable()
                "appearance classifier gives at least this probability (1: never)"),
       param<P>("detections_to_confirm", &P::detections_to_confirm, 1, 1000, kStartup,
                "associated detections before a track leaves New"),
+      param<P>("min_detection_rate_to_confirm", &P::min_detection_rate_to_confirm, 0.0, 1.0, kStartup,
+               "... in at least this share of its sensor's frames since it started"),
       param<P>("new_track_timeout", &P::new_track_timeout, 0.01, 600.0, kStartup,
                "s: a New track unseen this long is dropped"),
       param<P>("occluded_after", &P::occluded_after, 0.0, 600.0, kStartup,

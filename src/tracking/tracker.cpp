@@ -85,6 +85,7 @@ struct Tracker::Impl
     double created = 0.0;
     double last_detection_time = 0.0;
     int detections = 0;
+    int frames_while_new = 0;  // frames of its sensor since it started, while New (for the detection rate)
     // (stamp, evidence) of the detections associated within the last evidence_window seconds.
     std::deque<std::pair<double, double>> recent_evidence;
     double height = 0.0;
@@ -568,11 +569,12 @@ struct Tracker::Impl
     return sum / static_cast<double>(count);
   }
 
-  // A New track becomes a person once it has been seen often enough and its detections, on
-  // average over the window, look like one.
+  // A New track becomes a person once it has been seen often enough, in most of its sensor's
+  // frames, and its detections, on average over the window, look like one.
   bool confirmable(const Track& track) const
   {
     return track.detections >= params.detections_to_confirm &&
+           track.detections >= params.min_detection_rate_to_confirm * track.frames_while_new &&
            meanEvidence(track) >= params.min_mean_evidence_to_confirm;
   }
 
@@ -664,6 +666,7 @@ struct Tracker::Impl
     track.created = stamp;
     track.last_detection_time = stamp;
     track.detections = 1;
+    track.frames_while_new = 1;
     recordEvidence(track, stamp, d.evidence);
     track.height = d.height;
     track.truncated = d.truncated;
@@ -712,6 +715,9 @@ struct Tracker::Impl
     const std::vector<ValidDetection> valid = validate(stamp, sensor_frame, detections);
     expireTracks(newest_stamp);
     predictTracks(stamp);
+    for (Track& t : tracks)
+      if (t.state == TrackState::New && t.sensor_frame == sensor_frame)
+        ++t.frames_while_new;
     std::vector<int> track_of_detection = assign(associationCosts(valid), valid.size());
     updateAssociatedTracks(track_of_detection, valid, stamp, sensor_frame);
     reidentifyLostTracks(track_of_detection, valid, stamp, sensor_frame);

@@ -38,7 +38,11 @@
 //            a static object seen in 300 identical frames would pile up evidence without bound,
 //            while the mean of identical frames is that of one frame, so 300 frames of a cabinet
 //            stay below the bound and 30 frames of a weakly scored standing person stay above it.
-//            The detection count still asks for several consistent detections.
+//            The detection count still asks for several consistent detections, and they must come
+//            in at least min_detection_rate_to_confirm (0.5) of the frames of the track's sensor
+//            since it started: a person in view is detected in most frames, while a static object
+//            that HOG passes now and then (a cabinet's edge at 9 m: 3 detections in 30 frames, each
+//            within new_track_timeout of the last) would otherwise confirm on a lucky mean.
 //   update   a New track takes every associated detection (that is how it gathers evidence). A
 //            confirmed track is moved and kept alive only by a detection with evidence >=
 //            min_evidence_update (0.1) that keeps its window mean >= min_mean_evidence_to_confirm;
@@ -133,6 +137,7 @@ struct TrackerParams
   double min_distance_new_track = 0.2;         // m: no new track this close to an existing one
   double reidentify_probability = 0.9;         // a lost track takes back a look-alike detection (1: never)
   int detections_to_confirm = 3;               // associated detections before a track leaves New
+  double min_detection_rate_to_confirm = 0.5;  // ... in at least this share of its sensor's frames since it started
   double new_track_timeout = 0.5;              // s: a New track unseen this long is dropped
   double occluded_after = 0.2;                 // s unseen before a Visible track is called Occluded
   double delete_after = 4.0;                   // s unseen before a track is deleted (people stay 2.5 s behind a pillar)

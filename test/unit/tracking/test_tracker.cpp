@@ -631,6 +631,52 @@ TEST(Tracker, APersonWhoStopsAndScoresWeaklyWhileStandingKeepsTheTrack)
   }
 }
 
+TEST(Tracker, SomethingDetectedInFewOfItsFramesIsNotConfirmed)
+{
+  // A static object HOG passes now and then (the edge of a cabinet at 9 m): clearly person-like
+  // evidence, but in one frame of eight, each detection within new_track_timeout of the last. The
+  // same object detected in every other frame, and a second sensor's frames that never see it, are
+  // a person's rate: confirmed.
+  auto detections = [](int every, double at_x)
+  {
+    std::vector<std::pair<double, std::vector<TrackerDetection>>> frames;
+    for (int k = 0; k < 90; ++k)
+    {
+      std::vector<TrackerDetection> seen;
+      if (k % every == 0)
+      {
+        TrackerDetection d;
+        d.position = Eigen::Vector2d(at_x, 0.5);
+        d.height = 1.7;
+        d.evidence = 0.8;
+        d.confidence = 0.6;
+        seen.push_back(d);
+      }
+      frames.emplace_back(k / kRate, seen);
+    }
+    return frames;
+  };
+  Tracker sparse;
+  for (const auto& [stamp, seen] : detections(8, 9.0))
+  {
+    sparse.processFrame(stamp, "cam", seen);
+    ASSERT_EQ(confirmedTracks(sparse.tracks()), 0) << "at " << stamp << " s";
+  }
+  TrackerParams without_rate;
+  without_rate.min_detection_rate_to_confirm = 0.0;  // what rejected it: the rate, not the evidence
+  Tracker sparse_without_rate(without_rate);
+  for (const auto& [stamp, seen] : detections(8, 9.0))
+    sparse_without_rate.processFrame(stamp, "cam", seen);
+  EXPECT_EQ(confirmedTracks(sparse_without_rate.tracks()), 1);
+  Tracker every_other;
+  for (const auto& [stamp, seen] : detections(2, 9.0))
+  {
+    every_other.processFrame(stamp, "cam", seen);
+    every_other.processFrame(stamp + 0.5 / kRate, "other_cam", {});
+  }
+  EXPECT_EQ(confirmedTracks(every_other.tracks()), 1);
+}
+
 TEST(Tracker, SingleFalsePositiveNeverBecomesVisible)
 {
   Tracker tracker;
