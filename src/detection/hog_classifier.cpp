@@ -17,12 +17,41 @@ namespace
 constexpr int kPclHogCell = 8;
 constexpr int kPclHogOrientations = 9;
 
+// Which column of the source image shows each column of a window in its pixels: the column itself
+// inside the image; beyond its left or right border -1 (padding), except for a person cut by that
+// border whose centre line is still in view: there the visible side mirrored about that line (a
+// standing person is close to left-right symmetric), so HOG sees a whole person rather than a
+// padded edge. Furniture cut by the border stays furniture when mirrored. Read in place: the
+// mirrored window is never copied.
+class SourceColumns
+{
+public:
+  SourceColumns(int source_cols, const cv::Rect& window) : cols_(source_cols)
+  {
+    const int axis = window.x + window.width / 2;
+    const bool cut = window.x < 0 || window.x + window.width > source_cols;
+    mirrored_ = cut && axis >= 0 && axis < source_cols;
+    mirror_ = 2 * axis - 1;
+  }
+  int operator()(int x) const
+  {
+    if (x >= 0 && x < cols_)
+      return x;
+    return mirrored_ ? std::clamp(mirror_ - x, 0, cols_ - 1) : -1;
+  }
+
+private:
+  int cols_;
+  bool mirrored_ = false;
+  int mirror_ = 0;  // column x mirrors to mirror_ - x: the window's first column to its last
+};
+
 // PCL's PersonClassifier::copyMakeBorder + resize, kept as PCL wrote them (its choice of
 // neighbours and weights, and the last rows/columns it cannot interpolate left black): the SVM
 // was trained on windows made this way, and its scores move with any change. `box` is the
-// window in `source`'s pixels; outside `source` the window is black. Reads `source` in place
-// instead of copying the padded box first.
-cv::Mat pclResize(const cv::Mat& source, const cv::Rect& box, int width, int height)
+// window in `source`'s pixels, `columns_of` its source columns; outside `source` the window is black.
+// Reads `source` in place instead of copying the padded box first.
+cv::Mat pclResize(const cv::Mat& source, const cv::Rect& box, const SourceColumns& columns_of, int width, int height)
 {
   cv::Mat output(height, width, CV_8UC3, cv::Scalar::all(0));
   static const unsigned char kBlack[3] = {0, 0, 0};
@@ -44,9 +73,8 @@ cv::Mat pclResize(const cv::Mat& source, const cv::Rect& box, int width, int hei
     Column& c = columns[j];
     c.valid = !(f2 < 0 || c2 < 0 || f2 >= box.width || c2 >= box.width);
     c.w2 = a1 - float(f2);
-    const int fc = f2 + box.x, cc = c2 + box.x;
-    c.floor_col = fc >= 0 && fc < source.cols ? fc : -1;
-    c.ceil_col = cc >= 0 && cc < source.cols ? cc : -1;
+    c.floor_col = columns_of(f2 + box.x);
+    c.ceil_col = columns_of(c2 + box.x);
   }
   auto row = [&](int r) { return r >= 0 && r < source.rows ? source.ptr<unsigned char>(r) : nullptr; };
   auto pixel = [](const unsigned char* row_ptr, int col) { return row_ptr && col >= 0 ? row_ptr + 3 * col : kBlack; };
@@ -84,9 +112,11 @@ struct AreaTap
   float weight;
 };
 
-// Which source pixels (clamped into [0, limit): edge replication) each output pixel averages,
-// with their covered fractions: a window of `length` source pixels from `offset` onto `out_length`.
-std::vector<AreaTap> areaTaps(int offset, int length, int out_length, int limit)
+// Which source pixels each output pixel averages, with their covered fractions: a window of
+// `length` source pixels from `offset` onto `out_length`. `source_of` gives a pixel's source
+// pixel, -1 outside the source's `limit` pixels: then the nearest one (edge replication).
+template <class SourceOf>
+std::vector<AreaTap> areaTaps(int offset, int length, int out_length, int limit, const SourceOf& source_of)
 {
   std::vector<AreaTap> taps;
   const double scale = double(length) / out_length;
@@ -96,50 +126,22 @@ std::vector<AreaTap> areaTaps(int offset, int length, int out_length, int limit)
     for (int j = int(std::floor(a)); j < int(std::ceil(b)); ++j)
     {
       const double w = (std::min(b, j + 1.0) - std::max(a, double(j))) / scale;
+      const int source = source_of(offset + j);
       if (w > 1e-7)
-        taps.push_back({o, std::clamp(offset + j, 0, limit - 1), float(w)});
+        taps.push_back({o, source >= 0 ? source : std::clamp(offset + j, 0, limit - 1), float(w)});
     }
   }
   return taps;
 }
 
-// A person cut by the left or right image border, whose centre line is still in view: the window's
-// columns beyond the border are filled with the visible side mirrored about that line (a standing
-// person is close to left-right symmetric), so HOG sees a whole person rather than a padded edge.
-// Furniture cut by the border stays furniture when mirrored. `window` is in `source`'s pixels
-// (upright); on return `source` covers the window's columns and `window` is relative to it.
-void completeBySymmetry(cv::Mat& source, cv::Rect& window)
+// The window `box` of `source` (its columns `columns_of`, edge-replicated outside it) averaged down
+// (or spread up) to width x height: what cv::resize's INTER_AREA computes, without copying the
+// padded crop and several times faster on these non-integer ratios. Rows first, over contiguous memory.
+cv::Mat areaResize(const cv::Mat& source, const cv::Rect& box, const SourceColumns& columns_of, int width, int height)
 {
-  // Column x mirrors to 2 * axis - 1 - x: the window's first column to its last.
-  const int axis = window.x + window.width / 2;
-  const bool cut = window.x < 0 || window.x + window.width > source.cols;
-  if (!cut || axis < 0 || axis >= source.cols)
-    return;
-  const int first = std::min(window.x, 0), last = std::max(window.x + window.width, source.cols);
-  cv::Mat completed(source.rows, last - first, CV_8UC3);
-  const int inside = source.cols;  // source is the BGR image (CV_8UC3)
-  // Row by row: copying a cv::Mat column costs a call per pixel.
-  for (int r = 0; r < source.rows; ++r)
-  {
-    const cv::Vec3b* in = source.ptr<cv::Vec3b>(r);
-    cv::Vec3b* out = completed.ptr<cv::Vec3b>(r);
-    for (int x = first; x < 0; ++x)
-      *out++ = in[std::clamp(2 * axis - 1 - x, 0, inside - 1)];
-    out = std::copy(in, in + inside, out);
-    for (int x = inside; x < last; ++x)
-      *out++ = in[std::clamp(2 * axis - 1 - x, 0, inside - 1)];
-  }
-  source = completed;
-  window.x -= first;
-}
-
-// The window `box` of `source` (edge-replicated outside it) averaged down (or spread up) to
-// width x height: what cv::resize's INTER_AREA computes, without copying the padded crop and
-// several times faster on these non-integer ratios. Rows first, over contiguous memory.
-cv::Mat areaResize(const cv::Mat& source, const cv::Rect& box, int width, int height)
-{
-  const std::vector<AreaTap> rows = areaTaps(box.y, box.height, height, source.rows);
-  const std::vector<AreaTap> cols = areaTaps(box.x, box.width, width, source.cols);
+  const auto row_of = [&](int y) { return y >= 0 && y < source.rows ? y : -1; };
+  const std::vector<AreaTap> rows = areaTaps(box.y, box.height, height, source.rows, row_of);
+  const std::vector<AreaTap> cols = areaTaps(box.x, box.width, width, source.cols, columns_of);
   int first_col = source.cols, last_col = 0;
   for (const AreaTap& t : cols)
   {
@@ -351,11 +353,11 @@ cv::Mat HogClassifier::prepareWindow(const cv::Mat& bgr, const ImageBox& box, Im
     window = rotateRect(window, rotation, source.cols, source.rows);
     source = turned;
   }
-  completeBySymmetry(source, window);
+  const SourceColumns columns(source.cols, window);
   // Area averaging for OpenCV's detector: the crops are mostly 2-5 times the window, and
   // bilinear sampling at that ratio aliases the gradients HOG measures.
-  return usesPclSvm() ? pclResize(source, window, window_width_, window_height_)
-                      : areaResize(source, window, window_width_, window_height_);
+  return usesPclSvm() ? pclResize(source, window, columns, window_width_, window_height_)
+                      : areaResize(source, window, columns, window_width_, window_height_);
 }
 
 double HogClassifier::scoreWindow(const cv::Mat& prepared) const

@@ -204,7 +204,7 @@ TEST(HogClassifier, OpenCvWindowIsAreaAveragedAndCompletedAtTheBorder)
   cv::resize(image(cv::Rect(100, 20, 150, 300)), expected, cv::Size(64, 128), 0, 0, cv::INTER_AREA);
   EXPECT_LE(cv::norm(classifier.prepareWindow(image, inside, ImageRotation::kNone), expected, cv::NORM_INF), 1.0);
   // Cut by the left border, its centre line in view: the missing columns mirror the visible ones
-  // about that line (completeBySymmetry).
+  // about that line (SourceColumns).
   ImageBox left = inside;
   left.x = -50;  // 150 wide: centre line between x = 24 and 25
   cv::Mat mirrored, completed;
@@ -263,7 +263,7 @@ TEST(HogClassifier, PclSvmScoresEqualPclPersonClassifier)
     EXPECT_NEAR(score, reference, 1e-5) << "window at " << w[0] << ", " << w[1];
   }
   // Cut by the left border with its centre in view: PCL's evaluate on the image widened by the
-  // mirrored columns (what completeBySymmetry feeds the SVM instead of black).
+  // mirrored columns (what SourceColumns feeds the SVM instead of black).
   const float cut[3] = {20, 250, 200};
   Eigen::Vector3f centre(cut[0], cut[1], 1), top(cut[0], cut[1] - cut[2] / 2, 1),
       bottom(cut[0], cut[1] + cut[2] / 2, 1);
