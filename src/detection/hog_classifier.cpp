@@ -430,17 +430,21 @@ double HogClassifier::scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat&
 
 std::vector<float> HogClassifier::pclDescriptor(const cv::Mat& prepared) const
 {
-  // PersonClassifier::evaluate: channels r, g, b as column-major float planes in [0, 1].
+  // PersonClassifier::evaluate: channels r, g, b as column-major float planes in [0, 1]. Filled
+  // column by column: the small window is read across its rows, the large planes written in order.
   const int h = prepared.rows, w = prepared.cols, delta = h * w;
   std::vector<float> image(std::size_t(delta) * 3);
-  for (int row = 0; row < h; ++row)
+  for (int col = 0; col < w; ++col)
   {
-    const cv::Vec3b* px = prepared.ptr<cv::Vec3b>(row);
-    for (int col = 0; col < w; ++col)
+    float* red = &image[std::size_t(h) * col];
+    float* green = red + delta;
+    float* blue = green + delta;
+    for (int row = 0; row < h; ++row)
     {
-      image[row + h * col] = float(px[col][2]) / 255;
-      image[row + h * col + delta] = float(px[col][1]) / 255;
-      image[row + h * col + delta * 2] = float(px[col][0]) / 255;
+      const cv::Vec3b& px = prepared.ptr<cv::Vec3b>(row)[col];
+      red[row] = float(px[2]) / 255;
+      green[row] = float(px[1]) / 255;
+      blue[row] = float(px[0]) / 255;
     }
   }
   std::vector<float> descriptor(pcl_svm_.weights.size(), 0.0f);
