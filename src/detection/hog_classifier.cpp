@@ -134,6 +134,18 @@ std::vector<AreaTap> areaTaps(int offset, int length, int out_length, int limit,
   return taps;
 }
 
+// acc[k] += weight * src[k] for k < n: most of areaResize's time. Also compiled for AVX2 (eight
+// floats an instruction instead of four), picked when the library loads; without FMA either way,
+// so both give the same floats.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void addWeighted(const unsigned char* src, float weight, int n, float* acc)
+{
+  for (int k = 0; k < n; ++k)
+    acc[k] += weight * float(src[k]);
+}
+
 // The window `box` of `source` (its columns `columns_of`, edge-replicated outside it) averaged down
 // (or spread up) to width x height: what cv::resize's INTER_AREA computes, without copying the
 // padded crop and several times faster on these non-integer ratios. Rows first, over contiguous memory.
@@ -158,9 +170,7 @@ cv::Mat areaResize(const cv::Mat& source, const cv::Rect& box, const SourceColum
     for (; r < rows.size() && rows[r].out == y; ++r)
     {
       const unsigned char* src = source.ptr<unsigned char>(rows[r].src) + first_col * 3;
-      const float w = rows[r].weight;
-      for (int k = 0; k < span; ++k)
-        acc[k] += w * float(src[k]);
+      addWeighted(src, rows[r].weight, span, acc.data());
     }
     std::fill(out_row.begin(), out_row.end(), 0.0f);
     for (const AreaTap& t : cols)
