@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
@@ -189,6 +190,29 @@ void rowKeysScalar(const Depth* depth, std::size_t begin, std::size_t end, const
   }
 }
 
+// The prefix sums of a depth image row's depths, u times them and points over pixels [begin, end)
+// (prefix[u] sums the pixels before u; pixels without a point add nothing), from those at `begin`
+// on: the reference the AVX2 version follows, and the row's tail.
+template <class Depth, class DepthSum, class MomentSum>
+void depthPrefixSumsScalar(const Depth* depth, const std::uint64_t* keys, std::size_t begin, std::size_t end,
+                           DepthSum* prefix_d, MomentSum* prefix_ud, std::int32_t* prefix_n)
+{
+  DepthSum sum_d = prefix_d[begin];
+  MomentSum sum_ud = prefix_ud[begin];
+  std::int32_t sum_n = prefix_n[begin];
+  for (std::size_t u = begin; u < end; ++u)
+  {
+    const bool has_point = keys[u] != kEmptyKey;
+    const DepthSum d = has_point ? DepthSum(depth[u]) : DepthSum(0);  // a float depth without a point is NaN
+    sum_d += d;
+    sum_ud += MomentSum(DepthSum(u) * d);  // (in millimetres at most 8191 x 65535 < 2^31)
+    sum_n += std::int32_t(has_point);
+    prefix_d[u + 1] = sum_d;
+    prefix_ud[u + 1] = sum_ud;
+    prefix_n[u + 1] = sum_n;
+  }
+}
+
 #ifdef RGBD_PT_AVX2_PATH
 __attribute__((target("avx2"))) inline __m256 depthsAsFloatsAvx2(const std::uint16_t* d)
 {
@@ -252,6 +276,70 @@ __attribute__((target("avx2"))) void rowKeysAvx2(const Depth* depth, std::size_t
   rowKeysScalar(depth, u, width, k, v_minus_center_y, keys);
 }
 
+// The inclusive prefix sums of eight int32 lanes, plus `carry` (all lanes alike).
+__attribute__((target("avx2"))) inline __m256i prefixSum8Avx2(__m256i v, __m256i carry)
+{
+  v = _mm256_add_epi32(v, _mm256_slli_si256(v, 4));  // within each 128-bit half
+  v = _mm256_add_epi32(v, _mm256_slli_si256(v, 8));
+  const __m256i low_total = _mm256_shuffle_epi32(v, _MM_SHUFFLE(3, 3, 3, 3));
+  v = _mm256_add_epi32(v, _mm256_permute2x128_si256(low_total, low_total, 0x08));  // into the high half
+  return _mm256_add_epi32(v, carry);
+}
+// The same for four int64 lanes.
+__attribute__((target("avx2"))) inline __m256i prefixSum4Avx2(__m256i v, __m256i carry)
+{
+  v = _mm256_add_epi64(v, _mm256_slli_si256(v, 8));
+  const __m256i low_total = _mm256_permute4x64_epi64(v, _MM_SHUFFLE(1, 1, 0, 0));
+  v = _mm256_add_epi64(v, _mm256_blend_epi32(_mm256_setzero_si256(), low_total, 0xF0));
+  return _mm256_add_epi64(v, carry);
+}
+__attribute__((target("avx2"))) inline __m256i lastLaneAvx2(__m256i v)
+{
+  return _mm256_permutevar8x32_epi32(v, _mm256_set1_epi32(7));
+}
+
+// depthPrefixSumsScalar for millimetres, eight pixels at a time, from the row's start.
+__attribute__((target("avx2"))) void depthPrefixSumsAvx2(const std::uint16_t* depth, const std::uint64_t* keys,
+                                                         std::size_t width, std::int32_t* prefix_d,
+                                                         std::int64_t* prefix_ud, std::int32_t* prefix_n)
+{
+  prefix_d[0] = 0;
+  prefix_ud[0] = 0;
+  prefix_n[0] = 0;
+  const __m256i empty_key = _mm256_set1_epi64x(-1);
+  __m256i carry_d = _mm256_setzero_si256(), carry_ud = _mm256_setzero_si256(), carry_n = _mm256_setzero_si256();
+  __m256i u8 = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::size_t u = 0;
+  for (; u + 8 <= width; u += 8, u8 = _mm256_add_epi32(u8, _mm256_set1_epi32(8)))
+  {
+    // The pixels without a point as 32-bit masks, in pixel order.
+    const __m256i empty_0123 =
+        _mm256_cmpeq_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + u)), empty_key);
+    const __m256i empty_4567 =
+        _mm256_cmpeq_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + u + 4)), empty_key);
+    const __m256i empty = _mm256_permute4x64_epi64(
+        _mm256_castps_si256(_mm256_shuffle_ps(_mm256_castsi256_ps(empty_0123), _mm256_castsi256_ps(empty_4567),
+                                              _MM_SHUFFLE(2, 0, 2, 0))),
+        _MM_SHUFFLE(3, 1, 2, 0));
+    const __m256i d =
+        _mm256_andnot_si256(empty, _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(depth + u))));
+    const __m256i ud = _mm256_mullo_epi32(d, u8);
+    const __m256i sums_d = prefixSum8Avx2(d, carry_d);
+    const __m256i sums_n = prefixSum8Avx2(_mm256_andnot_si256(empty, _mm256_set1_epi32(1)), carry_n);
+    const __m256i sums_ud_0123 = prefixSum4Avx2(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(ud)), carry_ud);
+    carry_ud = _mm256_permute4x64_epi64(sums_ud_0123, _MM_SHUFFLE(3, 3, 3, 3));
+    const __m256i sums_ud_4567 = prefixSum4Avx2(_mm256_cvtepi32_epi64(_mm256_extracti128_si256(ud, 1)), carry_ud);
+    carry_ud = _mm256_permute4x64_epi64(sums_ud_4567, _MM_SHUFFLE(3, 3, 3, 3));
+    carry_d = lastLaneAvx2(sums_d);
+    carry_n = lastLaneAvx2(sums_n);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix_d + u + 1), sums_d);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix_n + u + 1), sums_n);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix_ud + u + 1), sums_ud_0123);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix_ud + u + 5), sums_ud_4567);
+  }
+  depthPrefixSumsScalar(depth, keys, u, width, prefix_d, prefix_ud, prefix_n);
+}
+
 bool cpuHasAvx2()
 {
   // (__builtin_cpu_init: in case the first call runs in a static constructor, before libgcc's.)
@@ -274,6 +362,23 @@ void rowKeys(const Depth* depth, std::size_t width, const detail::DepthImageCons
     return rowKeysAvx2(depth, width, k, v_minus_center_y, keys);
 #endif
   rowKeysScalar(depth, 0, width, k, v_minus_center_y, keys);
+}
+
+// A row's prefix sums of depths, u times them and points, eight pixels at a time for millimetres
+// when the CPU has AVX2.
+template <class Depth, class DepthSum, class MomentSum>
+void depthPrefixSums(const Depth* depth, const std::uint64_t* keys, std::size_t width, DepthSum* prefix_d,
+                     MomentSum* prefix_ud, std::int32_t* prefix_n)
+{
+#ifdef RGBD_PT_AVX2_PATH
+  if constexpr (std::is_same<Depth, std::uint16_t>::value)
+    if (cpuHasAvx2())
+      return depthPrefixSumsAvx2(depth, keys, width, prefix_d, prefix_ud, prefix_n);
+#endif
+  prefix_d[0] = 0;
+  prefix_ud[0] = 0;
+  prefix_n[0] = 0;
+  depthPrefixSumsScalar(depth, keys, 0, width, prefix_d, prefix_ud, prefix_n);
 }
 
 void checkParams(const VoxelFilterParams& p)
@@ -514,13 +619,14 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
   std::vector<std::int32_t>& above_run_of = above_run_of_;
   run_of.resize(width);
   above_run_of.assign(width, -1);
-  // The row's sums before each pixel (in doubles: exact integers for millimetres, far below 2^53).
-  prefix_d_.resize(width + 1);
-  prefix_ud_.resize(width + 1);
+  // The row's sums before each pixel.
+  auto& depth_sums = std::get<std::is_same<Depth, float>::value>(std::tie(millimetre_sums_, metre_sums_));
+  depth_sums.depth.resize(width + 1);
+  depth_sums.moment.resize(width + 1);
   prefix_bgr_.resize(width + 1);
   prefix_n_.resize(width + 1);
-  double* const prefix_d = prefix_d_.data();
-  double* const prefix_ud = prefix_ud_.data();
+  auto* const prefix_d = depth_sums.depth.data();
+  auto* const prefix_ud = depth_sums.moment.data();
   std::uint64_t* const prefix_bgr = prefix_bgr_.data();
   std::int32_t* const prefix_n = prefix_n_.data();
 
@@ -533,16 +639,16 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
     // The row's runs (pixels of one voxel; pixels without a point between them belong to none),
     // without a branch: runs are often only a few pixels long (far walls, floors seen at a grazing
     // angle), so a branch on "a new run starts" would mispredict at nearly every one. The row's
-    // sums up to each pixel go into prefix arrays and each pixel writes its key and position into
-    // the slot of the next run, which becomes a run only where the key changes; a run ends where
-    // the next one starts, and its sums are the differences of the prefix sums there.
+    // sums up to each pixel go into prefix arrays (those of depths and points in a pass of their
+    // own, vectorized) and each pixel writes its key and position into the slot of the next run,
+    // which becomes a run only where the key changes; a run ends where the next one starts, and its
+    // sums are the differences of the prefix sums there.
+    depthPrefixSums(row, keys, width, prefix_d, prefix_ud, prefix_n);
     const unsigned char* colour = colour_row_at(v);
     detail::DepthRun* const slots = runs.data();
     std::int32_t* const run_of_pixel = run_of.data();
     std::int32_t n_runs = 0;
-    double sum_d = 0.0, sum_ud = 0.0;
     std::uint64_t sum_bgr = 0;  // blue, green and red sums in bits 0, 21 and 42: one add per pixel
-    std::int32_t sum_n = 0;
     std::uint64_t run_key = kEmptyKey;
     for (std::size_t u = 0; u < width; ++u)
     {
@@ -553,22 +659,12 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
       n_runs += std::int32_t(has_point & (key != run_key));  // &, not &&: no branch
       run_key = has_point ? key : run_key;
       run_of_pixel[u] = n_runs - 1;
-      prefix_d[u] = sum_d;
-      prefix_ud[u] = sum_ud;
       prefix_bgr[u] = sum_bgr;
-      prefix_n[u] = sum_n;
-      const double d = has_point ? double(row[u]) : 0.0;  // a float depth without a point is NaN
-      sum_d += d;
-      sum_ud += double(u) * d;
       const unsigned char* c = colour + bgr_stride * u;
       const std::uint64_t bgr = std::uint64_t(c[0]) | (std::uint64_t(c[1]) << 21) | (std::uint64_t(c[2]) << 42);
       sum_bgr += has_point ? bgr : 0;
-      sum_n += std::int32_t(has_point);
     }
-    prefix_d[width] = sum_d;
-    prefix_ud[width] = sum_ud;
     prefix_bgr[width] = sum_bgr;
-    prefix_n[width] = sum_n;
     slots[n_runs].start = std::int32_t(width);  // where the last run ends
 
     // Their voxels: a run usually lies in the voxel of the run above its first or last pixel, or
@@ -593,7 +689,8 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
       s.voxel = voxel;
       // The run's sums: the row's prefix sums at its end minus those at its start.
       const std::size_t first = std::size_t(s.start), last = std::size_t(end);
-      const double sum_d = prefix_d[last] - prefix_d[first], sum_ud = prefix_ud[last] - prefix_ud[first];
+      const double sum_d = double(prefix_d[last] - prefix_d[first]);
+      const double sum_ud = double(prefix_ud[last] - prefix_ud[first]);
       const std::uint64_t sum_bgr = prefix_bgr[last] - prefix_bgr[first];
       const double x = double(k.constant_x) * (sum_ud - double(k.center_x) * sum_d);
       const double y = double(k.constant_y) * double(v_minus_center_y) * sum_d;

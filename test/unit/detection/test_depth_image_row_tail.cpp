@@ -1,5 +1,6 @@
-// VoxelFilter::filterDepthImage computes the voxel keys of a row eight pixels at a time (AVX2,
-// when the CPU has it) and the pixels left over one at a time: both must give the same cells. A
+// VoxelFilter::filterDepthImage computes the voxel keys of a row (and, for millimetres, its sums
+// of depths) eight pixels at a time (AVX2, when the CPU has it) and the pixels left over one at a
+// time: both must give the same cells and centroids. A
 // row whose width is no multiple of eight takes its last pixels the one-at-a-time way; the same
 // pixels in a wider image with no depth past them take the eight-at-a-time way.
 #include <gtest/gtest.h>
