@@ -210,29 +210,57 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
   };
   // Every pair of points closer than the tolerance lies in one cell or in two adjacent ones:
   // each cell is paired with itself and with the 13 neighbours "after" it, so each pair of
-  // cells is visited once, for all the points they hold. Cells next to each other in x hold
-  // consecutive sorted points, so those neighbours are five ranges of points, (x+1, y, z),
-  // (x-1..x+1, y+1, z) and (x-1..x+1, y-1..y+1, z+1): a few long loops rather than 13 short ones.
-  // The occupied cells come in increasing cell order (the order of the sorted points).
-  const int nx = index.nx, ny = index.ny, nz = index.nz;
-  for (std::size_t first = 0; first < n;)
+  // cells is visited once, for all the points they hold.
+  std::vector<int> occupied_cells;  // in increasing cell order (the order of the sorted points)
+  for (std::size_t first = 0; first < n; first = std::size_t(index.cell_start[occupied_cells.back() + 1]))
+    occupied_cells.push_back(index.cell_of_point[std::size_t(index.sorted_points[first])]);
+  // Each cell's own pairs first: most cells then hold one set (flagged at the cell's first sorted
+  // point). Two such cells already in the same set (joined through cells visited before: most
+  // neighbours, on the surfaces the points come from) need no distance tests between them.
+  std::vector<char> one_set(n, 0);
+  for (const int cell : occupied_cells)
   {
-    const int cell = index.cell_of_point[index.sorted_points[first]];
     const int begin = index.cell_start[cell], end = index.cell_start[cell + 1];
-    first = std::size_t(end);
+    linkRanges(begin, end, begin, end);
+    const int root = sets.find(begin);
+    bool one = true;
+    for (int s = begin + 1; s < end; ++s)
+      one &= sets.find(s) == root;
+    one_set[std::size_t(begin)] = one;
+  }
+  // Cells next to each other in x hold consecutive sorted points, so the neighbours are five rows
+  // of cells, (x+1, y, z), (x-1..x+1, y+1, z) and (x-1..x+1, y-1..y+1, z+1), and the points of a
+  // row's cells still to test are one range: a few long loops rather than 13 short ones.
+  const int nx = index.nx, ny = index.ny, nz = index.nz;
+  for (const int cell : occupied_cells)
+  {
+    const int begin = index.cell_start[cell], end = index.cell_start[cell + 1];
     const int cx = cell % nx, cy = (cell / nx) % ny, cz = cell / (nx * ny);
+    const bool one = one_set[std::size_t(begin)];
     auto linkCells = [&](int x_first, int x_last, int y, int z)
     {
-      x_first = std::max(x_first, 0);
-      x_last = std::min(x_last, nx - 1);
-      if (y < 0 || y >= ny || z >= nz || x_first > x_last)
+      if (y < 0 || y >= ny || z >= nz)
         return;
-      const int other_begin = index.cell_start[index.cellOf(x_first, y, z)];
-      const int other_end = index.cell_start[index.cellOf(x_last, y, z) + 1];
-      if (other_begin != other_end)
-        linkRanges(begin, end, other_begin, other_end);
+      int range_begin = -1, range_end = -1;  // the points to test, of consecutive cells
+      for (int x = std::max(x_first, 0); x <= std::min(x_last, nx - 1); ++x)
+      {
+        const int other = index.cellOf(x, y, z);
+        const int other_begin = index.cell_start[other], other_end = index.cell_start[other + 1];
+        if (other_begin == other_end)
+          continue;
+        if (one && one_set[std::size_t(other_begin)] && sets.find(other_begin) == sets.find(begin))
+        {
+          if (range_begin >= 0)
+            linkRanges(begin, end, range_begin, range_end);
+          range_begin = -1;
+          continue;
+        }
+        range_begin = range_begin < 0 ? other_begin : range_begin;
+        range_end = other_end;
+      }
+      if (range_begin >= 0)
+        linkRanges(begin, end, range_begin, range_end);
     };
-    linkRanges(begin, end, begin, end);
     linkCells(cx + 1, cx + 1, cy, cz);
     linkCells(cx - 1, cx + 1, cy + 1, cz);
     for (int dy = -1; dy <= 1; ++dy)
