@@ -230,10 +230,13 @@ __attribute__((target("avx2"))) inline __m256 absBelowAvx2(__m256 v, __m256 limi
 
 // Eight pixels at a time: the same float operations in the same order as rowKeysScalar (whose
 // floor it takes in one instruction: the same for the cells kept, all well within int range).
+// Returns how many pixels it did: the rest are rowKeysScalar's, called from code without AVX
+// (from here GCC calls it without clearing the upper halves of the AVX registers, which slows
+// down the SSE code that follows).
 template <class Depth>
-__attribute__((target("avx2"))) void rowKeysAvx2(const Depth* depth, std::size_t width,
-                                                 const detail::DepthImageConstants& k, float v_minus_center_y,
-                                                 std::uint64_t* keys)
+__attribute__((target("avx2"))) std::size_t rowKeysAvx2(const Depth* depth, std::size_t width,
+                                                        const detail::DepthImageConstants& k, float v_minus_center_y,
+                                                        std::uint64_t* keys)
 {
   const __m256 center_x = _mm256_set1_ps(k.center_x), constant_x = _mm256_set1_ps(k.constant_x);
   const __m256 y_factor = _mm256_set1_ps(v_minus_center_y), constant_y = _mm256_set1_ps(k.constant_y);
@@ -273,7 +276,7 @@ __attribute__((target("avx2"))) void rowKeysAvx2(const Depth* depth, std::size_t
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(keys + u + 4),
                         _mm256_permute2x128_si256(keys_0145, keys_2367, 0x31));
   }
-  rowKeysScalar(depth, u, width, k, v_minus_center_y, keys);
+  return u;
 }
 
 // The inclusive prefix sums of eight int32 lanes, plus `carry` (all lanes alike).
@@ -298,14 +301,12 @@ __attribute__((target("avx2"))) inline __m256i lastLaneAvx2(__m256i v)
   return _mm256_permutevar8x32_epi32(v, _mm256_set1_epi32(7));
 }
 
-// depthPrefixSumsScalar for millimetres, eight pixels at a time, from the row's start.
-__attribute__((target("avx2"))) void depthPrefixSumsAvx2(const std::uint16_t* depth, const std::uint64_t* keys,
-                                                         std::size_t width, std::int32_t* prefix_d,
-                                                         std::int64_t* prefix_ud, std::int32_t* prefix_n)
+// depthPrefixSumsScalar for millimetres, eight pixels at a time, from the row's start; returns
+// how many pixels it did, as rowKeysAvx2 does.
+__attribute__((target("avx2"))) std::size_t depthPrefixSumsAvx2(const std::uint16_t* depth, const std::uint64_t* keys,
+                                                                std::size_t width, std::int32_t* prefix_d,
+                                                                std::int64_t* prefix_ud, std::int32_t* prefix_n)
 {
-  prefix_d[0] = 0;
-  prefix_ud[0] = 0;
-  prefix_n[0] = 0;
   const __m256i empty_key = _mm256_set1_epi64x(-1);
   __m256i carry_d = _mm256_setzero_si256(), carry_ud = _mm256_setzero_si256(), carry_n = _mm256_setzero_si256();
   __m256i u8 = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -337,7 +338,7 @@ __attribute__((target("avx2"))) void depthPrefixSumsAvx2(const std::uint16_t* de
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix_ud + u + 1), sums_ud_0123);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix_ud + u + 5), sums_ud_4567);
   }
-  depthPrefixSumsScalar(depth, keys, u, width, prefix_d, prefix_ud, prefix_n);
+  return u;
 }
 
 bool cpuHasAvx2()
@@ -357,11 +358,12 @@ template <class Depth>
 void rowKeys(const Depth* depth, std::size_t width, const detail::DepthImageConstants& k, float v_minus_center_y,
              std::uint64_t* keys)
 {
+  std::size_t done = 0;
 #ifdef RGBD_PT_AVX2_PATH
   if (cpuHasAvx2())
-    return rowKeysAvx2(depth, width, k, v_minus_center_y, keys);
+    done = rowKeysAvx2(depth, width, k, v_minus_center_y, keys);
 #endif
-  rowKeysScalar(depth, 0, width, k, v_minus_center_y, keys);
+  rowKeysScalar(depth, done, width, k, v_minus_center_y, keys);
 }
 
 // A row's prefix sums of depths, u times them and points, eight pixels at a time for millimetres
@@ -370,15 +372,16 @@ template <class Depth, class DepthSum, class MomentSum>
 void depthPrefixSums(const Depth* depth, const std::uint64_t* keys, std::size_t width, DepthSum* prefix_d,
                      MomentSum* prefix_ud, std::int32_t* prefix_n)
 {
-#ifdef RGBD_PT_AVX2_PATH
-  if constexpr (std::is_same<Depth, std::uint16_t>::value)
-    if (cpuHasAvx2())
-      return depthPrefixSumsAvx2(depth, keys, width, prefix_d, prefix_ud, prefix_n);
-#endif
   prefix_d[0] = 0;
   prefix_ud[0] = 0;
   prefix_n[0] = 0;
-  depthPrefixSumsScalar(depth, keys, 0, width, prefix_d, prefix_ud, prefix_n);
+  std::size_t done = 0;
+#ifdef RGBD_PT_AVX2_PATH
+  if constexpr (std::is_same<Depth, std::uint16_t>::value)
+    if (cpuHasAvx2())
+      done = depthPrefixSumsAvx2(depth, keys, width, prefix_d, prefix_ud, prefix_n);
+#endif
+  depthPrefixSumsScalar(depth, keys, done, width, prefix_d, prefix_ud, prefix_n);
 }
 
 void checkParams(const VoxelFilterParams& p)
