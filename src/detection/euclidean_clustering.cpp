@@ -239,10 +239,14 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
     const bool one = one_set[std::size_t(begin)];
     auto linkCells = [&](int x_first, int x_last, int y, int z)
     {
-      if (y < 0 || y >= ny || z >= nz)
+      x_first = std::max(x_first, 0);
+      x_last = std::min(x_last, nx - 1);
+      // Outside the grid, or no points in the row's cells (also when x_first > x_last).
+      if (y < 0 || y >= ny || z >= nz ||
+          index.cell_start[index.cellOf(x_first, y, z)] == index.cell_start[index.cellOf(x_last, y, z) + 1])
         return;
       int range_begin = -1, range_end = -1;  // the points to test, of consecutive cells
-      for (int x = std::max(x_first, 0); x <= std::min(x_last, nx - 1); ++x)
+      for (int x = x_first; x <= x_last; ++x)
       {
         const int other = index.cellOf(x, y, z);
         const int other_begin = index.cell_start[other], other_end = index.cell_start[other + 1];
