@@ -146,3 +146,23 @@ def test_people_in_a_generated_close_range_tuning_scene_are_tracked(tmp_path):
     assert result.num_gt_tracks >= 3
     assert result.mota >= 0.9, result
     assert result.num_switches <= 1, result
+
+
+def test_the_benchmark_deletes_the_generated_scenes_it_rendered_and_keeps_those_cached_before(tmp_path, monkeypatch):
+    # A generated scene's bag is about 1 GB (300 frames) and renders again from its seed in seconds:
+    # benchmark_accuracy drops the renders it made once scored, unless --keep-generated, and never a
+    # cache entry that was there before it ran.
+    require_ros_graph()
+    from rgbd_people_tracking_tooling.accuracy_benchmark import generated_scenes_report
+    from rgbd_people_tracking_tooling.harness.scenario_cache import is_cached
+    monkeypatch.setenv('RGBD_PT_SCENARIO_CACHE', str(tmp_path / 'cache'))
+    monkeypatch.setattr('rgbd_people_tracking_tooling.harness.scenario_generator.TUNING_SEEDS', TUNING_SEEDS[:2])
+    monkeypatch.setattr('rgbd_people_tracking_tooling.harness.scenario_generator.CLOSE_RANGE_TUNING_SEEDS', ())
+    kept_before = rendered_scenario(str(generated_scenario_file(TUNING_SEEDS[1])), frames=10)
+    (tmp_path / 'out').mkdir()
+    lines = generated_scenes_report('tuning', 10, tmp_path / 'out', keep_generated=False)
+    assert any(line.startswith(f'| {TUNING_SEEDS[0]} | tuning |') for line in lines), lines
+    assert not is_cached(str(generated_scenario_file(TUNING_SEEDS[0])), frames=10)
+    assert kept_before.bag.is_file() and is_cached(str(generated_scenario_file(TUNING_SEEDS[1])), frames=10)
+    generated_scenes_report('tuning', 10, tmp_path / 'out', keep_generated=True)
+    assert is_cached(str(generated_scenario_file(TUNING_SEEDS[0])), frames=10)

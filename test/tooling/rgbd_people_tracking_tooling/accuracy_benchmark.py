@@ -6,11 +6,13 @@ evaluator, then prints markdown tables and writes them, with pictures, into
 $RGBD_PT_ARTIFACTS/bench/accuracy (default ./artifacts/bench/accuracy).
 
     benchmark_accuracy [--scenarios simple complex obstacles three_sensors crossing side_by_side close_range]
-                       [--frames N] [--no-ablation] [--generated evaluation|tuning|both|none]
+                       [--frames N] [--no-ablation] [--generated evaluation|tuning|both|none] [--keep-generated]
 
 Generated scenes (harness/scenario_generator.py): one scenario per seed, of two families (open
 scenes; close-range scenes with people 0.6-2 m from a front camera). The evaluation seeds are only
 ever scored; the tuning seeds are the ones to look at while changing the detector or the tracker.
+A generated scene's bag is about 1 GB: the ones this run renders are deleted once scored (the seed
+renders it again in seconds) unless --keep-generated.
 Each family's table gives mean and worst MOTA per seed set (the close-range one also the share of
 head-out-of-view boxes missed), its picture one bar per seed (generated_seeds.png,
 generated_close_range_seeds.png).
@@ -22,6 +24,7 @@ back or swap lanes there, so that motion alone predicts each one where the other
 """
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -68,6 +71,9 @@ def main(argv=None):
     parser.add_argument('--no-ablation', action='store_true')
     parser.add_argument('--generated', choices=('evaluation', 'tuning', 'both', 'none'), default='evaluation',
                         help='generated scenes to score as well (default: the evaluation seeds)')
+    parser.add_argument('--keep-generated', action='store_true',
+                        help='keep the generated scenes this run renders in the scenario cache (about 1 GB each; '
+                             'by default each is deleted once scored: the seed renders it again in seconds)')
     args = parser.parse_args(argv)
 
     from .harness import clear_mot, evaluate, mot_files, plots
@@ -126,7 +132,7 @@ def main(argv=None):
             share = 100.0 * missed / boxes if boxes else 0.0
             lines.append(f'| {r.name} | {100 * r.mota:.1f} | {r.num_switches} | {boxes} | {missed} | {share:.1f} |')
     if args.generated != 'none':
-        lines += ['', *generated_scenes_report(args.generated, args.frames, out)]
+        lines += ['', *generated_scenes_report(args.generated, args.frames, out, args.keep_generated)]
     report = '\n'.join(lines) + '\n'
     (out / 'accuracy.md').write_text(report)
     print(report)
@@ -134,7 +140,7 @@ def main(argv=None):
     return 0
 
 
-def generated_scenes_report(which, frames, out):
+def generated_scenes_report(which, frames, out, keep_generated=True):
     """Score the generated scenes of the chosen seed set(s) of both families (the open scenes and
     the close-range ones); markdown lines and a picture per family."""
     from .harness import scenario_generator as generator
@@ -145,17 +151,20 @@ def generated_scenes_report(which, frames, out):
                  'generated_close_range_seeds.png', True,
                  (('tuning', generator.CLOSE_RANGE_TUNING_SEEDS),
                   ('evaluation', generator.CLOSE_RANGE_EVALUATION_SEEDS)))]
-    chosen = [[(label, seeds) for label, seeds in sets if which in (label, 'both')] for *_, sets in families]
+    chosen = [[(label, seeds) for label, seeds in sets if which in (label, 'both') and seeds] for *_, sets in families]
     progress = {'done': 0, 'total': sum(len(seeds) for sets in chosen for _, seeds in sets)}
     lines = []
     for (title, picture, close_range, _), sets in zip(families, chosen):
-        lines += _generated_family_report(title, sets, frames, out, out / picture, close_range, progress)
+        if not sets:
+            continue
+        lines += _generated_family_report(title, sets, frames, out, out / picture, close_range, progress,
+                                          keep_generated)
     return lines
 
 
-def _generated_family_report(title, sets, frames, out, picture, close_range, progress):
+def _generated_family_report(title, sets, frames, out, picture, close_range, progress, keep_generated):
     from .harness import clear_mot, mot_files, plots
-    from .harness.scenario_cache import rendered_scenario
+    from .harness.scenario_cache import is_cached, rendered_scenario
     from .harness.scenario_generator import generated_scenario_file
 
     scored_sets, head_out = [], {}
@@ -165,7 +174,9 @@ def _generated_family_report(title, sets, frames, out, picture, close_range, pro
             progress['done'] += 1
             print(f'[generated {progress["done"]}/{progress["total"]}] {label} seed {seed}: rendering (cached when '
                   'unchanged), tracking', file=sys.stderr, flush=True)
-            scenario = rendered_scenario(str(generated_scenario_file(seed)), frames=frames, progress=False)
+            source = str(generated_scenario_file(seed))
+            rendered_here = not is_cached(source, frames=frames)
+            scenario = rendered_scenario(source, frames=frames, progress=False)
             tracks_path = out / f'generated_{seed}.tracks.txt'
             run_track_bag(scenario.bag, tracks_path, [])
             ground_truth = mot_files.read_ground_truth(scenario.ground_truth)
@@ -174,6 +185,8 @@ def _generated_family_report(title, sets, frames, out, picture, close_range, pro
                                                  name=f'generated_{seed}', frames=evaluated)
             scored.append((seed, result))
             head_out[seed] = head_out_of_view_misses(ground_truth, result, evaluated)
+            if rendered_here and not keep_generated:
+                shutil.rmtree(scenario.bag.parent, ignore_errors=True)  # a cache entry this run made
         scored_sets.append((label, scored))
     plots.save_seed_scores(picture, scored_sets,
                            title=f'{title.split(" (")[0]}: MOTA per seed (offline track_bag, defaults)')

@@ -48,9 +48,8 @@ def _fingerprint(scenario_source, options):
     return digest.hexdigest()
 
 
-def rendered_scenario(name_or_path, frames=None, resolution=None, directory=None, progress=None):
-    """Render `name_or_path` (a built-in name or a yaml) unless an up-to-date copy is cached."""
-    from .render import render_scenario  # rendering pulls in the renderer only when needed
+def _cache_entry(name_or_path, frames, resolution, directory):
+    """(scenario, its RenderedScenario, its fingerprint, whether an up-to-date copy is cached)."""
     scenario = load_scenario(name_or_path)
     if frames is not None:
         scenario = replace(scenario, frames=min(frames, scenario.frames))
@@ -63,9 +62,23 @@ def rendered_scenario(name_or_path, frames=None, resolution=None, directory=None
     source = scenario.source if getattr(scenario, 'source', None) else name_or_path
     fingerprint = _fingerprint(source, {'frames': frames, 'resolution': resolution, 'name': scenario.name})
     stamp = out / 'fingerprint.txt'
-    if stamp.is_file() and stamp.read_text().strip() == fingerprint and all(
-            p.is_file() for p in (result.bag, result.ground_truth, result.frames)):
+    cached = stamp.is_file() and stamp.read_text().strip() == fingerprint and all(
+        p.is_file() for p in (result.bag, result.ground_truth, result.frames))
+    return scenario, result, fingerprint, cached
+
+
+def is_cached(name_or_path, frames=None, resolution=None, directory=None):
+    """Whether rendered_scenario would find an up-to-date copy (and so render nothing)."""
+    return _cache_entry(name_or_path, frames, resolution, directory)[3]
+
+
+def rendered_scenario(name_or_path, frames=None, resolution=None, directory=None, progress=None):
+    """Render `name_or_path` (a built-in name or a yaml) unless an up-to-date copy is cached."""
+    from .render import render_scenario  # rendering pulls in the renderer only when needed
+    scenario, result, fingerprint, cached = _cache_entry(name_or_path, frames, resolution, directory)
+    if cached:
         return result
+    out = result.bag.parent
     # Render beside the cache entry and swap it in, so an interrupted render never looks complete.
     # A fresh directory (mkdtemp: O_EXCL), never a name someone may have planted a link at.
     out.parent.mkdir(parents=True, exist_ok=True)
