@@ -57,6 +57,15 @@ bool project(const CameraIntrinsics& k, const Eigen::Vector3f& p, Eigen::Vector2
   return px.allFinite();
 }
 
+// `p` projected into the upright image (turned by `rotation`, as the HOG window is cut).
+bool projectUpright(const CameraIntrinsics& k, ImageRotation rotation, const Eigen::Vector3f& p, Eigen::Vector2f& px)
+{
+  if (!project(k, p, px))
+    return false;
+  px = rotatePixel(px, rotation, k.width, k.height);
+  return true;
+}
+
 float angleDeg(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
 {
   return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0f, 1.0f)) * 180.0f / kPi;
@@ -351,10 +360,9 @@ cv::Mat hiddenByNearerPoints(const PersonCluster& c, const std::vector<FloorPoin
   const float to_mask_y = float(size.height) / float(region.height);
   for (const FloorPoint& p : points)
   {
-    Eigen::Vector2f px;
-    if (!(p.position.z() < hiding_depth) || !project(intrinsics, p.position, px))
+    Eigen::Vector2f upright;
+    if (!(p.position.z() < hiding_depth) || !projectUpright(intrinsics, rotation, p.position, upright))
       continue;
-    const Eigen::Vector2f upright = rotatePixel(px, rotation, intrinsics.width, intrinsics.height);
     const float half = 0.5f * voxel_size * float(intrinsics.fx) / p.position.z();
     const int left = int(std::floor((upright.x() - half - float(region.x)) * to_mask_x));
     const int right = int(std::ceil((upright.x() + half - float(region.x)) * to_mask_x));
@@ -379,13 +387,11 @@ bool legsPlaceHidden(const PersonCluster& c, const std::vector<FloorPoint>& poin
   if (!(c.height > 0.0f))
     return false;
   const Eigen::Vector3f up = (c.top - c.bottom) / c.height;
-  Eigen::Vector2f top_px, knee_px, bottom_px;
-  if (!project(intrinsics, c.top, top_px) || !project(intrinsics, c.bottom + up * kLegsTop, knee_px) ||
-      !project(intrinsics, c.bottom, bottom_px))
+  Eigen::Vector2f top, knee, bottom;
+  if (!projectUpright(intrinsics, rotation, c.top, top) ||
+      !projectUpright(intrinsics, rotation, c.bottom + up * kLegsTop, knee) ||
+      !projectUpright(intrinsics, rotation, c.bottom, bottom))
     return false;
-  const Eigen::Vector2f top = rotatePixel(top_px, rotation, intrinsics.width, intrinsics.height);
-  const Eigen::Vector2f knee = rotatePixel(knee_px, rotation, intrinsics.width, intrinsics.height);
-  const Eigen::Vector2f bottom = rotatePixel(bottom_px, rotation, intrinsics.width, intrinsics.height);
   const float width = kPersonWidthToHeight * (bottom.y() - top.y());
   ImageBox legs;
   legs.x = int(std::lround(bottom.x() - 0.5f * width));
@@ -450,11 +456,10 @@ std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<Floo
   for (int index : c.indices)
   {
     const Eigen::Vector3f& q = points[index].position;
-    Eigen::Vector2f q_px;
-    if (!project(intrinsics, q, q_px))
+    Eigen::Vector2f q_r;
+    if (!projectUpright(intrinsics, rotation, q, q_r))
       continue;
     const float half_voxel_px = 0.5f * voxel_size * float(intrinsics.fx) / q.z();
-    const Eigen::Vector2f q_r = rotatePixel(q_px, rotation, bgr.cols, bgr.rows);
     left = std::min(left, q_r.x() - half_voxel_px);
     right = std::max(right, q_r.x() + half_voxel_px);
   }
@@ -495,13 +500,12 @@ int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& p
     return 0;
   const Eigen::Vector3f up = (c.top - c.bottom) / c.height;
   Eigen::Vector2f lowest_px, bottom_px;
-  if (!project(intrinsics, c.bottom + up * c.lowest, lowest_px) || !project(intrinsics, c.bottom, bottom_px))
+  if (!projectUpright(intrinsics, rotation, c.bottom + up * c.lowest, lowest_px) ||
+      !projectUpright(intrinsics, rotation, c.bottom, bottom_px))
     return 0;
   const float to_window = float(classifier.windowHeight()) / float(window.height);
-  const float lowest_row =
-      (rotatePixel(lowest_px, rotation, intrinsics.width, intrinsics.height).y() - float(window.y)) * to_window;
-  const float bottom_row =
-      (rotatePixel(bottom_px, rotation, intrinsics.width, intrinsics.height).y() - float(window.y)) * to_window;
+  const float lowest_row = (lowest_px.y() - float(window.y)) * to_window;
+  const float bottom_row = (bottom_px.y() - float(window.y)) * to_window;
   const cv::Mat nearer =
       hiddenByNearerPoints(c, points, window, cv::Size(classifier.windowWidth(), classifier.windowHeight()), intrinsics,
                            rotation, params.voxel_size);
