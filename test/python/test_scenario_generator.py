@@ -154,15 +154,19 @@ def test_the_benchmark_deletes_the_generated_scenes_it_rendered_and_keeps_those_
     # cache entry that was there before it ran.
     require_ros_graph()
     from rgbd_people_tracking_tooling.accuracy_benchmark import generated_scenes_report
-    from rgbd_people_tracking_tooling.harness.scenario_cache import is_cached
     monkeypatch.setenv('RGBD_PT_SCENARIO_CACHE', str(tmp_path / 'cache'))
     monkeypatch.setattr('rgbd_people_tracking_tooling.harness.scenario_generator.TUNING_SEEDS', TUNING_SEEDS[:2])
     monkeypatch.setattr('rgbd_people_tracking_tooling.harness.scenario_generator.CLOSE_RANGE_TUNING_SEEDS', ())
+
+    def cached(seed):  # rendered_scenario finds it and renders nothing
+        return not rendered_scenario(str(generated_scenario_file(seed)), frames=10).rendered
+
     kept_before = rendered_scenario(str(generated_scenario_file(TUNING_SEEDS[1])), frames=10)
+    assert kept_before.rendered
     (tmp_path / 'out').mkdir()
     lines = generated_scenes_report('tuning', 10, tmp_path / 'out', keep_generated=False)
     assert any(line.startswith(f'| {TUNING_SEEDS[0]} | tuning |') for line in lines), lines
-    assert not is_cached(str(generated_scenario_file(TUNING_SEEDS[0])), frames=10)
-    assert kept_before.bag.is_file() and is_cached(str(generated_scenario_file(TUNING_SEEDS[1])), frames=10)
+    assert not (tmp_path / 'cache' / f'generated_{TUNING_SEEDS[0]}_f10').exists()
+    assert kept_before.bag.is_file() and cached(TUNING_SEEDS[1])
     generated_scenes_report('tuning', 10, tmp_path / 'out', keep_generated=True)
-    assert is_cached(str(generated_scenario_file(TUNING_SEEDS[0])), frames=10)
+    assert cached(TUNING_SEEDS[0])

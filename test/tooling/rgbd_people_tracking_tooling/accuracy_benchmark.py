@@ -164,7 +164,7 @@ def generated_scenes_report(which, frames, out, keep_generated=True):
 
 def _generated_family_report(title, sets, frames, out, picture, close_range, progress, keep_generated):
     from .harness import clear_mot, mot_files, plots
-    from .harness.scenario_cache import is_cached, rendered_scenario
+    from .harness.scenario_cache import rendered_scenario
     from .harness.scenario_generator import generated_scenario_file
 
     scored_sets, head_out = [], {}
@@ -174,9 +174,7 @@ def _generated_family_report(title, sets, frames, out, picture, close_range, pro
             progress['done'] += 1
             print(f'[generated {progress["done"]}/{progress["total"]}] {label} seed {seed}: rendering (cached when '
                   'unchanged), tracking', file=sys.stderr, flush=True)
-            source = str(generated_scenario_file(seed))
-            rendered_here = not is_cached(source, frames=frames)
-            scenario = rendered_scenario(source, frames=frames, progress=False)
+            scenario = rendered_scenario(str(generated_scenario_file(seed)), frames=frames, progress=False)
             tracks_path = out / f'generated_{seed}.tracks.txt'
             run_track_bag(scenario.bag, tracks_path, [])
             ground_truth = mot_files.read_ground_truth(scenario.ground_truth)
@@ -185,7 +183,7 @@ def _generated_family_report(title, sets, frames, out, picture, close_range, pro
                                                  name=f'generated_{seed}', frames=evaluated)
             scored.append((seed, result))
             head_out[seed] = head_out_of_view_misses(ground_truth, result, evaluated)
-            if rendered_here and not keep_generated:
+            if scenario.rendered and not keep_generated:
                 shutil.rmtree(scenario.bag.parent, ignore_errors=True)  # a cache entry this run made
         scored_sets.append((label, scored))
     plots.save_seed_scores(picture, scored_sets,

@@ -28,6 +28,7 @@ class RenderedScenario:
     bag: Path
     ground_truth: Path
     frames: Path
+    rendered: bool = False  # rendered by the call that returned it (False: found in the cache)
 
 
 def cache_dir():
@@ -67,11 +68,6 @@ def _cache_entry(name_or_path, frames, resolution, directory):
     return scenario, result, fingerprint, cached
 
 
-def is_cached(name_or_path, frames=None, resolution=None, directory=None):
-    """Whether rendered_scenario would find an up-to-date copy (and so render nothing)."""
-    return _cache_entry(name_or_path, frames, resolution, directory)[3]
-
-
 def rendered_scenario(name_or_path, frames=None, resolution=None, directory=None, progress=None):
     """Render `name_or_path` (a built-in name or a yaml) unless an up-to-date copy is cached."""
     from .render import render_scenario  # rendering pulls in the renderer only when needed
@@ -91,4 +87,4 @@ def rendered_scenario(name_or_path, frames=None, resolution=None, directory=None
         raise
     shutil.rmtree(out, ignore_errors=True)
     staging.rename(out)
-    return result
+    return replace(result, rendered=True)
