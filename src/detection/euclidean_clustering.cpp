@@ -9,17 +9,18 @@ namespace rgbd_people_tracking
 {
 namespace
 {
-// Point indices sorted by grid cell (counting sort), with the start of each cell: a compressed
-// grid over the points' bounding box.
+// The points sorted by grid cell (a stable radix sort of their cell numbers), over a grid on the
+// points' bounding box: the occupied cells in increasing order, where each one's points start, and
+// for every grid cell its place among the occupied ones (-1 when empty).
 struct CellIndex
 {
   Eigen::Vector3f origin;
   float inv_cell = 1.0f;
   int nx = 0, ny = 0, nz = 0;
-  std::vector<int> cell_of_point;
-  std::vector<int> cell_start;  // nx*ny*nz + 1
   std::vector<int> sorted_points;
-
+  std::vector<int> cells;         // occupied, increasing
+  std::vector<int> cell_begin;    // of each occupied cell in sorted_points, then the point count
+  std::vector<int> slot_of_cell;  // nx*ny*nz
   int cellOf(int x, int y, int z) const { return (z * ny + y) * nx + x; }
 };
 
@@ -41,23 +42,52 @@ bool buildCellIndex(const std::vector<Eigen::Vector3f>& points, float cell, Cell
   index.nx = int(extent.x()) + 1;
   index.ny = int(extent.y()) + 1;
   index.nz = int(extent.z()) + 1;
-  const std::size_t n_cells = std::size_t(index.nx) * index.ny * index.nz;
-  index.cell_of_point.resize(points.size());
-  index.cell_start.assign(n_cells + 1, 0);
-  for (std::size_t i = 0; i < points.size(); ++i)
+  const std::size_t n = points.size();
+  std::vector<int> cell_of_point(n), order(n);
+  for (std::size_t i = 0; i < n; ++i)
   {
     const Eigen::Vector3f q = (points[i] - lo) * index.inv_cell;
-    const int c = index.cellOf(std::min(int(q.x()), index.nx - 1), std::min(int(q.y()), index.ny - 1),
-                               std::min(int(q.z()), index.nz - 1));
-    index.cell_of_point[i] = c;
-    ++index.cell_start[c + 1];
+    cell_of_point[i] = index.cellOf(std::min(int(q.x()), index.nx - 1), std::min(int(q.y()), index.ny - 1),
+                                    std::min(int(q.z()), index.nz - 1));
   }
-  for (std::size_t c = 0; c < n_cells; ++c)
-    index.cell_start[c + 1] += index.cell_start[c];
-  index.sorted_points.resize(points.size());
-  std::vector<int> fill(index.cell_start.begin(), index.cell_start.end() - 1);
-  for (std::size_t i = 0; i < points.size(); ++i)
-    index.sorted_points[fill[index.cell_of_point[i]]++] = int(i);
+  // Two counting-sort passes of 11 bits each (cell numbers are below 4e6 < 2^22), stable.
+  constexpr int kBits = 11, kBuckets = 1 << kBits;
+  index.sorted_points.resize(n);
+  std::vector<int> count(kBuckets);
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    const int shift = pass * kBits;
+    std::fill(count.begin(), count.end(), 0);
+    for (std::size_t i = 0; i < n; ++i)
+      ++count[(cell_of_point[i] >> shift) & (kBuckets - 1)];
+    int sum = 0;
+    for (int& c : count)
+    {
+      const int here = c;
+      c = sum;
+      sum += here;
+    }
+    if (pass == 0)
+      for (std::size_t i = 0; i < n; ++i)
+        order[std::size_t(count[cell_of_point[i] & (kBuckets - 1)]++)] = int(i);
+    else
+      for (const int i : order)
+        index.sorted_points[std::size_t(count[cell_of_point[std::size_t(i)] >> shift]++)] = i;
+  }
+  index.cells.clear();
+  index.cell_begin.clear();
+  index.slot_of_cell.assign(std::size_t(index.nx) * index.ny * index.nz, -1);
+  for (std::size_t s = 0; s < n; ++s)
+  {
+    const int c = cell_of_point[std::size_t(index.sorted_points[s])];
+    if (index.cells.empty() || index.cells.back() != c)
+    {
+      index.slot_of_cell[std::size_t(c)] = int(index.cells.size());
+      index.cells.push_back(c);
+      index.cell_begin.push_back(int(s));
+    }
+  }
+  index.cell_begin.push_back(int(n));
   return true;
 }
 
@@ -184,7 +214,7 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
   }
   const float tol2 = tolerance * tolerance;
   DisjointSets sets(n);
-  // Within one cell (same range twice) each pair once; between two ranges all pairs. The close
+  // Within one cell (same range twice) each pair once; between two cells all pairs. The close
   // partners are collected without a branch (a good part of the tests succeed, at random), then
   // joined.
   std::vector<int> close(n);
@@ -211,16 +241,14 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
   // Every pair of points closer than the tolerance lies in one cell or in two adjacent ones:
   // each cell is paired with itself and with the 13 neighbours "after" it, so each pair of
   // cells is visited once, for all the points they hold.
-  std::vector<int> occupied_cells;  // in increasing cell order (the order of the sorted points)
-  for (std::size_t first = 0; first < n; first = std::size_t(index.cell_start[occupied_cells.back() + 1]))
-    occupied_cells.push_back(index.cell_of_point[std::size_t(index.sorted_points[first])]);
+  const std::vector<int>& occupied_cells = index.cells;
+  const int n_occupied = int(occupied_cells.size());
   // Each cell's own pairs first: most cells then hold one set (flagged at the cell's first sorted
-  // point). Two such cells already in the same set (joined through cells visited before: most
-  // neighbours, on the surfaces the points come from) need no distance tests between them.
+  // point), which makes the pairs between cells cheaper (joinToOneSet below).
   std::vector<char> one_set(n, 0);
-  for (const int cell : occupied_cells)
+  for (int slot = 0; slot < n_occupied; ++slot)
   {
-    const int begin = index.cell_start[cell], end = index.cell_start[cell + 1];
+    const int begin = index.cell_begin[std::size_t(slot)], end = index.cell_begin[std::size_t(slot) + 1];
     linkRanges(begin, end, begin, end);
     const int root = sets.find(begin);
     bool one = true;
@@ -228,42 +256,61 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
       one &= sets.find(s) == root;
     one_set[std::size_t(begin)] = one;
   }
-  // Cells next to each other in x hold consecutive sorted points, so the neighbours are five rows
-  // of cells, (x+1, y, z), (x-1..x+1, y+1, z) and (x-1..x+1, y-1..y+1, z+1), and the points of a
-  // row's cells still to test are one range: a few long loops rather than 13 short ones.
+  // The 13 neighbours after a cell: (x+1, y, z), (x-1..x+1, y+1, z) and (x-1..x+1, y-1..y+1, z+1).
   const int nx = index.nx, ny = index.ny, nz = index.nz;
-  for (const int cell : occupied_cells)
+  auto closePair = [&](int a, int b)
   {
-    const int begin = index.cell_start[cell], end = index.cell_start[cell + 1];
+    const float dx = xs[b] - xs[a], dy = ys[b] - ys[a], dz = zs[b] - zs[a];
+    return dx * dx + dy * dy + dz * dz <= tol2;
+  };
+  // The points of [begin, end) with a close point in [one_begin, one_end), a cell whose points are
+  // one set, joined to that set: one close pair per point joins what testing every pair would.
+  // `first_only`: stop at the first, when [begin, end) is one set too.
+  auto joinToOneSet = [&](int begin, int end, int one_begin, int one_end, bool first_only)
+  {
+    for (int a = begin; a < end; ++a)
+      for (int b = one_begin; b < one_end; ++b)
+        if (closePair(a, b))
+        {
+          sets.uniteWithRoot(sets.find(a), b);
+          if (first_only)
+            return;
+          break;
+        }
+  };
+  auto linkCellPair = [&](int begin, int end, bool one, int other_begin, int other_end)
+  {
+    const bool other_one = one_set[std::size_t(other_begin)];
+    if (one && other_one)  // nearly every pair of cells, on the surfaces the points come from
+    {
+      if (sets.find(begin) != sets.find(other_begin))
+        joinToOneSet(begin, end, other_begin, other_end, true);
+    }
+    else if (other_one)
+      joinToOneSet(begin, end, other_begin, other_end, false);
+    else if (one)
+      joinToOneSet(other_begin, other_end, begin, end, false);
+    else
+      linkRanges(begin, end, other_begin, other_end);
+  };
+  for (int slot = 0; slot < n_occupied; ++slot)
+  {
+    const int cell = occupied_cells[std::size_t(slot)];
+    const int begin = index.cell_begin[std::size_t(slot)], end = index.cell_begin[std::size_t(slot) + 1];
     const int cx = cell % nx, cy = (cell / nx) % ny, cz = cell / (nx * ny);
     const bool one = one_set[std::size_t(begin)];
     auto linkCells = [&](int x_first, int x_last, int y, int z)
     {
+      if (y < 0 || y >= ny || z >= nz)
+        return;
       x_first = std::max(x_first, 0);
       x_last = std::min(x_last, nx - 1);
-      // Outside the grid, or no points in the row's cells (also when x_first > x_last).
-      if (y < 0 || y >= ny || z >= nz ||
-          index.cell_start[index.cellOf(x_first, y, z)] == index.cell_start[index.cellOf(x_last, y, z) + 1])
-        return;
-      int range_begin = -1, range_end = -1;  // the points to test, of consecutive cells
       for (int x = x_first; x <= x_last; ++x)
       {
-        const int other = index.cellOf(x, y, z);
-        const int other_begin = index.cell_start[other], other_end = index.cell_start[other + 1];
-        if (other_begin == other_end)
-          continue;
-        if (one && one_set[std::size_t(other_begin)] && sets.find(other_begin) == sets.find(begin))
-        {
-          if (range_begin >= 0)
-            linkRanges(begin, end, range_begin, range_end);
-          range_begin = -1;
-          continue;
-        }
-        range_begin = range_begin < 0 ? other_begin : range_begin;
-        range_end = other_end;
+        const int other = index.slot_of_cell[std::size_t(index.cellOf(x, y, z))];
+        if (other >= 0)
+          linkCellPair(begin, end, one, index.cell_begin[std::size_t(other)], index.cell_begin[std::size_t(other) + 1]);
       }
-      if (range_begin >= 0)
-        linkRanges(begin, end, range_begin, range_end);
     };
     linkCells(cx + 1, cx + 1, cy, cz);
     linkCells(cx - 1, cx + 1, cy + 1, cz);
