@@ -1,6 +1,7 @@
 #include "rgbd_people_tracking/detection/voxel_filter.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -21,7 +22,7 @@ using detail::VoxelSum;
 // Voxel coordinates are packed in 21 bits each: +-2^20 voxels is +-63 km at 6 cm.
 constexpr float kMaxVoxelCoordinate = float(1 << 20) - 1.0f;
 constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
-// The depth image pass packs a row's colour sums in 21 bits each: at most 8224 pixels of 255.
+// The depth image pass sums a row's millimetre depths in 32 bits: at most 8192 x 65535 < 2^31.
 constexpr int kMaxDepthImageWidth = 8192;
 
 inline int floorToInt(float v)
@@ -213,6 +214,45 @@ void depthPrefixSumsScalar(const Depth* depth, const std::uint64_t* keys, std::s
   }
 }
 
+// The prefix sums of a row's blue, green and red over pixels [begin, end) (pixels without a point
+// add nothing), pixel u's colour `stride` bytes after pixel u - 1's, from those at `begin` on: the
+// reference the AVX2 version follows, and the row's tail.
+void colourPrefixSumsScalar(const unsigned char* colour, std::size_t stride, const std::uint64_t* keys,
+                            std::size_t begin, std::size_t end, detail::ColourPrefixSums& prefix)
+{
+  std::int32_t* const blue = prefix.blue.data();
+  std::int32_t* const green = prefix.green.data();
+  std::int32_t* const red = prefix.red.data();
+  for (std::size_t u = begin; u < end; ++u)
+  {
+    const bool has_point = keys[u] != kEmptyKey;
+    const unsigned char* c = colour + stride * u;
+    blue[u + 1] = blue[u] + (has_point ? c[0] : 0);
+    green[u + 1] = green[u] + (has_point ? c[1] : 0);
+    red[u + 1] = red[u] + (has_point ? c[2] : 0);
+  }
+}
+
+// The runs of pixels [begin, end) of a row, continuing the `n_runs` before `begin`: a run starts at
+// each pixel with a point whose voxel is not its left neighbour's (keys[-1] has no point) and ends
+// where the next one starts. Each pixel writes its position into the slot of the next run's start,
+// which becomes a run only where one starts (no branch: runs are often a few pixels long, so a
+// branch would mispredict at nearly every one), and its run (the last one started, -1 before the
+// first) into run_of. Returns the runs so far: the reference the AVX2 version follows, and the
+// row's tail.
+std::int32_t rowRunsScalar(const std::uint64_t* keys, std::size_t begin, std::size_t end, std::int32_t n_runs,
+                           std::int32_t* starts, std::int32_t* run_of)
+{
+  for (std::size_t u = begin; u < end; ++u)
+  {
+    const std::uint64_t key = keys[u];
+    starts[n_runs] = std::int32_t(u);
+    n_runs += std::int32_t((key != kEmptyKey) & (key != keys[u - 1]));  // &, not &&: no branch
+    run_of[u] = n_runs - 1;
+  }
+  return n_runs;
+}
+
 #ifdef RGBD_PT_AVX2_PATH
 __attribute__((target("avx2"))) inline __m256 depthsAsFloatsAvx2(const std::uint16_t* d)
 {
@@ -301,27 +341,35 @@ __attribute__((target("avx2"))) inline __m256i lastLaneAvx2(__m256i v)
   return _mm256_permutevar8x32_epi32(v, _mm256_set1_epi32(7));
 }
 
+// Two vectors of four 64-bit masks (pixels 0-3 and 4-7) as eight 32-bit masks in pixel order.
+__attribute__((target("avx2"))) inline __m256i lanesInPixelOrderAvx2(__m256i masks_0123, __m256i masks_4567)
+{
+  return _mm256_permute4x64_epi64(
+      _mm256_castps_si256(
+          _mm256_shuffle_ps(_mm256_castsi256_ps(masks_0123), _mm256_castsi256_ps(masks_4567), _MM_SHUFFLE(2, 0, 2, 0))),
+      _MM_SHUFFLE(3, 1, 2, 0));
+}
+// The pixels of keys[0..7] without a point, as 32-bit masks in pixel order.
+__attribute__((target("avx2"))) inline __m256i emptyPixelsAvx2(const std::uint64_t* keys)
+{
+  const __m256i empty_key = _mm256_set1_epi64x(-1);
+  return lanesInPixelOrderAvx2(
+      _mm256_cmpeq_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys)), empty_key),
+      _mm256_cmpeq_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + 4)), empty_key));
+}
+
 // depthPrefixSumsScalar for millimetres, eight pixels at a time, from the row's start; returns
 // how many pixels it did, as rowKeysAvx2 does.
 __attribute__((target("avx2"))) std::size_t depthPrefixSumsAvx2(const std::uint16_t* depth, const std::uint64_t* keys,
                                                                 std::size_t width, std::int32_t* prefix_d,
                                                                 std::int64_t* prefix_ud, std::int32_t* prefix_n)
 {
-  const __m256i empty_key = _mm256_set1_epi64x(-1);
   __m256i carry_d = _mm256_setzero_si256(), carry_ud = _mm256_setzero_si256(), carry_n = _mm256_setzero_si256();
   __m256i u8 = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   std::size_t u = 0;
   for (; u + 8 <= width; u += 8, u8 = _mm256_add_epi32(u8, _mm256_set1_epi32(8)))
   {
-    // The pixels without a point as 32-bit masks, in pixel order.
-    const __m256i empty_0123 =
-        _mm256_cmpeq_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + u)), empty_key);
-    const __m256i empty_4567 =
-        _mm256_cmpeq_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + u + 4)), empty_key);
-    const __m256i empty = _mm256_permute4x64_epi64(
-        _mm256_castps_si256(_mm256_shuffle_ps(_mm256_castsi256_ps(empty_0123), _mm256_castsi256_ps(empty_4567),
-                                              _MM_SHUFFLE(2, 0, 2, 0))),
-        _MM_SHUFFLE(3, 1, 2, 0));
+    const __m256i empty = emptyPixelsAvx2(keys + u);
     const __m256i d =
         _mm256_andnot_si256(empty, _mm256_cvtepu16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(depth + u))));
     const __m256i ud = _mm256_mullo_epi32(d, u8);
@@ -338,6 +386,99 @@ __attribute__((target("avx2"))) std::size_t depthPrefixSumsAvx2(const std::uint1
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix_ud + u + 1), sums_ud_0123);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix_ud + u + 5), sums_ud_4567);
   }
+  return u;
+}
+
+// One channel of eight packed BGR pixels as int32 lanes: the bytes the two masks pick from the
+// pixels' first 16 bytes and their last 8.
+__attribute__((target("avx2"))) inline __m256i channelAvx2(__m128i first, __m128i second, __m128i from_first,
+                                                           __m128i from_second)
+{
+  return _mm256_cvtepu8_epi32(_mm_or_si128(_mm_shuffle_epi8(first, from_first), _mm_shuffle_epi8(second, from_second)));
+}
+
+// colourPrefixSumsScalar for packed BGR pixels (stride 3), eight pixels at a time from the row's
+// start; returns how many pixels it did, as rowKeysAvx2 does.
+__attribute__((target("avx2"))) std::size_t colourPrefixSumsAvx2(const unsigned char* colour, const std::uint64_t* keys,
+                                                                 std::size_t width, detail::ColourPrefixSums& prefix)
+{
+  // Channel c of pixel i is byte 3 i + c of the 24: bytes 0-15 from the first load, 16-23 from the
+  // second (-128: none).
+  const __m128i blue_first =
+      _mm_setr_epi8(0, 3, 6, 9, 12, 15, -128, -128, -128, -128, -128, -128, -128, -128, -128, -128);
+  const __m128i blue_second =
+      _mm_setr_epi8(-128, -128, -128, -128, -128, -128, 2, 5, -128, -128, -128, -128, -128, -128, -128, -128);
+  const __m128i green_first =
+      _mm_setr_epi8(1, 4, 7, 10, 13, -128, -128, -128, -128, -128, -128, -128, -128, -128, -128, -128);
+  const __m128i green_second =
+      _mm_setr_epi8(-128, -128, -128, -128, -128, 0, 3, 6, -128, -128, -128, -128, -128, -128, -128, -128);
+  const __m128i red_first =
+      _mm_setr_epi8(2, 5, 8, 11, 14, -128, -128, -128, -128, -128, -128, -128, -128, -128, -128, -128);
+  const __m128i red_second =
+      _mm_setr_epi8(-128, -128, -128, -128, -128, 1, 4, 7, -128, -128, -128, -128, -128, -128, -128, -128);
+  __m256i carry_b = _mm256_setzero_si256(), carry_g = _mm256_setzero_si256(), carry_r = _mm256_setzero_si256();
+  std::size_t u = 0;
+  for (; u + 8 <= width; u += 8)
+  {
+    const __m128i first = _mm_loadu_si128(reinterpret_cast<const __m128i*>(colour + 3 * u));
+    const __m128i second = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(colour + 3 * u + 16));
+    const __m256i empty = emptyPixelsAvx2(keys + u);
+    const __m256i sums_b =
+        prefixSum8Avx2(_mm256_andnot_si256(empty, channelAvx2(first, second, blue_first, blue_second)), carry_b);
+    const __m256i sums_g =
+        prefixSum8Avx2(_mm256_andnot_si256(empty, channelAvx2(first, second, green_first, green_second)), carry_g);
+    const __m256i sums_r =
+        prefixSum8Avx2(_mm256_andnot_si256(empty, channelAvx2(first, second, red_first, red_second)), carry_r);
+    carry_b = lastLaneAvx2(sums_b);
+    carry_g = lastLaneAvx2(sums_g);
+    carry_r = lastLaneAvx2(sums_r);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix.blue.data() + u + 1), sums_b);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix.green.data() + u + 1), sums_g);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(prefix.red.data() + u + 1), sums_r);
+  }
+  return u;
+}
+
+// For each set of eight pixels (bit i: pixel i), the positions of its pixels in order, one byte
+// each: what packs a block's run starts together.
+const std::array<std::uint64_t, 256> kSetBitPositions = []
+{
+  std::array<std::uint64_t, 256> table{};
+  for (unsigned mask = 0; mask < 256; ++mask)
+    for (unsigned bit = 0, n = 0; bit < 8; ++bit)
+      if (mask & (1u << bit))
+        table[mask] |= std::uint64_t(bit) << (8 * n++);
+  return table;
+}();
+
+// rowRunsScalar eight pixels at a time from the row's start: the run starts found with vector
+// compares, their run numbers with a prefix sum, and the starts packed together and stored at
+// once (`starts` needs 7 slots past the last run). Returns how many pixels it did; `n_runs` gets
+// the runs so far.
+__attribute__((target("avx2"))) std::size_t rowRunsAvx2(const std::uint64_t* keys, std::size_t width,
+                                                        std::int32_t& n_runs, std::int32_t* starts,
+                                                        std::int32_t* run_of)
+{
+  __m256i last_run = _mm256_set1_epi32(n_runs - 1);
+  __m256i u8 = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  std::size_t u = 0;
+  for (; u + 8 <= width; u += 8, u8 = _mm256_add_epi32(u8, _mm256_set1_epi32(8)))
+  {
+    const __m256i same_0123 = _mm256_cmpeq_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + u)),
+                                                 _mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + u - 1)));
+    const __m256i same_4567 = _mm256_cmpeq_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + u + 4)),
+                                                 _mm256_loadu_si256(reinterpret_cast<const __m256i*>(keys + u + 3)));
+    // Pixels that start no run: no point, or the left neighbour's voxel.
+    const __m256i no_start = _mm256_or_si256(lanesInPixelOrderAvx2(same_0123, same_4567), emptyPixelsAvx2(keys + u));
+    const unsigned start_mask = unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(no_start))) ^ 0xFFu;
+    const __m256i packed = _mm256_permutevar8x32_epi32(
+        u8, _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(&kSetBitPositions[start_mask]))));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(starts + (_mm256_extract_epi32(last_run, 7) + 1)), packed);
+    last_run = prefixSum8Avx2(_mm256_andnot_si256(no_start, _mm256_set1_epi32(1)), last_run);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(run_of + u), last_run);
+    last_run = lastLaneAvx2(last_run);
+  }
+  n_runs = _mm256_extract_epi32(last_run, 7) + 1;
   return u;
 }
 
@@ -382,6 +523,32 @@ void depthPrefixSums(const Depth* depth, const std::uint64_t* keys, std::size_t 
       done = depthPrefixSumsAvx2(depth, keys, width, prefix_d, prefix_ud, prefix_n);
 #endif
   depthPrefixSumsScalar(depth, keys, done, width, prefix_d, prefix_ud, prefix_n);
+}
+
+// A row's prefix sums of blue, green and red, eight pixels at a time for packed pixels when the CPU
+// has AVX2.
+void colourPrefixSums(const unsigned char* colour, std::size_t stride, const std::uint64_t* keys, std::size_t width,
+                      detail::ColourPrefixSums& prefix)
+{
+  prefix.blue[0] = prefix.green[0] = prefix.red[0] = 0;
+  std::size_t done = 0;
+#ifdef RGBD_PT_AVX2_PATH
+  if (stride == 3 && cpuHasAvx2())
+    done = colourPrefixSumsAvx2(colour, keys, width, prefix);
+#endif
+  colourPrefixSumsScalar(colour, stride, keys, done, width, prefix);
+}
+
+// A row's runs (rowRunsScalar), eight pixels at a time when the CPU has AVX2; returns their number.
+std::int32_t rowRuns(const std::uint64_t* keys, std::size_t width, std::int32_t* starts, std::int32_t* run_of)
+{
+  std::int32_t n_runs = 0;
+  std::size_t done = 0;
+#ifdef RGBD_PT_AVX2_PATH
+  if (cpuHasAvx2())
+    done = rowRunsAvx2(keys, width, n_runs, starts, run_of);
+#endif
+  return rowRunsScalar(keys, done, width, n_runs, starts, run_of);
 }
 
 void checkParams(const VoxelFilterParams& p)
@@ -605,17 +772,19 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
   // A run's points are summed as the sums of its depths and of u times them, a few adds per
   // pixel; its x, y and z follow from them once per run (x = constant_x (sum(u d) - center_x
   // sum(d)), ...), equal to the sums of the points' floats within float rounding.
-  constexpr std::uint64_t kColourMask = (1u << 21) - 1;
   const std::size_t width = std::size_t(depth.cols), rows = std::size_t(depth.rows);
   std::vector<VoxelSum>& voxels = sums_;
   voxels.clear();
   VoxelTable table(slot_keys_, slot_voxels_, voxels);
-  row_keys_.resize(width);
-  std::uint64_t* const keys = row_keys_.data();
+  row_keys_.resize(width + 1);
+  row_keys_[0] = kEmptyKey;  // keys[-1]: the left neighbour of a row's first pixel has no point
+  std::uint64_t* const keys = row_keys_.data() + 1;
   std::vector<detail::DepthRun>& runs = runs_;
   std::vector<detail::DepthRun>& above_runs = above_runs_;
   runs.resize(width + 1);  // at most one run per pixel, and the row's end
   above_runs.resize(width + 1);
+  run_starts_.resize(width + 8);  // and rowRunsAvx2's spare slots
+  std::int32_t* const starts = run_starts_.data();
   // The run of each pixel (of an earlier one for pixels without a point; -1 before the first),
   // in this row and the row above.
   std::vector<std::int32_t>& run_of = run_of_;
@@ -626,11 +795,15 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
   auto& depth_sums = std::get<std::is_same<Depth, float>::value>(std::tie(millimetre_sums_, metre_sums_));
   depth_sums.depth.resize(width + 1);
   depth_sums.moment.resize(width + 1);
-  prefix_bgr_.resize(width + 1);
+  prefix_colour_.blue.resize(width + 1);
+  prefix_colour_.green.resize(width + 1);
+  prefix_colour_.red.resize(width + 1);
   prefix_n_.resize(width + 1);
   auto* const prefix_d = depth_sums.depth.data();
   auto* const prefix_ud = depth_sums.moment.data();
-  std::uint64_t* const prefix_bgr = prefix_bgr_.data();
+  const std::int32_t* const prefix_b = prefix_colour_.blue.data();
+  const std::int32_t* const prefix_g = prefix_colour_.green.data();
+  const std::int32_t* const prefix_r = prefix_colour_.red.data();
   std::int32_t* const prefix_n = prefix_n_.data();
 
   for (std::size_t v = 0; v < rows; ++v)
@@ -639,40 +812,18 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
     const float v_minus_center_y = float(int(v)) - k.center_y;
     rowKeys(row, width, k, v_minus_center_y, keys);
 
-    // The row's runs (pixels of one voxel; pixels without a point between them belong to none),
-    // without a branch: runs are often only a few pixels long (far walls, floors seen at a grazing
-    // angle), so a branch on "a new run starts" would mispredict at nearly every one. The row's
-    // sums up to each pixel go into prefix arrays (those of depths and points in a pass of their
-    // own, vectorized) and each pixel writes its key and position into the slot of the next run,
-    // which becomes a run only where the key changes; a run ends where the next one starts, and its
-    // sums are the differences of the prefix sums there.
+    // The row's runs (pixels of one voxel, rowRuns), and its sums up to each pixel in prefix
+    // arrays, each in a vectorized pass of its own: a run's sums are the differences of the prefix
+    // sums at its end and its start.
+    const std::int32_t n_runs = rowRuns(keys, width, starts, run_of.data());
+    starts[n_runs] = std::int32_t(width);  // where the last run ends
     depthPrefixSums(row, keys, width, prefix_d, prefix_ud, prefix_n);
-    const unsigned char* colour = colour_row_at(v);
+    colourPrefixSums(colour_row_at(v), bgr_stride, keys, width, prefix_colour_);
     detail::DepthRun* const slots = runs.data();
-    std::int32_t* const run_of_pixel = run_of.data();
-    std::int32_t n_runs = 0;
-    std::uint64_t sum_bgr = 0;  // blue, green and red sums in bits 0, 21 and 42: one add per pixel
-    std::uint64_t run_key = kEmptyKey;
-    for (std::size_t u = 0; u < width; ++u)
-    {
-      const std::uint64_t key = keys[u];
-      const bool has_point = key != kEmptyKey;
-      slots[n_runs].key = key;
-      slots[n_runs].start = std::int32_t(u);
-      n_runs += std::int32_t(has_point & (key != run_key));  // &, not &&: no branch
-      run_key = has_point ? key : run_key;
-      run_of_pixel[u] = n_runs - 1;
-      prefix_bgr[u] = sum_bgr;
-      const unsigned char* c = colour + bgr_stride * u;
-      const std::uint64_t bgr = std::uint64_t(c[0]) | (std::uint64_t(c[1]) << 21) | (std::uint64_t(c[2]) << 42);
-      sum_bgr += has_point ? bgr : 0;
-    }
-    prefix_bgr[width] = sum_bgr;
-    slots[n_runs].start = std::int32_t(width);  // where the last run ends
 
     // Their voxels: a run usually lies in the voxel of the run above its first or last pixel, or
-    // of the run before the previous one (depth noise flips points between two voxels), which
-    // needs no hash look-up.
+    // of the run before the previous one (depth noise flips points between two voxels), or of the
+    // previous one (pixels without a point between them), which needs no hash look-up.
     auto voxelAbove = [&](std::int32_t u, std::uint64_t key)
     {
       const std::int32_t a = above_run_of[std::size_t(u)];
@@ -681,12 +832,16 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
     for (std::int32_t r = 0; r < n_runs; ++r)
     {
       detail::DepthRun& s = slots[r];
-      const std::int32_t end = slots[r + 1].start;
+      s.start = starts[r];
+      s.key = keys[s.start];
+      const std::int32_t end = starts[r + 1];
       std::int32_t voxel = voxelAbove(s.start, s.key);
       if (voxel < 0)
         voxel = voxelAbove(end - 1, s.key);
       if (voxel < 0 && r >= 2 && slots[r - 2].key == s.key)
         voxel = slots[r - 2].voxel;
+      if (voxel < 0 && r >= 1 && slots[r - 1].key == s.key)
+        voxel = slots[r - 1].voxel;
       if (voxel < 0)
         voxel = table.find(s.key);
       s.voxel = voxel;
@@ -694,12 +849,11 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
       const std::size_t first = std::size_t(s.start), last = std::size_t(end);
       const double sum_d = double(prefix_d[last] - prefix_d[first]);
       const double sum_ud = double(prefix_ud[last] - prefix_ud[first]);
-      const std::uint64_t sum_bgr = prefix_bgr[last] - prefix_bgr[first];
       const double x = double(k.constant_x) * (sum_ud - double(k.center_x) * sum_d);
       const double y = double(k.constant_y) * double(v_minus_center_y) * sum_d;
       addTo(voxels[std::size_t(voxel)], float(x), float(y), float(k.unit * sum_d),
-            std::uint32_t((sum_bgr >> 42) & kColourMask), std::uint32_t((sum_bgr >> 21) & kColourMask),
-            std::uint32_t(sum_bgr & kColourMask), std::uint32_t(prefix_n[last] - prefix_n[first]));
+            std::uint32_t(prefix_r[last] - prefix_r[first]), std::uint32_t(prefix_g[last] - prefix_g[first]),
+            std::uint32_t(prefix_b[last] - prefix_b[first]), std::uint32_t(prefix_n[last] - prefix_n[first]));
     }
     std::swap(runs, above_runs);
     std::swap(run_of, above_run_of);

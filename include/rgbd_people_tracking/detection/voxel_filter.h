@@ -25,6 +25,10 @@ struct DepthRun
   std::uint64_t key = 0;
   std::int32_t start = 0, voxel = -1;
 };
+struct ColourPrefixSums  // of a depth image row's pixels' blue, green and red, before each pixel
+{
+  std::vector<std::int32_t> blue, green, red;
+};
 template <class DepthSum, class MomentSum>
 struct DepthPrefixSums  // of a depth image row's depths and of u times them, before each pixel
 {
@@ -93,16 +97,17 @@ private:
   mutable std::vector<std::uint64_t> above_key_;
   mutable std::vector<std::int32_t> above_voxel_;
   // The depth image pass's: the voxel keys of a row's pixels, the runs of this row and of the
-  // row above, and the run of each of their pixels.
+  // row above, where this row's runs start, and the run of each of their pixels.
   mutable std::vector<std::uint64_t> row_keys_;
   mutable std::vector<detail::DepthRun> runs_, above_runs_;
+  mutable std::vector<std::int32_t> run_starts_;
   mutable std::vector<std::int32_t> run_of_, above_run_of_;
   // A row's sums before each pixel: of depths and of u times them, of colours and of points.
   // Millimetres sum to integers (a row's depths to at most 8192 x 65535 < 2^31, u times them to
   // 2^13 times more): exact, as doubles are, and cheaper. Float metres sum in doubles.
   mutable detail::DepthPrefixSums<std::int32_t, std::int64_t> millimetre_sums_;
   mutable detail::DepthPrefixSums<double, double> metre_sums_;
-  mutable std::vector<std::uint64_t> prefix_bgr_;
+  mutable detail::ColourPrefixSums prefix_colour_;
   mutable std::vector<std::int32_t> prefix_n_;
   mutable std::vector<unsigned char> black_row_;  // colours of a depth image without RGB
 };
