@@ -845,13 +845,17 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
       if (voxel < 0)
         voxel = table.find(s.key);
       s.voxel = voxel;
-      // The run's sums: the row's prefix sums at its end minus those at its start.
-      const std::size_t first = std::size_t(s.start), last = std::size_t(end);
+    }
+    // The runs' sums: the row's prefix sums at a run's end minus those at its start (a loop of its
+    // own, without the branches of the one above).
+    for (std::int32_t r = 0; r < n_runs; ++r)
+    {
+      const std::size_t first = std::size_t(starts[r]), last = std::size_t(starts[r + 1]);
       const double sum_d = double(prefix_d[last] - prefix_d[first]);
       const double sum_ud = double(prefix_ud[last] - prefix_ud[first]);
       const double x = double(k.constant_x) * (sum_ud - double(k.center_x) * sum_d);
       const double y = double(k.constant_y) * double(v_minus_center_y) * sum_d;
-      addTo(voxels[std::size_t(voxel)], float(x), float(y), float(k.unit * sum_d),
+      addTo(voxels[std::size_t(slots[r].voxel)], float(x), float(y), float(k.unit * sum_d),
             std::uint32_t(prefix_r[last] - prefix_r[first]), std::uint32_t(prefix_g[last] - prefix_g[first]),
             std::uint32_t(prefix_b[last] - prefix_b[first]), std::uint32_t(prefix_n[last] - prefix_n[first]));
     }
