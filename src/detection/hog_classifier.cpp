@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <opencv2/imgproc.hpp>
@@ -46,61 +48,108 @@ private:
   int mirror_ = 0;  // column x mirrors to mirror_ - x: the window's first column to its last
 };
 
+// One output row of PCL's resize, for each of its n values (a column's channel): PCL's expression
+// on the neighbours g1 (row c1, floor column), g3 (row f1, floor column) and g4 (row f1, ceil
+// column), in its order. Branch-free, so the compiler vectorizes it; also compiled for AVX2, picked
+// when the library loads, without FMA either way, so both give PCL's floats.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void pclBlendRow(const unsigned char* g1, const unsigned char* g3, const unsigned char* g4, const float* w2,
+                 const float* one_minus_w2, float w1, int n, unsigned char* out)
+{
+  const float one_minus_w1 = 1 - w1;
+  for (int k = 0; k < n; ++k)
+    out[k] = static_cast<unsigned char>(int(one_minus_w1 * (one_minus_w2[k] * float(g1[k]) + w2[k] * float(g4[k])) +
+                                            w1 * (one_minus_w2[k] * float(g3[k]) + w2[k] * float(g4[k]))));
+}
+
 // PCL's PersonClassifier::copyMakeBorder + resize, kept as PCL wrote them (its choice of
 // neighbours and weights, and the last rows/columns it cannot interpolate left black): the SVM
 // was trained on windows made this way, and its scores move with any change. `box` is the
 // window in `source`'s pixels, `columns_of` its source columns; outside `source` the window is black.
-// Reads `source` in place instead of copying the padded box first.
+// Reads `source` in place instead of copying the padded box first: per output row the three
+// neighbours of every column are gathered (black outside `source`), then blended in one pass.
 cv::Mat pclResize(const cv::Mat& source, const cv::Rect& box, const SourceColumns& columns_of, int width, int height)
 {
-  cv::Mat output(height, width, CV_8UC3, cv::Scalar::all(0));
-  static const unsigned char kBlack[3] = {0, 0, 0};
+  cv::Mat output(height, width, CV_8UC3);
   const float scale1 = float(height) / float(box.height);
   const float scale2 = float(width) / float(box.width);
   const float inv1 = 1 / scale1, inv2 = 1 / scale2;
-  // Per output column: PCL's two neighbours (floor, ceil) in `source`, -1 outside it, and the weight.
-  struct Column
+  const int n = 3 * width;
+  // Per output column, where PCL's two neighbours (floor, ceil) are in a source row: read as four
+  // bytes from `at`, shifted right by `shift` bits, masked by `mask` (0: black, outside `source` or
+  // a column PCL cannot interpolate). Four bytes from the byte before the pixel (from the pixel in
+  // column 0) stay inside the row when it has two pixels or more; a one-pixel row is read bytewise.
+  struct Neighbour
   {
-    int floor_col, ceil_col;
-    float w2;
-    bool valid;
+    int at = 0;
+    int shift = 0;
+    std::uint32_t mask = 0;
   };
-  std::vector<Column> columns(width);
+  const auto neighbour = [&](int col)
+  {
+    Neighbour b;
+    if (col >= 0)
+    {
+      b.at = col > 0 ? 3 * col - 1 : 0;
+      b.shift = col > 0 ? 8 : 0;
+      b.mask = 0xffffff;
+    }
+    return b;
+  };
+  std::vector<Neighbour> floor_of(width), ceil_of(width);
+  std::vector<float> w2(n), one_minus_w2(n);
   for (int j = 0; j < width; j++)
   {
     const float a1 = inv2 * float(j);
     const int c2 = int(std::ceil(a1)), f2 = int(std::floor(a1));
-    Column& c = columns[j];
-    c.valid = !(f2 < 0 || c2 < 0 || f2 >= box.width || c2 >= box.width);
-    c.w2 = a1 - float(f2);
-    c.floor_col = columns_of(f2 + box.x);
-    c.ceil_col = columns_of(c2 + box.x);
+    const bool valid = !(f2 < 0 || c2 < 0 || f2 >= box.width || c2 >= box.width);
+    floor_of[j] = neighbour(valid ? columns_of(f2 + box.x) : -1);
+    ceil_of[j] = neighbour(valid ? columns_of(c2 + box.x) : -1);
+    const float w = a1 - float(f2);
+    for (int ch = 0; ch < 3; ++ch)
+    {
+      w2[3 * j + ch] = w;
+      one_minus_w2[3 * j + ch] = 1 - w;
+    }
   }
+  // The neighbours of each output value in row `row_ptr` (nullptr: outside `source`, black), three
+  // bytes a column; `to` has one byte more for the fourth byte of the last column's write.
+  const auto gather = [&](const unsigned char* row_ptr, const std::vector<Neighbour>& neighbours, unsigned char* to)
+  {
+    if (!row_ptr)
+      std::fill(to, to + n, 0);
+    else if (source.cols < 2)
+      for (int j = 0; j < width; j++)
+        for (int ch = 0; ch < 3; ++ch)
+          to[3 * j + ch] = neighbours[j].mask ? row_ptr[ch] : 0;
+    else
+      for (int j = 0; j < width; j++)
+      {
+        const Neighbour& b = neighbours[j];
+        std::uint32_t bytes;
+        std::memcpy(&bytes, row_ptr + b.at, 4);
+        bytes = (bytes >> b.shift) & b.mask;
+        std::memcpy(to + 3 * j, &bytes, 4);
+      }
+  };
   auto row = [&](int r) { return r >= 0 && r < source.rows ? source.ptr<unsigned char>(r) : nullptr; };
-  auto pixel = [](const unsigned char* row_ptr, int col) { return row_ptr && col >= 0 ? row_ptr + 3 * col : kBlack; };
+  std::vector<unsigned char> g1(n + 1), g3(n + 1), g4(n + 1);
   for (int i = 0; i < height; i++)
   {
+    unsigned char* out = output.ptr<unsigned char>(i);
     const float a0 = inv1 * float(i);
     const int c1 = int(std::ceil(a0)), f1 = int(std::floor(a0));
     if (f1 < 0 || c1 < 0 || f1 >= box.height || c1 >= box.height)
-      continue;
-    const float w1 = a0 - float(f1);
-    const unsigned char* row_c1 = row(c1 + box.y);
-    const unsigned char* row_f1 = row(f1 + box.y);
-    unsigned char* out = output.ptr<unsigned char>(i);
-    for (int j = 0; j < width; j++)
     {
-      const Column& c = columns[j];
-      if (!c.valid)
-        continue;
-      const float w2 = c.w2;
-      const unsigned char* g1 = pixel(row_c1, c.floor_col);
-      const unsigned char* g3 = pixel(row_f1, c.floor_col);
-      const unsigned char* g4 = pixel(row_f1, c.ceil_col);
-      for (int ch = 0; ch < 3; ++ch)
-        out[3 * j + ch] = static_cast<unsigned char>(
-            int((1 - w1) * ((1 - w2) * g1[ch] + w2 * g4[ch]) + w1 * ((1 - w2) * g3[ch] + w2 * g4[ch])));
+      std::fill(out, out + n, 0);
+      continue;
     }
+    gather(row(c1 + box.y), floor_of, g1.data());
+    gather(row(f1 + box.y), floor_of, g3.data());
+    gather(row(f1 + box.y), ceil_of, g4.data());
+    pclBlendRow(g1.data(), g3.data(), g4.data(), w2.data(), one_minus_w2.data(), a0 - float(f1), n, out);
   }
   return output;
 }

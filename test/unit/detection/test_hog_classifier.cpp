@@ -2,6 +2,7 @@
 // detector, the window geometry, portrait rotation, and SVM file errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
@@ -292,6 +293,101 @@ TEST(HogClassifier, PclSvmScoresEqualPclPersonClassifier)
   const Eigen::Vector3f shift(float(missing), 0, 0);
   Eigen::Vector3f bottom_w = bottom + shift, top_w = top + shift, centre_w = centre + shift;
   EXPECT_NEAR(score, pcl_classifier.evaluate(widened_rgb, bottom_w, top_w, centre_w, false), 1e-5);
+}
+
+// The window of `image` that PCL's classifier resizes for `box`: black outside the image, except for
+// a box cut by a side border with its centre line in view, where the visible side mirrored about
+// that line fills the missing columns (clamped to the visible part of the box).
+pcl::PointCloud<pcl::RGB>::Ptr paddedWindow(const cv::Mat& image, const ImageBox& box)
+{
+  pcl::PointCloud<pcl::RGB>::Ptr window(new pcl::PointCloud<pcl::RGB>);
+  window->points.resize(std::size_t(box.width) * box.height);
+  window->width = box.width;
+  window->height = box.height;
+  const int axis = box.x + box.width / 2;
+  const bool mirrored = (box.x < 0 || box.x + box.width > image.cols) && axis >= 0 && axis < image.cols;
+  const int first_visible = std::max(0, box.x), last_visible = std::min(image.cols, box.x + box.width) - 1;
+  for (int y = 0; y < box.height; ++y)
+    for (int x = 0; x < box.width; ++x)
+    {
+      const int row = box.y + y;
+      int col = box.x + x;
+      if ((col < 0 || col >= image.cols) && mirrored)
+        col = std::clamp(2 * axis - 1 - col, first_visible, last_visible);
+      pcl::RGB& c = (*window)(x, y);
+      c.r = c.g = c.b = 0;
+      if (row >= 0 && row < image.rows && col >= 0 && col < image.cols)
+      {
+        const cv::Vec3b& bgr = image.at<cv::Vec3b>(row, col);
+        c.b = bgr[0];
+        c.g = bgr[1];
+        c.r = bgr[2];
+      }
+    }
+  return window;
+}
+
+// The window the PCL SVM scores is PCL's own resize of the padded box, byte for byte, for random
+// boxes on a noise image: inside, leaving it on each side (by up to the whole box, a single column or
+// row left in view), cut with the centre line in view (mirrored), smaller and larger than the window,
+// and in the image turned either way.
+TEST(HogClassifier, PclWindowIsPclsResizeOfThePaddedBox)
+{
+  REQUIRE_FILE(kSvmFile);
+  const HogClassifier classifier(kSvmFile);
+  pcl::people::PersonClassifier<pcl::RGB> pcl_classifier;
+  cv::Mat image(120, 160, CV_8UC3);
+  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(256));
+  cv::Mat turned[2];
+  cv::rotate(image, turned[0], cv::ROTATE_90_COUNTERCLOCKWISE);
+  cv::rotate(image, turned[1], cv::ROTATE_90_CLOCKWISE);
+  cv::RNG rng(14);
+  int mirrored = 0, one_column = 0, cut[4] = {0, 0, 0, 0};
+  for (int trial = 0; trial < 3000; ++trial)
+  {
+    const ImageRotation rotation = trial % 3 == 0   ? ImageRotation::kNone
+                                   : trial % 3 == 1 ? ImageRotation::kCounterClockwise90
+                                                    : ImageRotation::kClockwise90;
+    const cv::Mat& upright = rotation == ImageRotation::kNone                 ? image
+                             : rotation == ImageRotation::kCounterClockwise90 ? turned[0]
+                                                                              : turned[1];
+    ImageBox box;  // in the upright image
+    box.width = rng.uniform(2, 2 * upright.cols);
+    box.height = rng.uniform(2, 2 * upright.rows);
+    box.x = rng.uniform(-box.width + 1, upright.cols);
+    box.y = rng.uniform(-box.height + 1, upright.rows);
+    if (trial % 7 == 0)  // a single column in view, at the left or right border
+      box.x = trial % 2 ? 1 - box.width : upright.cols - 1;
+    const int axis = box.x + box.width / 2;
+    mirrored += (box.x < 0 || box.x + box.width > upright.cols) && axis >= 0 && axis < upright.cols;
+    one_column += box.x == 1 - box.width || box.x == upright.cols - 1;
+    cut[0] += box.x < 0;
+    cut[1] += box.x + box.width > upright.cols;
+    cut[2] += box.y < 0;
+    cut[3] += box.y + box.height > upright.rows;
+
+    pcl::PointCloud<pcl::RGB>::Ptr padded = paddedWindow(upright, box);
+    pcl::PointCloud<pcl::RGB>::Ptr resized(new pcl::PointCloud<pcl::RGB>);
+    pcl_classifier.resize(padded, resized, classifier.windowWidth(), classifier.windowHeight());
+    const cv::Mat ours = classifier.prepareWindow(image, unrotateBox(box, rotation, image.cols, image.rows), rotation);
+    ASSERT_EQ(ours.rows, classifier.windowHeight());
+    ASSERT_EQ(ours.cols, classifier.windowWidth());
+    int differing = 0;
+    for (int y = 0; y < ours.rows; ++y)
+      for (int x = 0; x < ours.cols; ++x)
+      {
+        const pcl::RGB& c = (*resized)(x, y);
+        const cv::Vec3b& px = ours.at<cv::Vec3b>(y, x);
+        differing += px[0] != c.b || px[1] != c.g || px[2] != c.r;
+      }
+    ASSERT_EQ(differing, 0) << "box " << box.x << ", " << box.y << ", " << box.width << " x " << box.height
+                            << ", rotation " << int(rotation);
+  }
+  // The random boxes did reach every case.
+  EXPECT_GT(mirrored, 100);
+  EXPECT_GT(one_column, 100);
+  for (int side = 0; side < 4; ++side)
+    EXPECT_GT(cut[side], 300) << "side " << side;
 }
 
 // Real people (five_people.pcd) cut by the image border (20 and 35 % of the window, left and right):
