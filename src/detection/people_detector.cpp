@@ -364,16 +364,23 @@ cv::Mat hiddenByNearerPoints(const PersonCluster& c, const std::vector<FloorPoin
     if (!(p.position.z() < hiding_depth) || !projectUpright(intrinsics, rotation, p.position, upright))
       continue;
     const float half = 0.5f * voxel_size * float(intrinsics.fx) / p.position.z();
-    const int left = int(std::floor((upright.x() - half - float(region.x)) * to_mask_x));
-    const int right = int(std::ceil((upright.x() + half - float(region.x)) * to_mask_x));
-    const int top = int(std::floor((upright.y() - half - float(region.y)) * to_mask_y));
-    const int bottom = int(std::ceil((upright.y() + half - float(region.y)) * to_mask_y));
+    const float left_x = (upright.x() - half - float(region.x)) * to_mask_x;
+    const float right_x = (upright.x() + half - float(region.x)) * to_mask_x;
+    const float top_y = (upright.y() - half - float(region.y)) * to_mask_y;
+    const float bottom_y = (upright.y() + half - float(region.y)) * to_mask_y;
+    // Most points fall beside the mask: skip them before rounding (floor and ceil are slow here).
+    if (!(right_x > 0.0f && bottom_y > 0.0f && left_x < float(size.width) && top_y < float(size.height)))
+      continue;
+    const int left = int(std::floor(left_x)), right = int(std::ceil(right_x));
+    const int top = int(std::floor(top_y)), bottom = int(std::ceil(bottom_y));
     const cv::Rect footprint = cv::Rect(left, top, right - left, bottom - top) & cv::Rect(cv::Point(), size);
     if (footprint.empty())
       continue;
     if (hidden.empty())
       hidden = cv::Mat::zeros(size, CV_8U);
-    hidden(footprint).setTo(255);
+    // Filled row by row: Mat::setTo costs more than the few bytes of one point's footprint.
+    for (int row = footprint.y; row < footprint.y + footprint.height; ++row)
+      std::fill_n(hidden.ptr<unsigned char>(row) + footprint.x, footprint.width, 255);
   }
   return hidden;
 }
