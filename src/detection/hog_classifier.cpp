@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <functional>
 #include <limits>
 #include <opencv2/imgproc.hpp>
@@ -195,6 +198,36 @@ void addWeighted(const unsigned char* src, float weight, int n, float* acc)
     acc[k] += weight * float(src[k]);
 }
 
+// out[k] += weight[k] * acc[from[k]] for k < n: one round of areaResize's column taps, across an
+// output row. AVX2 gathers eight values an instruction; without FMA either way, as addWeighted.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void addGathered(const float* __restrict acc, const int* __restrict from, const float* __restrict weight, int n,
+                 float* __restrict out)
+{
+  for (int k = 0; k < n; ++k)
+    out[k] += weight[k] * acc[from[k]];
+}
+
+// to[k] = cv::saturate_cast<unsigned char>(from[k]) for k < n (rounded to nearest, ties to even,
+// then clamped to 0-255), sixteen at a time where SSE2 is there: the same conversion and saturation.
+void saturateToBytes(const float* from, int n, unsigned char* to)
+{
+  int k = 0;
+#if defined(__SSE2__)
+  for (; k + 16 <= n; k += 16)
+  {
+    const __m128i a = _mm_cvtps_epi32(_mm_loadu_ps(from + k)), b = _mm_cvtps_epi32(_mm_loadu_ps(from + k + 4));
+    const __m128i c = _mm_cvtps_epi32(_mm_loadu_ps(from + k + 8)), d = _mm_cvtps_epi32(_mm_loadu_ps(from + k + 12));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(to + k),
+                     _mm_packus_epi16(_mm_packs_epi32(a, b), _mm_packs_epi32(c, d)));
+  }
+#endif
+  for (; k < n; ++k)
+    to[k] = cv::saturate_cast<unsigned char>(from[k]);
+}
+
 // The window `box` of `source` (its columns `columns_of`, edge-replicated outside it) averaged down
 // (or spread up) to width x height: what cv::resize's INTER_AREA computes, without copying the
 // padded crop and several times faster on these non-integer ratios. Rows first, over contiguous memory.
@@ -210,7 +243,27 @@ cv::Mat areaResize(const cv::Mat& source, const cv::Rect& box, const SourceColum
     last_col = std::max(last_col, t.src);
   }
   const int span = (last_col - first_col + 1) * 3;
-  std::vector<float> acc(span), out_row(std::size_t(width) * 3);
+  // The column taps in rounds: round m adds each output value's m-th tap (a zero weight where it
+  // has fewer, and x + 0 * a is x), so every value sums its taps in order, as tap by tap would, and
+  // a round runs across the whole row.
+  const int n = width * 3;
+  std::vector<int> taps_of(std::size_t(width), 0);
+  for (const AreaTap& t : cols)
+    ++taps_of[std::size_t(t.out)];
+  const int rounds = *std::max_element(taps_of.begin(), taps_of.end());
+  std::vector<int> from(std::size_t(rounds) * n, 0);
+  std::vector<float> weight(std::size_t(rounds) * n, 0.0f);
+  std::fill(taps_of.begin(), taps_of.end(), 0);
+  for (const AreaTap& t : cols)
+  {
+    const std::size_t at = std::size_t(taps_of[std::size_t(t.out)]++) * n + std::size_t(t.out) * 3;
+    for (int ch = 0; ch < 3; ++ch)
+    {
+      from[at + ch] = (t.src - first_col) * 3 + ch;
+      weight[at + ch] = t.weight;
+    }
+  }
+  std::vector<float> acc(span), out_row(static_cast<std::size_t>(n));
   cv::Mat output(height, width, CV_8UC3);
   std::size_t r = 0;
   for (int y = 0; y < height; ++y)
@@ -222,17 +275,9 @@ cv::Mat areaResize(const cv::Mat& source, const cv::Rect& box, const SourceColum
       addWeighted(src, rows[r].weight, span, acc.data());
     }
     std::fill(out_row.begin(), out_row.end(), 0.0f);
-    for (const AreaTap& t : cols)
-    {
-      const float* a = &acc[std::size_t(t.src - first_col) * 3];
-      float* o = &out_row[std::size_t(t.out) * 3];
-      o[0] += t.weight * a[0];
-      o[1] += t.weight * a[1];
-      o[2] += t.weight * a[2];
-    }
-    unsigned char* out = output.ptr<unsigned char>(y);
-    for (int k = 0; k < width * 3; ++k)
-      out[k] = cv::saturate_cast<unsigned char>(out_row[k]);
+    for (int m = 0; m < rounds; ++m)
+      addGathered(acc.data(), &from[std::size_t(m) * n], &weight[std::size_t(m) * n], n, out_row.data());
+    saturateToBytes(out_row.data(), n, output.ptr<unsigned char>(y));
   }
   return output;
 }

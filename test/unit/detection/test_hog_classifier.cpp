@@ -295,55 +295,104 @@ TEST(HogClassifier, PclSvmScoresEqualPclPersonClassifier)
   EXPECT_NEAR(score, pcl_classifier.evaluate(widened_rgb, bottom_w, top_w, centre_w, false), 1e-5);
 }
 
-// The window of `image` that PCL's classifier resizes for `box`: black outside the image, except for
-// a box cut by a side border with its centre line in view, where the visible side mirrored about
-// that line fills the missing columns (clamped to the visible part of the box).
-pcl::PointCloud<pcl::RGB>::Ptr paddedWindow(const cv::Mat& image, const ImageBox& box)
+// The crop of `image` that the classifiers resize for `box`, padded where it leaves the image:
+// black (PCL's SVM) or the nearest row or column (OpenCV's detector), except for a box cut by a side
+// border with its centre line in view, where the visible side mirrored about that line fills the
+// missing columns (clamped to the visible part of the box).
+cv::Mat paddedCrop(const cv::Mat& image, const ImageBox& box, bool black)
 {
-  pcl::PointCloud<pcl::RGB>::Ptr window(new pcl::PointCloud<pcl::RGB>);
-  window->points.resize(std::size_t(box.width) * box.height);
-  window->width = box.width;
-  window->height = box.height;
+  cv::Mat crop(box.height, box.width, CV_8UC3, cv::Scalar::all(0));
   const int axis = box.x + box.width / 2;
   const bool mirrored = (box.x < 0 || box.x + box.width > image.cols) && axis >= 0 && axis < image.cols;
   const int first_visible = std::max(0, box.x), last_visible = std::min(image.cols, box.x + box.width) - 1;
   for (int y = 0; y < box.height; ++y)
     for (int x = 0; x < box.width; ++x)
     {
-      const int row = box.y + y;
-      int col = box.x + x;
+      int row = box.y + y, col = box.x + x;
       if ((col < 0 || col >= image.cols) && mirrored)
         col = std::clamp(2 * axis - 1 - col, first_visible, last_visible);
-      pcl::RGB& c = (*window)(x, y);
-      c.r = c.g = c.b = 0;
-      if (row >= 0 && row < image.rows && col >= 0 && col < image.cols)
+      if (!black)
       {
-        const cv::Vec3b& bgr = image.at<cv::Vec3b>(row, col);
-        c.b = bgr[0];
-        c.g = bgr[1];
-        c.r = bgr[2];
+        row = std::clamp(row, 0, image.rows - 1);
+        col = std::clamp(col, 0, image.cols - 1);
       }
+      if (row >= 0 && row < image.rows && col >= 0 && col < image.cols)
+        crop.at<cv::Vec3b>(y, x) = image.at<cv::Vec3b>(row, col);
     }
-  return window;
+  return crop;
 }
 
-// The window the PCL SVM scores is PCL's own resize of the padded box, byte for byte, for random
-// boxes on a noise image: inside, leaving it on each side (by up to the whole box, a single column or
-// row left in view), cut with the centre line in view (mirrored), smaller and larger than the window,
-// and in the image turned either way.
-TEST(HogClassifier, PclWindowIsPclsResizeOfThePaddedBox)
+pcl::PointCloud<pcl::RGB>::Ptr pclImage(const cv::Mat& bgr)
 {
-  REQUIRE_FILE(kSvmFile);
-  const HogClassifier classifier(kSvmFile);
-  pcl::people::PersonClassifier<pcl::RGB> pcl_classifier;
-  cv::Mat image(120, 160, CV_8UC3);
-  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(256));
+  pcl::PointCloud<pcl::RGB>::Ptr cloud(new pcl::PointCloud<pcl::RGB>);
+  cloud->points.resize(bgr.total());
+  cloud->width = bgr.cols;
+  cloud->height = bgr.rows;
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x)
+    {
+      const cv::Vec3b& px = bgr.at<cv::Vec3b>(y, x);
+      pcl::RGB& c = (*cloud)(x, y);
+      c.b = px[0];
+      c.g = px[1];
+      c.r = px[2];
+    }
+  return cloud;
+}
+
+// Area averaging written out tap by tap: each output pixel covers a rectangle of `crop`, each source
+// row and column weighted by the share of it covered; rows summed first, then columns, each in order.
+cv::Mat areaAverage(const cv::Mat& crop, int width, int height)
+{
+  const auto taps = [](int length, int out_length)
+  {
+    std::vector<std::vector<std::pair<int, float>>> of(out_length);
+    const double scale = double(length) / out_length;
+    for (int o = 0; o < out_length; ++o)
+    {
+      const double a = o * scale, b = (o + 1) * scale;
+      for (int j = int(std::floor(a)); j < int(std::ceil(b)); ++j)
+      {
+        const double w = (std::min(b, j + 1.0) - std::max(a, double(j))) / scale;
+        if (w > 1e-7)
+          of[o].push_back({j, float(w)});
+      }
+    }
+    return of;
+  };
+  const auto rows = taps(crop.rows, height), cols = taps(crop.cols, width);
+  cv::Mat out(height, width, CV_8UC3);
+  for (int y = 0; y < height; ++y)
+  {
+    std::vector<float> acc(crop.cols * 3, 0.0f);
+    for (const auto& [row, w] : rows[y])
+      for (int k = 0; k < crop.cols * 3; ++k)
+        acc[k] += w * float(crop.ptr<unsigned char>(row)[k]);
+    for (int x = 0; x < width; ++x)
+      for (int ch = 0; ch < 3; ++ch)
+      {
+        float sum = 0.0f;
+        for (const auto& [col, w] : cols[x])
+          sum += w * acc[col * 3 + ch];
+        out.at<cv::Vec3b>(y, x)[ch] = cv::saturate_cast<unsigned char>(sum);
+      }
+  }
+  return out;
+}
+
+// Random boxes on a noise image for the window tests: inside, leaving it on each side (by up to the
+// whole box, a single column or row left in view), cut with the centre line in view (mirrored),
+// smaller and larger than the window, in the image turned either way. Calls `check` with the
+// rotation, the image turned upright and the box in it; then asserts that every case came up.
+template <class Check>
+void forRandomBoxes(const cv::Mat& image, int count, const Check& check)
+{
   cv::Mat turned[2];
   cv::rotate(image, turned[0], cv::ROTATE_90_COUNTERCLOCKWISE);
   cv::rotate(image, turned[1], cv::ROTATE_90_CLOCKWISE);
   cv::RNG rng(14);
   int mirrored = 0, one_column = 0, cut[4] = {0, 0, 0, 0};
-  for (int trial = 0; trial < 3000; ++trial)
+  for (int trial = 0; trial < count; ++trial)
   {
     const ImageRotation rotation = trial % 3 == 0   ? ImageRotation::kNone
                                    : trial % 3 == 1 ? ImageRotation::kCounterClockwise90
@@ -351,7 +400,7 @@ TEST(HogClassifier, PclWindowIsPclsResizeOfThePaddedBox)
     const cv::Mat& upright = rotation == ImageRotation::kNone                 ? image
                              : rotation == ImageRotation::kCounterClockwise90 ? turned[0]
                                                                               : turned[1];
-    ImageBox box;  // in the upright image
+    ImageBox box;
     box.width = rng.uniform(2, 2 * upright.cols);
     box.height = rng.uniform(2, 2 * upright.rows);
     box.x = rng.uniform(-box.width + 1, upright.cols);
@@ -365,29 +414,70 @@ TEST(HogClassifier, PclWindowIsPclsResizeOfThePaddedBox)
     cut[1] += box.x + box.width > upright.cols;
     cut[2] += box.y < 0;
     cut[3] += box.y + box.height > upright.rows;
-
-    pcl::PointCloud<pcl::RGB>::Ptr padded = paddedWindow(upright, box);
-    pcl::PointCloud<pcl::RGB>::Ptr resized(new pcl::PointCloud<pcl::RGB>);
-    pcl_classifier.resize(padded, resized, classifier.windowWidth(), classifier.windowHeight());
-    const cv::Mat ours = classifier.prepareWindow(image, unrotateBox(box, rotation, image.cols, image.rows), rotation);
-    ASSERT_EQ(ours.rows, classifier.windowHeight());
-    ASSERT_EQ(ours.cols, classifier.windowWidth());
-    int differing = 0;
-    for (int y = 0; y < ours.rows; ++y)
-      for (int x = 0; x < ours.cols; ++x)
-      {
-        const pcl::RGB& c = (*resized)(x, y);
-        const cv::Vec3b& px = ours.at<cv::Vec3b>(y, x);
-        differing += px[0] != c.b || px[1] != c.g || px[2] != c.r;
-      }
-    ASSERT_EQ(differing, 0) << "box " << box.x << ", " << box.y << ", " << box.width << " x " << box.height
-                            << ", rotation " << int(rotation);
+    check(rotation, upright, box);
+    if (::testing::Test::HasFatalFailure())
+      return;
   }
-  // The random boxes did reach every case.
-  EXPECT_GT(mirrored, 100);
-  EXPECT_GT(one_column, 100);
+  EXPECT_GT(mirrored, count / 30);
+  EXPECT_GT(one_column, count / 30);
   for (int side = 0; side < 4; ++side)
-    EXPECT_GT(cut[side], 300) << "side " << side;
+    EXPECT_GT(cut[side], count / 10) << "side " << side;
+}
+
+cv::Mat noiseImage()
+{
+  cv::Mat image(120, 160, CV_8UC3);
+  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(256));
+  return image;
+}
+
+// The window the PCL SVM scores is PCL's own resize of the padded box, byte for byte, on the
+// random boxes.
+TEST(HogClassifier, PclWindowIsPclsResizeOfThePaddedBox)
+{
+  REQUIRE_FILE(kSvmFile);
+  const HogClassifier classifier(kSvmFile);
+  pcl::people::PersonClassifier<pcl::RGB> pcl_classifier;
+  const cv::Mat image = noiseImage();
+  forRandomBoxes(image, 3000,
+                 [&](ImageRotation rotation, const cv::Mat& upright, const ImageBox& box)
+                 {
+                   pcl::PointCloud<pcl::RGB>::Ptr padded = pclImage(paddedCrop(upright, box, true));
+                   pcl::PointCloud<pcl::RGB>::Ptr resized(new pcl::PointCloud<pcl::RGB>);
+                   pcl_classifier.resize(padded, resized, classifier.windowWidth(), classifier.windowHeight());
+                   const cv::Mat ours =
+                       classifier.prepareWindow(image, unrotateBox(box, rotation, image.cols, image.rows), rotation);
+                   ASSERT_EQ(ours.size(), cv::Size(classifier.windowWidth(), classifier.windowHeight()));
+                   int differing = 0;
+                   for (int y = 0; y < ours.rows; ++y)
+                     for (int x = 0; x < ours.cols; ++x)
+                     {
+                       const pcl::RGB& c = (*resized)(x, y);
+                       const cv::Vec3b& px = ours.at<cv::Vec3b>(y, x);
+                       differing += px[0] != c.b || px[1] != c.g || px[2] != c.r;
+                     }
+                   ASSERT_EQ(differing, 0) << "box " << box.x << ", " << box.y << ", " << box.width << " x "
+                                           << box.height << ", rotation " << int(rotation);
+                 });
+}
+
+// The window OpenCV's detector scores is the padded box averaged tap by tap, byte for byte, on the
+// random boxes (cv::resize's INTER_AREA sums in another order, and may differ by one).
+TEST(HogClassifier, OpenCvWindowIsTheTapByTapAreaAverageOfThePaddedBox)
+{
+  const HogClassifier classifier;
+  const cv::Mat image = noiseImage();
+  forRandomBoxes(image, 1500,
+                 [&](ImageRotation rotation, const cv::Mat& upright, const ImageBox& box)
+                 {
+                   const cv::Mat expected = areaAverage(paddedCrop(upright, box, false), classifier.windowWidth(),
+                                                        classifier.windowHeight());
+                   const cv::Mat ours =
+                       classifier.prepareWindow(image, unrotateBox(box, rotation, image.cols, image.rows), rotation);
+                   ASSERT_EQ(cv::norm(ours, expected, cv::NORM_INF), 0.0)
+                       << "box " << box.x << ", " << box.y << ", " << box.width << " x " << box.height << ", rotation "
+                       << int(rotation);
+                 });
 }
 
 // Real people (five_people.pcd) cut by the image border (20 and 35 % of the window, left and right):
