@@ -86,6 +86,8 @@ struct Tracker::Impl
     double last_detection_time = 0.0;
     int detections = 0;
     int frames_while_new = 0;  // frames of its sensor since it started, while New (for the detection rate)
+    // The lowest evidence of its detections while New, -infinity once one did not show the whole person.
+    double weakest_whole_while_new = std::numeric_limits<double>::infinity();
     // (stamp, evidence) of the detections associated within the last evidence_window seconds.
     std::deque<std::pair<double, double>> recent_evidence;
     double height = 0.0;
@@ -569,12 +571,23 @@ struct Tracker::Impl
     return sum / static_cast<double>(count);
   }
 
-  // A New track becomes a person once it has been seen often enough, in most of its sensor's
-  // frames, and its detections, on average over the window, look like one.
+  static void recordWholeEvidence(Track& track, const TrackerDetection& d)
+  {
+    track.weakest_whole_while_new = std::min(track.weakest_whole_while_new,
+                                             d.fully_visible ? d.evidence : -std::numeric_limits<double>::infinity());
+  }
+
+  // A New track becomes a person once it has been seen in most of its sensor's frames, and either
+  // often enough with detections that on average over the window look like one, or, sooner, when
+  // each detection showed the whole person scoring like one (tracker.h, "confirm").
   bool confirmable(const Track& track) const
   {
+    if (!(track.detections >= params.min_detection_rate_to_confirm * track.frames_while_new))
+      return false;
+    if (track.detections >= params.detections_to_confirm_seen_whole &&
+        track.weakest_whole_while_new >= params.min_evidence_to_confirm_seen_whole)
+      return true;
     return track.detections >= params.detections_to_confirm &&
-           track.detections >= params.min_detection_rate_to_confirm * track.frames_while_new &&
            meanEvidence(track) >= params.min_mean_evidence_to_confirm;
   }
 
@@ -644,6 +657,8 @@ struct Tracker::Impl
     track.last_detection_time = std::max(track.last_detection_time, stamp);
     ++track.detections;
     recordEvidence(track, stamp, d.evidence);
+    if (track.state == TrackState::New)
+      recordWholeEvidence(track, d);
     // A truncated detection's height is only what is in view: the person is at least that tall.
     track.height =
         d.truncated ? std::max(track.height, d.height) : track.height + kHeightRate * (d.height - track.height);
@@ -668,6 +683,7 @@ struct Tracker::Impl
     track.detections = 1;
     track.frames_while_new = 1;
     recordEvidence(track, stamp, d.evidence);
+    recordWholeEvidence(track, d);
     track.height = d.height;
     track.truncated = d.truncated;
     track.confidence = d.confidence;

@@ -43,6 +43,13 @@
 //            since it started: a person in view is detected in most frames, while a static object
 //            that HOG passes now and then (a cabinet's edge at 9 m: 3 detections in 30 frames, each
 //            within new_track_timeout of the last) would otherwise confirm on a lucky mean.
+//            Sooner: after detections_to_confirm_seen_whole (2) detections, at that rate, when each
+//            showed the whole person (fully_visible: its box inside the image, its feet on the floor
+//            in view) with evidence >= min_evidence_to_confirm_seen_whole (0.5, about the weakest
+//            real person), so a person walking into plain view is output a frame sooner. Furniture
+//            a passer-by makes person-like for a frame or two is not seen whole then (a coat rack in
+//            `obstacles`: 0.31 and 0.83 with a person in front of its base) or scores lower, and
+//            still needs the three detections and their mean.
 //   update   a New track takes every associated detection (that is how it gathers evidence). A
 //            confirmed track is moved and kept alive only by a detection with evidence >=
 //            min_evidence_update (0.1) that keeps its window mean >= min_mean_evidence_to_confirm;
@@ -130,13 +137,15 @@ struct TrackerParams
   double detector_weight = 1.0;
   // Track management
   // Evidence (detection evidence: 0 at the classifier's reference threshold, 1 at a typical person)
-  double min_evidence_new_track = 0.0;         // an unassociated detection needs this to start a New track
-  double min_mean_evidence_to_confirm = 0.25;  // mean over the window a New track needs to be confirmed
-  double min_evidence_update = 0.1;            // a confirmed track ignores (coasts through) weaker detections
-  double evidence_window = 1.0;                // s: the detections a track's mean evidence is taken over
-  double min_distance_new_track = 0.2;         // m: no new track this close to an existing one
-  double reidentify_probability = 0.9;         // a lost track takes back a look-alike detection (1: never)
-  int detections_to_confirm = 3;               // associated detections before a track leaves New
+  double min_evidence_new_track = 0.0;              // an unassociated detection needs this to start a New track
+  double min_mean_evidence_to_confirm = 0.25;       // mean over the window a New track needs to be confirmed
+  double min_evidence_update = 0.1;                 // a confirmed track ignores (coasts through) weaker detections
+  double evidence_window = 1.0;                     // s: the detections a track's mean evidence is taken over
+  double min_distance_new_track = 0.2;              // m: no new track this close to an existing one
+  double reidentify_probability = 0.9;              // a lost track takes back a look-alike detection (1: never)
+  int detections_to_confirm = 3;                    // associated detections before a track leaves New
+  int detections_to_confirm_seen_whole = 2;         // fewer detections confirm a person each showed whole ...
+  double min_evidence_to_confirm_seen_whole = 0.5;  // ... scoring at least this
   double min_detection_rate_to_confirm = 0.5;  // ... in at least this share of its sensor's frames since it started
   double new_track_timeout = 0.5;              // s: a New track unseen this long is dropped
   double occluded_after = 0.2;                 // s unseen before a Visible track is called Occluded

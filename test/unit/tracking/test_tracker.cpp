@@ -38,6 +38,8 @@ struct SimPerson
   std::function<double(double)> evidence = [](double) { return 1.0; };  // a typical person
   // Seen truncated (close to the sensor, head out of view): only the shirt and up to 1.3 m in view.
   std::function<bool(double)> truncated = [](double) { return false; };
+  // Seen whole (box inside the image, feet in view) when neither truncated nor this says otherwise.
+  std::function<bool(double)> seen_whole = [](double) { return true; };
 };
 
 SimPerson walker(Eigen::Vector2d start, Eigen::Vector2d velocity, Eigen::Vector3d shirt = kRed,
@@ -80,7 +82,7 @@ std::vector<Frame> makeFrames(const std::vector<SimPerson>& people, double durat
       d.sensor_frame = sensor;
       d.position = person.path(frame.stamp) + Eigen::Vector2d(noise(random), noise(random));
       d.truncated = person.truncated(frame.stamp);
-      d.fully_visible = !d.truncated;
+      d.fully_visible = !d.truncated && person.seen_whole(frame.stamp);
       d.height = d.truncated ? 1.3 : 1.75;
       d.distance = 3.0;
       d.confidence = person.confidence(frame.stamp);
@@ -228,10 +230,10 @@ TEST(Tracker, SingleWalkerHasOneStableIdAndItsVelocity)
   EXPECT_EQ(tracker.statistics().tracks_created, 1);
   EXPECT_EQ(run.switches(0), 0);
   EXPECT_EQ(run.trackedFraction(0), 1.0);
-  // New for the first detections_to_confirm - 1 frames, then Visible.
+  // Seen whole and scoring like a typical person: New for the first
+  // detections_to_confirm_seen_whole - 1 frames, then Visible.
   EXPECT_EQ(run.outputs[0].at(0).state, TrackState::New);
-  EXPECT_EQ(run.outputs[1].at(0).state, TrackState::New);
-  EXPECT_EQ(run.outputs[2].at(0).state, TrackState::Visible);
+  EXPECT_EQ(run.outputs[1].at(0).state, TrackState::Visible);
 
   const std::vector<TrackOutput> tracks = tracker.tracks();
   ASSERT_EQ(tracks.size(), 1u);
@@ -466,6 +468,60 @@ TEST(Tracker, WeaklyScoredPeopleAreConfirmedFromTheirMeanEvidence)
   EXPECT_EQ(confirmedTracks(tracker.tracks()), 2);
   EXPECT_EQ(run.totalSwitches(), 0);
   EXPECT_EQ(tracker.statistics().tracks_created, 2);
+}
+
+TEST(Tracker, APersonSeenWholeScoringLikeOneIsConfirmedAfterTwoDetectionsOthersAfterThree)
+{
+  // The frame of each person's first Visible output, one tracker per person.
+  auto confirmedAtFrame = [](SimPerson person)
+  {
+    Tracker tracker;
+    const TrackedRun run = runFrames(tracker, makeFrames({person}, 0.5, 21), {person});
+    for (size_t k = 0; k < run.outputs.size(); ++k)
+      if (!run.outputs[k].empty() && run.outputs[k][0].state == TrackState::Visible)
+        return int(k);
+    return -1;
+  };
+  const SimPerson whole = walker({3.0, 0.0}, {0.0, 1.0});
+  EXPECT_EQ(confirmedAtFrame(whole), 1);
+  SimPerson weak = whole;  // a clear person by the mean (0.4 >= 0.25), not by each detection
+  setEvidence(weak, [](double) { return 0.4; });
+  EXPECT_EQ(confirmedAtFrame(weak), 2);
+  SimPerson partly_hidden = whole;  // feet hidden, or cut by the image border
+  partly_hidden.seen_whole = [](double) { return false; };
+  EXPECT_EQ(confirmedAtFrame(partly_hidden), 2);
+  SimPerson whole_after_one_partial = whole;
+  whole_after_one_partial.seen_whole = [](double t) { return t > 0.0; };
+  EXPECT_EQ(confirmedAtFrame(whole_after_one_partial), 2);
+
+  // A coat rack that a passer-by makes person-like for two frames (obstacles: evidence 0.31 and
+  // 0.83, its base hidden by the person), then back to clutter the detector drops: never a track,
+  // nor with a first score as high as a person's. Seen whole with such scores, it would be one.
+  auto rackConfirmed = [](double first_evidence, bool seen_whole)
+  {
+    Tracker tracker;
+    for (int k = 0; k < 30; ++k)
+    {
+      std::vector<TrackerDetection> seen;
+      if (k < 2)
+      {
+        TrackerDetection d;
+        d.position = Eigen::Vector2d(6.4, 1.9);
+        d.height = 1.67;
+        d.evidence = k == 0 ? first_evidence : 0.83;
+        d.fully_visible = seen_whole;
+        seen.push_back(d);
+      }
+      tracker.processFrame(k / kRate, "cam", seen);
+      if (confirmedTracks(tracker.tracks()) > 0)
+        return true;
+    }
+    return false;
+  };
+  EXPECT_FALSE(rackConfirmed(0.31, false));
+  EXPECT_FALSE(rackConfirmed(0.6, false));
+  EXPECT_FALSE(rackConfirmed(0.31, true));  // each detection must score like a person
+  EXPECT_TRUE(rackConfirmed(0.6, true));
 }
 
 TEST(Tracker, StaticFurnitureNeverBecomesATrackHoweverLongItIsSeen)
