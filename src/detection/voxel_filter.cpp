@@ -781,9 +781,9 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
   std::uint64_t* const keys = row_keys_.data() + 1;
   std::vector<detail::DepthRun>& runs = runs_;
   std::vector<detail::DepthRun>& above_runs = above_runs_;
-  runs.resize(width + 1);  // at most one run per pixel, and the row's end
-  above_runs.resize(width + 1);
-  run_starts_.resize(width + 8);  // and rowRunsAvx2's spare slots
+  runs.resize(width);  // at most one run per pixel
+  above_runs.resize(width);
+  run_starts_.resize(width + 8);  // one per run, the row's end, and rowRunsAvx2's spare slots
   std::int32_t* const starts = run_starts_.data();
   // The run of each pixel (of an earlier one for pixels without a point; -1 before the first),
   // in this row and the row above.
@@ -832,10 +832,9 @@ void VoxelFilter::accumulateDepthImage(const cv::Mat& depth, const detail::Depth
     for (std::int32_t r = 0; r < n_runs; ++r)
     {
       detail::DepthRun& s = slots[r];
-      s.start = starts[r];
-      s.key = keys[s.start];
-      const std::int32_t end = starts[r + 1];
-      std::int32_t voxel = voxelAbove(s.start, s.key);
+      const std::int32_t start = starts[r], end = starts[r + 1];
+      s.key = keys[start];
+      std::int32_t voxel = voxelAbove(start, s.key);
       if (voxel < 0)
         voxel = voxelAbove(end - 1, s.key);
       if (voxel < 0 && r >= 2 && slots[r - 2].key == s.key)

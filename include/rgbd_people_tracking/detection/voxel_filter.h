@@ -18,12 +18,13 @@ struct VoxelSum  // a voxel's running sums while filtering
   std::uint32_t r = 0, g = 0, b = 0, n = 0;
 };
 struct DepthImageConstants;  // depth_image_proc's constants for one depth image
-// Consecutive pixels of a depth image row in one voxel (pixels without a point aside), from
-// `start` to the next run's start; its sums come from the row's prefix sums.
+// Consecutive pixels of a depth image row in one voxel (pixels without a point aside), from where
+// it starts to where the next one does (the row's run starts); its sums come from the row's
+// prefix sums.
 struct DepthRun
 {
   std::uint64_t key = 0;
-  std::int32_t start = 0, voxel = -1;
+  std::int32_t voxel = -1;
 };
 struct ColourPrefixSums  // of a depth image row's pixels' blue, green and red, before each pixel
 {
@@ -97,7 +98,8 @@ private:
   mutable std::vector<std::uint64_t> above_key_;
   mutable std::vector<std::int32_t> above_voxel_;
   // The depth image pass's: the voxel keys of a row's pixels, the runs of this row and of the
-  // row above, where this row's runs start, and the run of each of their pixels.
+  // row above (their keys and voxels), where this row's runs start, and the run of each pixel of
+  // both rows.
   mutable std::vector<std::uint64_t> row_keys_;
   mutable std::vector<detail::DepthRun> runs_, above_runs_;
   mutable std::vector<std::int32_t> run_starts_;
