@@ -243,18 +243,20 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
   // cells is visited once, for all the points they hold.
   const std::vector<int>& occupied_cells = index.cells;
   const int n_occupied = int(occupied_cells.size());
-  // Each cell's own pairs first: most cells then hold one set (flagged at the cell's first sorted
-  // point), which makes the pairs between cells cheaper (joinToOneSet below).
-  std::vector<char> one_set(n, 0);
+  // Each cell's own pairs first: most cells then hold one set, which makes the pairs between cells
+  // cheaper (joinToOneSet below).
+  auto beginOf = [&](int slot) { return index.cell_begin[std::size_t(slot)]; };
+  auto endOf = [&](int slot) { return index.cell_begin[std::size_t(slot) + 1]; };
+  std::vector<char> one_set(std::size_t(n_occupied), 0);  // per occupied cell
   for (int slot = 0; slot < n_occupied; ++slot)
   {
-    const int begin = index.cell_begin[std::size_t(slot)], end = index.cell_begin[std::size_t(slot) + 1];
+    const int begin = beginOf(slot), end = endOf(slot);
     linkRanges(begin, end, begin, end);
     const int root = sets.find(begin);
     bool one = true;
     for (int s = begin + 1; s < end; ++s)
       one &= sets.find(s) == root;
-    one_set[std::size_t(begin)] = one;
+    one_set[std::size_t(slot)] = one;
   }
   // The 13 neighbours after a cell: (x+1, y, z), (x-1..x+1, y+1, z) and (x-1..x+1, y-1..y+1, z+1).
   const int nx = index.nx, ny = index.ny, nz = index.nz;
@@ -278,9 +280,10 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
           break;
         }
   };
-  auto linkCellPair = [&](int begin, int end, bool one, int other_begin, int other_end)
+  auto linkCellPair = [&](int slot, int other)
   {
-    const bool other_one = one_set[std::size_t(other_begin)];
+    const int begin = beginOf(slot), end = endOf(slot), other_begin = beginOf(other), other_end = endOf(other);
+    const bool one = one_set[std::size_t(slot)], other_one = one_set[std::size_t(other)];
     if (one && other_one)  // nearly every pair of cells, on the surfaces the points come from
     {
       if (sets.find(begin) != sets.find(other_begin))
@@ -296,9 +299,7 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
   for (int slot = 0; slot < n_occupied; ++slot)
   {
     const int cell = occupied_cells[std::size_t(slot)];
-    const int begin = index.cell_begin[std::size_t(slot)], end = index.cell_begin[std::size_t(slot) + 1];
     const int cx = cell % nx, cy = (cell / nx) % ny, cz = cell / (nx * ny);
-    const bool one = one_set[std::size_t(begin)];
     auto linkCells = [&](int x_first, int x_last, int y, int z)
     {
       if (y < 0 || y >= ny || z >= nz)
@@ -309,7 +310,7 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
       {
         const int other = index.slot_of_cell[std::size_t(index.cellOf(x, y, z))];
         if (other >= 0)
-          linkCellPair(begin, end, one, index.cell_begin[std::size_t(other)], index.cell_begin[std::size_t(other) + 1]);
+          linkCellPair(slot, other);
       }
     };
     linkCells(cx + 1, cx + 1, cy, cz);
