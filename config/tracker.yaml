@@ -26,9 +26,9 @@ evidence_window: 1.0             # s: a track's mean evidence is taken over its 
 min_distance_new_track: 0.2      # (live) m: no new track this close to an existing one
 reidentify_probability: 0.9      # (live) a lost track takes back a look-alike detection outside its gate (1: never)
 detections_to_confirm: 3
-detections_to_confirm_seen_whole: 2   # ... or this many, each showing the whole person ...
-min_evidence_to_confirm_seen_whole: 0.5  # ... with at least this evidence
 min_detection_rate_to_confirm: 0.5  # ... in at least this share of its sensor's frames since it started
+detections_to_confirm_seen_whole: 2   # or this many, each showing the whole person ...
+min_evidence_to_confirm_seen_whole: 0.5  # ... with at least this evidence
 new_track_timeout: 0.5
 occluded_after: 0.2
 delete_after: 4.0                # (live) a person hidden this long (behind a cabinet) keeps the id

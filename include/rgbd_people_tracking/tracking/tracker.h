@@ -137,20 +137,20 @@ struct TrackerParams
   double detector_weight = 1.0;
   // Track management
   // Evidence (detection evidence: 0 at the classifier's reference threshold, 1 at a typical person)
-  double min_evidence_new_track = 0.0;              // an unassociated detection needs this to start a New track
-  double min_mean_evidence_to_confirm = 0.25;       // mean over the window a New track needs to be confirmed
-  double min_evidence_update = 0.1;                 // a confirmed track ignores (coasts through) weaker detections
-  double evidence_window = 1.0;                     // s: the detections a track's mean evidence is taken over
-  double min_distance_new_track = 0.2;              // m: no new track this close to an existing one
-  double reidentify_probability = 0.9;              // a lost track takes back a look-alike detection (1: never)
-  int detections_to_confirm = 3;                    // associated detections before a track leaves New
-  int detections_to_confirm_seen_whole = 2;         // fewer detections confirm a person each showed whole ...
-  double min_evidence_to_confirm_seen_whole = 0.5;  // ... scoring at least this
+  double min_evidence_new_track = 0.0;         // an unassociated detection needs this to start a New track
+  double min_mean_evidence_to_confirm = 0.25;  // mean over the window a New track needs to be confirmed
+  double min_evidence_update = 0.1;            // a confirmed track ignores (coasts through) weaker detections
+  double evidence_window = 1.0;                // s: the detections a track's mean evidence is taken over
+  double min_distance_new_track = 0.2;         // m: no new track this close to an existing one
+  double reidentify_probability = 0.9;         // a lost track takes back a look-alike detection (1: never)
+  int detections_to_confirm = 3;               // associated detections before a track leaves New
   double min_detection_rate_to_confirm = 0.5;  // ... in at least this share of its sensor's frames since it started
-  double new_track_timeout = 0.5;              // s: a New track unseen this long is dropped
-  double occluded_after = 0.2;                 // s unseen before a Visible track is called Occluded
-  double delete_after = 4.0;                   // s unseen before a track is deleted (people stay 2.5 s behind a pillar)
-  double max_detection_delay = 0.5;            // s: older detections (relative to the newest) are dropped
+  int detections_to_confirm_seen_whole = 2;    // or this many, when each showed the whole person ...
+  double min_evidence_to_confirm_seen_whole = 0.5;  // ... scoring at least this
+  double new_track_timeout = 0.5;                   // s: a New track unseen this long is dropped
+  double occluded_after = 0.2;                      // s unseen before a Visible track is called Occluded
+  double delete_after = 4.0;         // s unseen before a track is deleted (people stay 2.5 s behind a pillar)
+  double max_detection_delay = 0.5;  // s: older detections (relative to the newest) are dropped
   // Time jumps (see above). Keep max_time_jump <= max_detection_delay: a frame ahead by less is
   // followed, and would make the next frames of the other sensors later than max_detection_delay.
   // Offline (no receive time), a stream slower than 1 / max_time_jump Hz needs a larger one.
