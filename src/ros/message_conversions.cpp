@@ -156,7 +156,7 @@ ImageBox projectPersonBox(const Eigen::Vector2d& floor_position, double height,
   const Eigen::Vector2d foot_px(k.fx * foot.x() / foot.z() + k.cx, k.fy * foot.y() / foot.z() + k.cy);
   const Eigen::Vector2d head_px(k.fx * head.x() / head.z() + k.cx, k.fy * head.y() / head.z() + k.cy);
   const Eigen::Vector2d axis = foot_px - head_px;
-  const double length = axis.norm(), breadth = kPersonWidthToHeight * length;
+  const double length = axis.norm(), breadth = kSeenWholeWidthToHeight * length;
   const Eigen::Vector2d centre = 0.5 * (foot_px + head_px);
   // Upright in the image (landscape) or lying sideways (a sensor mounted in portrait).
   const bool upright = std::abs(axis.y()) >= std::abs(axis.x());

@@ -34,8 +34,15 @@ inline float personEvidence(double confidence, bool pcl_svm)
                  : float((confidence - kDefaultOpenCvHogThreshold) / kOpenCvHogEvidenceScale);
 }
 // Width of a person's image box over its height (arms and gait included), when the person's
-// points do not show it (partly hidden, cut by the image edge, or only predicted by the tracker).
+// points do not show it (partly hidden or cut by the image edge): narrower than a person seen whole
+// (below), because a cluster that only looks narrow may be a person seen side-on.
 constexpr float kPersonWidthToHeight = 0.25f;
+// ... and of the box of a person seen whole: the median of the detector's boxes of people seen
+// whole, 0.30 over the rendered tuning seeds, 0.30 to 0.35 on five_people.pcd. A track's predicted
+// box (a person the detector did not give in that frame) takes it: 0.25 left a walking person's
+// predicted box too narrow to match their box (IoU < 0.5) and counted it twice, a miss and a false
+// positive.
+constexpr float kSeenWholeWidthToHeight = 0.3f;
 
 struct PeopleDetectorParams
 {

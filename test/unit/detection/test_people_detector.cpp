@@ -3,6 +3,7 @@
 // on bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -157,6 +158,23 @@ TEST_F(FivePeople, DetectionsCarryGeometryBoxAndColourHistogram)
   EXPECT_GT(timings.hog_ms, 0.0);
   EXPECT_GE(timings.total_ms, timings.voxel_ms + timings.ground_ms + timings.clustering_ms + timings.subclustering_ms +
                                   timings.hog_ms - 1e-6);
+}
+
+// The box a track predicts for a person the detector did not give (kSeenWholeWidthToHeight) is as
+// wide as the boxes of the real people seen whole (0.30 to 0.35 of their height); the narrower
+// width for partly hidden clusters (kPersonWidthToHeight) is not.
+TEST_F(FivePeople, SeenWholeWidthIsThatOfTheRealPeopleSeenWhole)
+{
+  const PeopleDetector detector;
+  const auto people = detector.detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
+  std::vector<float> ratios;
+  for (const auto& p : people)
+    if (p.fully_visible)
+      ratios.push_back(float(p.box.width) / float(p.box.height));
+  ASSERT_EQ(ratios.size(), 3u);
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_NEAR(kSeenWholeWidthToHeight, ratios[1], 0.03f);
+  EXPECT_LT(kPersonWidthToHeight, ratios.front());
 }
 
 TEST_F(FivePeople, ReportsTheRefittedFloor)
