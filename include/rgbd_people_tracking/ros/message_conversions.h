@@ -49,7 +49,8 @@ constexpr double kMinSpeedForHeading = 0.1;
 geometry_msgs::PoseArray confirmedTrackPoses(const TrackArray& tracks);
 
 // The image box of a person `height` tall standing at `floor_position` (fixed frame), in a camera at
-// `sensor_from_fixed`; empty when the person is behind the camera or outside the image.
+// `sensor_from_fixed`, as wide as a person seen whole (kSeenWholeWidthToHeight of its height); empty
+// when the person is behind the camera or outside the image.
 ImageBox projectPersonBox(const Eigen::Vector2d& floor_position, double height,
                           const Eigen::Isometry3d& sensor_from_fixed, const CameraIntrinsics& intrinsics);
 
