@@ -10,17 +10,15 @@ namespace rgbd_people_tracking
 namespace
 {
 // The points sorted by grid cell (a stable radix sort of their cell numbers), over a grid on the
-// points' bounding box: the occupied cells in increasing order, where each one's points start, and
-// for every grid cell its place among the occupied ones (-1 when empty).
+// points' bounding box: the occupied cells in increasing order and where each one's points start.
 struct CellIndex
 {
   Eigen::Vector3f origin;
   float inv_cell = 1.0f;
   int nx = 0, ny = 0, nz = 0;
   std::vector<int> sorted_points;
-  std::vector<int> cells;         // occupied, increasing
-  std::vector<int> cell_begin;    // of each occupied cell in sorted_points, then the point count
-  std::vector<int> slot_of_cell;  // nx*ny*nz
+  std::vector<int> cells;       // occupied, increasing
+  std::vector<int> cell_begin;  // of each occupied cell in sorted_points, then the point count
   int cellOf(int x, int y, int z) const { return (z * ny + y) * nx + x; }
 };
 
@@ -36,8 +34,9 @@ bool buildCellIndex(const std::vector<Eigen::Vector3f>& points, float cell, Cell
   index.inv_cell = 1.0f / cell;
   const Eigen::Vector3f extent = (hi - lo) * index.inv_cell;
   const double cells = (double(extent.x()) + 1) * (double(extent.y()) + 1) * (double(extent.z()) + 1);
-  // A sparse cloud spread over a huge volume would need a huge grid: use the hash fallback.
-  if (!(cells < 4.0e6) || cells > 64.0 * double(points.size()) + 1e5)
+  // Cell numbers must fit the radix sort's 22 bits; a cloud spread over a huge volume takes the hash
+  // fallback.
+  if (!(cells < 4.0e6))
     return false;
   index.nx = int(extent.x()) + 1;
   index.ny = int(extent.y()) + 1;
@@ -76,13 +75,11 @@ bool buildCellIndex(const std::vector<Eigen::Vector3f>& points, float cell, Cell
   }
   index.cells.clear();
   index.cell_begin.clear();
-  index.slot_of_cell.assign(std::size_t(index.nx) * index.ny * index.nz, -1);
   for (std::size_t s = 0; s < n; ++s)
   {
     const int c = cell_of_point[std::size_t(index.sorted_points[s])];
     if (index.cells.empty() || index.cells.back() != c)
     {
-      index.slot_of_cell[std::size_t(c)] = int(index.cells.size());
       index.cells.push_back(c);
       index.cell_begin.push_back(int(s));
     }
@@ -259,7 +256,6 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
     one_set[std::size_t(slot)] = one;
   }
   // The 13 neighbours after a cell: (x+1, y, z), (x-1..x+1, y+1, z) and (x-1..x+1, y-1..y+1, z+1).
-  const int nx = index.nx, ny = index.ny, nz = index.nz;
   auto closePair = [&](int a, int b)
   {
     const float dx = xs[b] - xs[a], dy = ys[b] - ys[a], dz = zs[b] - zs[a];
@@ -280,6 +276,7 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
           break;
         }
   };
+  const int nx = index.nx, ny = index.ny, nz = index.nz;
   auto linkCellPair = [&](int slot, int other)
   {
     const int begin = beginOf(slot), end = endOf(slot), other_begin = beginOf(other), other_end = endOf(other);
@@ -296,27 +293,31 @@ std::vector<std::vector<int>> euclideanClusters(const std::vector<Eigen::Vector3
     else
       linkRanges(begin, end, other_begin, other_end);
   };
+  // The cells of a row of the grid (fixed y and z) are consecutive numbers, and the rows a cell's
+  // neighbours after it lie in are at fixed offsets from it; as the cells are visited in increasing
+  // order, so are those rows, and one cursor per row offset walks the occupied cells once.
+  const int row_offsets[4] = {nx, nx * ny - nx, nx * ny, nx * ny + nx};  // (y+1, z), (y-1..y+1, z+1)
+  const int row_dy[4] = {1, -1, 0, 1};
+  const int row_dz[4] = {0, 1, 1, 1};
+  int cursor[4] = {0, 0, 0, 0};
   for (int slot = 0; slot < n_occupied; ++slot)
   {
     const int cell = occupied_cells[std::size_t(slot)];
     const int cx = cell % nx, cy = (cell / nx) % ny, cz = cell / (nx * ny);
-    auto linkCells = [&](int x_first, int x_last, int y, int z)
+    if (cx + 1 < nx && slot + 1 < n_occupied && occupied_cells[std::size_t(slot) + 1] == cell + 1)
+      linkCellPair(slot, slot + 1);
+    for (int r = 0; r < 4; ++r)
     {
+      const int y = cy + row_dy[r], z = cz + row_dz[r];
       if (y < 0 || y >= ny || z >= nz)
-        return;
-      x_first = std::max(x_first, 0);
-      x_last = std::min(x_last, nx - 1);
-      for (int x = x_first; x <= x_last; ++x)
-      {
-        const int other = index.slot_of_cell[std::size_t(index.cellOf(x, y, z))];
-        if (other >= 0)
-          linkCellPair(slot, other);
-      }
-    };
-    linkCells(cx + 1, cx + 1, cy, cz);
-    linkCells(cx - 1, cx + 1, cy + 1, cz);
-    for (int dy = -1; dy <= 1; ++dy)
-      linkCells(cx - 1, cx + 1, cy + dy, cz + 1);
+        continue;
+      const int first = cell + row_offsets[r] - (cx > 0 ? 1 : 0), last = cell + row_offsets[r] + (cx + 1 < nx ? 1 : 0);
+      int& c = cursor[r];
+      while (c < n_occupied && occupied_cells[std::size_t(c)] < first)
+        ++c;
+      for (int other = c; other < n_occupied && occupied_cells[std::size_t(other)] <= last; ++other)
+        linkCellPair(slot, other);
+    }
   }
 
   // The clusters numbered in cell order (the order their sizes tie in), then filled in point

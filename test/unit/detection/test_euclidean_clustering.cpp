@@ -81,6 +81,28 @@ TEST(EuclideanClustering, SameClustersAsPcl)
   }
 }
 
+TEST(EuclideanClustering, LatticesWithGapsLinkAcrossEveryKindOfCellBoundary)
+{
+  // Points 0.08 m apart, so that neighbours along an axis and across a square's diagonal (0.113 m)
+  // are within the 0.12 m tolerance, with most of them missing: clusters of every shape, whose
+  // links cross cell boundaries in every direction, at the grid's faces too.
+  for (unsigned seed = 1; seed <= 3; ++seed)
+  {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+    std::vector<Eigen::Vector3f> points;
+    for (int z = 0; z < 14; ++z)
+      for (int y = 0; y < 12; ++y)
+        for (int x = 0; x < 16; ++x)
+          if (uniform(rng) > 0.75f)
+            points.push_back(0.08f * Eigen::Vector3f(x, y, z) +
+                             0.004f * Eigen::Vector3f(uniform(rng), uniform(rng), uniform(rng)));
+    const auto ours = euclideanClusters(points, 0.12f, 1, 100000);
+    EXPECT_GT(ours.size(), 10u);
+    EXPECT_EQ(sorted(ours), sorted(pclClusters(points, 0.12f, 1, 100000))) << "seed " << seed;
+  }
+}
+
 TEST(EuclideanClustering, SizeLimitsAndLargestFirst)
 {
   const auto points = blobs(7);
@@ -101,7 +123,7 @@ TEST(EuclideanClustering, SizeLimitsAndLargestFirst)
 
 TEST(EuclideanClustering, SparseCloudsOverHugeExtentsUseTheHashedGrid)
 {
-  // Kilometres apart: a dense grid of 12 cm cells would not fit in memory.
+  // Kilometres apart: the grid of 12 cm cells would have more cell numbers than the sort takes.
   const auto points = blobs(3, 400.0f);
   std::vector<Eigen::Vector3f> spread = blobs(3);
   for (const auto& p : points)
