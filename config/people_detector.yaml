@@ -20,6 +20,7 @@ max_ground_change_deg: 10.0  # ... refusing a refit farther than this from the g
 max_ground_change_m: 0.2
 cluster_tolerance: 0.12      # (live) Euclidean clustering tolerance (m), about twice the voxel size
 min_cluster_points: 30       # at 0.06 m voxels
+min_fragment_points: 8       # smaller clusters from this size still join the merge of clusters close on the floor (a far person's pieces a depth step apart); the merged one needs min_cluster_points
 max_cluster_points: 5000
 min_height: 1.3              # (live) shortest person (m)
 max_height: 2.3              # (live) tallest person (m)

@@ -215,6 +215,10 @@ std::vector<PersonCluster> headBasedSubclustering(const std::vector<FloorPoint>&
       person_clusters.push_back(std::move(c));
   }
   person_clusters = mergeCloseOnFloor(points, std::move(person_clusters), frame, params.merge_distance);
+  // Pieces smaller than a cluster (min_fragment_points) count only as parts of a merged one.
+  person_clusters.erase(std::remove_if(person_clusters.begin(), person_clusters.end(),
+                                       [&](const PersonCluster& c) { return c.size() < params.min_points; }),
+                        person_clusters.end());
 
   std::vector<PersonCluster> out;
   const int min_points_to_split = int(float(params.min_points) * 1.5f);

@@ -670,8 +670,15 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
   stage = Clock::now();
   std::vector<Eigen::Vector3f> positions(points.size());
   std::transform(points.begin(), points.end(), positions.begin(), [](const FloorPoint& p) { return p.position; });
-  const std::vector<std::vector<int>> clusters =
-      euclideanClusters(positions, params_.cluster_tolerance, params_.min_cluster_points, params_.max_cluster_points);
+  // Largest first: the clusters of min_cluster_points or more, then the smaller pieces that only
+  // take part in the merge of clusters close on the floor (min_fragment_points).
+  const std::vector<std::vector<int>> pieces =
+      euclideanClusters(positions, params_.cluster_tolerance,
+                        std::min(params_.min_fragment_points, params_.min_cluster_points), params_.max_cluster_points);
+  const auto first_piece =
+      std::find_if(pieces.begin(), pieces.end(),
+                   [&](const std::vector<int>& c) { return int(c.size()) < params_.min_cluster_points; });
+  const std::vector<std::vector<int>> clusters(pieces.begin(), first_piece);
   r.clusters = int(clusters.size());
   t.clustering_ms = msSince(stage);
 
@@ -690,7 +697,7 @@ std::vector<PersonDetection> PeopleDetector::detect(const Cloud& voxels, const c
           ? findTruncatedPeople(points, clusters, intrinsics, truncated_params, params_.keep_rejected, in_truncated)
           : std::vector<TruncatedPerson>();
   const std::vector<PersonCluster> candidates = personCandidates(
-      points, clusters, frame, split.floor_points, in_truncated, intrinsics, rotation, truncated_params, params_, r);
+      points, pieces, frame, split.floor_points, in_truncated, intrinsics, rotation, truncated_params, params_, r);
   r.candidates = int(candidates.size() + truncated.size());
   t.subclustering_ms = msSince(stage);
 

@@ -150,6 +150,9 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
         param<P>("cluster_tolerance", &P::cluster_tolerance, 0.01, 1.0, kLive,
                  "Euclidean clustering tolerance (m), about twice the voxel size"),
         param<P>("min_cluster_points", &P::min_cluster_points, 1, 1000000, kStartup, "at 0.06 m voxels"),
+        param<P>("min_fragment_points", &P::min_fragment_points, 1, 1000000, kStartup,
+                 "smaller clusters from this size still join the merge of clusters close on the floor (a far "
+                 "person's pieces a depth step apart); the merged one needs min_cluster_points"),
         param<P>("max_cluster_points", &P::max_cluster_points, 1, 10000000, kStartup, ""),
         param<P>("min_height", &P::min_height, 0.2, 3.0, kLive, "shortest person (m)"),
         param<P>("max_height", &P::max_height, 0.5, 4.0, kLive, "tallest person (m)"),
@@ -223,6 +226,12 @@ PeopleDetectorNodeParams loadPeopleDetectorNodeParams(const ParamReader& params,
   {
     params.complain("people_detector: max_cluster_points must not be below min_cluster_points; swapping them");
     std::swap(p.max_cluster_points, p.min_cluster_points);
+  }
+  if (p.min_fragment_points > p.min_cluster_points)
+  {
+    params.complain("people_detector: min_fragment_points must not exceed min_cluster_points; using " +
+                    std::to_string(p.min_cluster_points) + " (no smaller pieces)");
+    p.min_fragment_points = p.min_cluster_points;
   }
   if (!(p.max_sensor_height > p.min_sensor_height))
   {

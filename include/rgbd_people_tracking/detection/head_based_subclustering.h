@@ -66,7 +66,8 @@ struct SubclusteringParams
 
 // PCL's HeadBasedSubclustering::subcluster: drops clusters taller than max_height, merges those
 // close on the floor, keeps those with a height in (min_height, max_height) and splits those with
-// more than 1.5 * min_points points and several heads.
+// more than 1.5 * min_points points and several heads. Clusters given with fewer than min_points
+// points (a far person's pieces) take part in the merge; what has fewer after it is dropped.
 std::vector<PersonCluster> headBasedSubclustering(const std::vector<FloorPoint>& points,
                                                   const std::vector<std::vector<int>>& clusters,
                                                   const GroundFrame& frame, const SubclusteringParams& params);

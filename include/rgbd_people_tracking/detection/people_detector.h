@@ -53,6 +53,11 @@ struct PeopleDetectorParams
   float max_ground_change_m = 0.2f;
   float cluster_tolerance = 0.12f;  // Euclidean clustering tolerance (m), about twice the voxel size
   int min_cluster_points = 30;      // at 0.06 m voxels
+  // Smaller clusters, from this size, still join the merge of clusters close on the floor (PCL's,
+  // in head-based sub-clustering): a far person comes in pieces a depth step apart (the Kinect's
+  // step is 0.1-0.15 m at 6-7 m), legs and torso apart, each smaller than min_cluster_points. The
+  // merged cluster needs min_cluster_points. Fewer than this is speckle. At most min_cluster_points.
+  int min_fragment_points = 8;
   int max_cluster_points = 5000;
   float min_height = 1.3f, max_height = 2.3f;  // person height over the floor (m)
   float min_width = 0.1f, max_width = 8.0f;    // cluster width across the view (m)

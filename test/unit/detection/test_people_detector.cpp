@@ -396,6 +396,33 @@ TEST(RenderedScene, ClustersWhoseLegsANearerPersonHidesAreCandidates)
   EXPECT_TRUE(hasCandidateNear(people, 0.0f, 3.55f, 0.15f));
 }
 
+TEST(RenderedScene, AFarPersonInPiecesADepthStepApartIsOneCandidate)
+{
+  // At 6.5 m the Kinect's depth comes in steps of about 0.13 m: the legs can land a step or two
+  // behind the body, too far to join its cluster and too few points to be one. The body alone
+  // floats (no legs, the floor in front in view); with its legs merged on the floor it stands.
+  RenderedPerson body{0.0f, 6.5f, 1.75f};
+  body.bottom = 0.65f;
+  const RenderedPanel legs{-0.08f, 0.08f, 6.5f + 0.1f, 0.45f};  // the lower legs
+  const Cloud cloud = renderScene({body}, 1.3f, {legs});
+  DetectionReport report;
+  const auto people = candidatesIn(cloud, &report);
+  EXPECT_EQ(report.clusters, 1);  // the legs are a piece, not a cluster
+  EXPECT_EQ(report.floating, 0);
+  ASSERT_EQ(people.size(), 1u);
+  EXPECT_TRUE(hasCandidateNear(people, 0.0f, 6.5f, 0.15f));
+  EXPECT_TRUE(people[0].fully_visible);  // feet on the floor
+  // Without the pieces (PCL's rule: clusters under min_cluster_points dropped first) it floats.
+  PeopleDetectorParams pcl_rule;
+  pcl_rule.keep_rejected = true;
+  pcl_rule.min_fragment_points = pcl_rule.min_cluster_points;
+  DetectionReport pcl_report;
+  EXPECT_TRUE(PeopleDetector(pcl_rule)
+                  .detectOrganized(cloud, CameraIntrinsics(), kRenderedFloor, VoxelFilterParams(), nullptr, &pcl_report)
+                  .empty());
+  EXPECT_EQ(pcl_report.floating, 1);
+}
+
 // The occlusion-aware score (occlusion_aware_hog) changes only candidates whose lower part is
 // hidden by something nearer: a person behind a low wall is rescored, a panel standing alone (a
 // cabinet) and a person in plain view keep their plain score.
