@@ -38,5 +38,8 @@ reject_floating: true        # drop clusters with no legs while the floor in fro
                              # nothing nearer hides where their legs would be (coats on a rack, not a person)
 occlusion_aware_hog: true    # a candidate whose lower part something nearer hides (a cabinet, a table)
                              # is scored on the HOG blocks that show it
+border_aware_hog: true       # a candidate whose HOG window the image's left or right border cuts is also
+                             # scored on the blocks inside the image (those outside as neutral), and the
+                             # better score counts
 detect_truncated: true       # clusters cut by the image's top border (people closer than ~2 m, head out
                              # of view) become truncated detections when their trunk's shape says person

@@ -532,6 +532,34 @@ int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& p
   return lower_part.y;
 }
 
+// The score of a window the (upright) image's left or right border cuts, on its HOG blocks inside
+// the image, those outside counting as the classifier's threshold (neutral): outside, the window
+// shows the padding (black for PCL, the edge repeated for OpenCV), not the person. `upright`: the
+// window in the upright image, `in_image` the same in `bgr`. Nothing when the window lies inside
+// the image or (nearly) all outside it.
+std::optional<double> scoreInsideImage(const HogClassifier& classifier, const cv::Mat& bgr, const ImageBox& upright,
+                                       const ImageBox& in_image, ImageRotation rotation)
+{
+  if (upright.empty())
+    return std::nullopt;
+  const int image_width = rotation == ImageRotation::kNone ? bgr.cols : bgr.rows;
+  const int width = classifier.windowWidth();
+  const auto windowColumns = [&](int image_columns)
+  { return int(std::ceil(float(image_columns) * float(width) / float(upright.width))); };
+  const int left = upright.x < 0 ? windowColumns(-upright.x) : 0;
+  const int right =
+      upright.x + upright.width > image_width ? windowColumns(upright.x + upright.width - image_width) : 0;
+  if ((left == 0 && right == 0) || left + right >= width)
+    return std::nullopt;
+  cv::Mat outside = cv::Mat::zeros(classifier.windowHeight(), width, CV_8U);
+  if (left > 0)
+    outside.colRange(0, left).setTo(255);
+  if (right > 0)
+    outside.colRange(width - right, width).setTo(255);
+  const double neutral = classifier.usesPclSvm() ? kDefaultPclSvmThreshold : kDefaultOpenCvHogThreshold;
+  return classifier.scoreVisibleBlocks(classifier.prepareWindow(bgr, in_image, rotation), outside, neutral);
+}
+
 // A head-based candidate HOG accepts, as a detection; nothing when HOG refuses it or it does not
 // project into the image.
 std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::vector<FloorPoint>& points,
@@ -566,6 +594,13 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
                                                                 : kDefaultOpenCvHogThreshold - kOpenCvHogEvidenceScale);
     }
   }
+  // Either reading may be the fairer one (a block partly outside still shows some of the person),
+  // so the better counts.
+  if (params.border_aware_hog)
+    if (const std::optional<double> inside = scoreInsideImage(
+            classifier, bgr, classifier.uprightWindow(bgr.size(), top_px, bottom_px, centre_px, rotation),
+            window_in_image, rotation))
+      confidence = std::max(confidence, *inside);
   if (!params.keep_rejected && !(confidence > params.confidence_threshold))
     return std::nullopt;
   bool box_inside = false;

@@ -177,6 +177,9 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
         param<P>("occlusion_aware_hog", &P::occlusion_aware_hog, 0, 0, kStartup,
                  "a candidate whose lower part something nearer hides (a cabinet, a table) is scored on "
                  "the HOG blocks that show it"),
+        param<P>("border_aware_hog", &P::border_aware_hog, 0, 0, kStartup,
+                 "a candidate whose HOG window the image's left or right border cuts is also scored on the "
+                 "blocks inside the image (those outside as neutral), and the better score counts"),
         param<P>("detect_truncated", &P::detect_truncated, 0, 0, kStartup,
                  "people whose head is above the image (close range): a depth-shape check of the trunk "
                  "instead of HOG (truncated_person_check.h)"),

@@ -81,6 +81,10 @@ struct PeopleDetectorParams
   // Score a candidate whose lower part something nearer hides (a cabinet, a table; not a person
   // or pole standing across it) on the HOG blocks that show it (HogClassifier::scoreVisibleBlocks).
   bool occlusion_aware_hog = true;
+  // Also score a candidate whose HOG window the image's left or right border cuts on the blocks
+  // inside the image (those outside as neutral), and keep the better score: outside the image the
+  // window shows padding, which costs a person entering or leaving the view its score.
+  bool border_aware_hog = true;
   bool keep_rejected = false;  // also return candidates below the confidence threshold
 };
 

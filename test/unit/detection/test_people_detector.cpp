@@ -96,6 +96,54 @@ TEST_F(FivePeople, OpenCvDefaultClassifierFindsExactlyTheFivePeople)
   EXPECT_TRUE(sameCentres(people, kFivePeople, 0.15f));
 }
 
+// Two of the five stand where the HOG window crosses the image's border (the left one, and the
+// right one at 1.9 m): scored on the blocks in view as well, they score higher with both
+// classifiers; the other candidates, whose windows lie inside the image (among them the two that
+// are no people), score as before.
+TEST_F(FivePeople, PeopleTheImageBorderCutsAreAlsoScoredOnTheBlocksInView)
+{
+  for (const bool svm : {false, true})
+  {
+    if (svm)
+      REQUIRE_FILE(kSvmFile);
+    PeopleDetectorParams params;
+    params.keep_rejected = true;
+    if (svm)
+    {
+      params.svm_file = kSvmFile;
+      params.confidence_threshold = kDefaultPclSvmThreshold;
+    }
+    PeopleDetectorParams padded = params;
+    padded.border_aware_hog = false;
+    const auto ours =
+        PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
+    const auto before =
+        PeopleDetector(padded).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
+    ASSERT_EQ(ours.size(), before.size());
+    int raised = 0, same = 0;
+    for (const auto& d : ours)
+      for (const auto& b : before)
+      {
+        if ((d.centroid - b.centroid).norm() > 1e-4f)
+          continue;
+        const bool at_border =
+            (d.centroid - kFivePeople[0]).norm() < 0.15f || (d.centroid - kFivePeople[4]).norm() < 0.15f;
+        if (at_border)
+        {
+          EXPECT_GT(d.confidence, b.confidence + 0.3f) << (svm ? "svm" : "opencv") << " at " << d.centroid.transpose();
+          ++raised;
+        }
+        else
+        {
+          EXPECT_FLOAT_EQ(d.confidence, b.confidence) << (svm ? "svm" : "opencv") << " at " << d.centroid.transpose();
+          ++same;
+        }
+      }
+    EXPECT_EQ(raised, 2) << (svm ? "svm" : "opencv");
+    EXPECT_EQ(same, 5) << (svm ? "svm" : "opencv");  // three people and the two other candidates
+  }
+}
+
 TEST_F(FivePeople, DefaultThresholdSeparatesPeopleFromTheOtherCandidatesWithMargin)
 {
   PeopleDetectorParams params;
