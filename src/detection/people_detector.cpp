@@ -534,9 +534,9 @@ int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& p
 
 // The score of a window the (upright) image's left or right border cuts, on its HOG blocks inside
 // the image, those outside counting as the classifier's threshold (neutral): outside, the window
-// shows the padding (black for PCL, the edge repeated for OpenCV), not the person. `upright`: the
-// window in the upright image, `in_image` the same in `bgr`. Nothing when the window lies inside
-// the image or (nearly) all outside it.
+// holds what the camera did not see (the visible side mirrored, or padding; prepareWindow).
+// `upright`: the window in the upright image, `in_image` the same in `bgr`. Nothing when the
+// window lies inside the image or (nearly) all outside it.
 std::optional<double> scoreInsideImage(const HogClassifier& classifier, const cv::Mat& bgr, const ImageBox& upright,
                                        const ImageBox& in_image, ImageRotation rotation)
 {
@@ -594,8 +594,8 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
                                                                 : kDefaultOpenCvHogThreshold - kOpenCvHogEvidenceScale);
     }
   }
-  // Either reading may be the fairer one (a block partly outside still shows some of the person),
-  // so the better counts.
+  // Either reading may be the fairer one (the mirror fits a person seen from the front, not one
+  // walking side-on; a block partly outside still shows some of the person), so the better counts.
   if (params.border_aware_hog)
     if (const std::optional<double> inside = scoreInsideImage(
             classifier, bgr, classifier.uprightWindow(bgr.size(), top_px, bottom_px, centre_px, rotation),

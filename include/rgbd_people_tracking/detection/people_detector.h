@@ -83,7 +83,8 @@ struct PeopleDetectorParams
   bool occlusion_aware_hog = true;
   // Also score a candidate whose HOG window the image's left or right border cuts on the blocks
   // inside the image (those outside as neutral), and keep the better score: outside the image the
-  // window shows padding, which costs a person entering or leaving the view its score.
+  // window holds the visible side mirrored or padding, which costs a person entering or leaving the
+  // view its score when they are not left-right symmetric (walking side-on).
   bool border_aware_hog = true;
   bool keep_rejected = false;  // also return candidates below the confidence threshold
 };
