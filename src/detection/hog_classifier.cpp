@@ -476,10 +476,16 @@ double HogClassifier::scoreWindow(const cv::Mat& prepared) const
   return s;
 }
 
-double HogClassifier::scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat& hidden, double hidden_score) const
+double HogClassifier::scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat& hidden, double hidden_score,
+                                         double* whole) const
 {
   if (hidden.empty() || cv::countNonZero(hidden) == 0)
-    return scoreWindow(prepared);
+  {
+    const double s = scoreWindow(prepared);
+    if (whole)
+      *whole = s;
+    return s;
+  }
   // Each descriptor value's block (its term of the linear score) and the window pixels that block
   // describes. OpenCV: 16x16 blocks at an 8-pixel stride, column by column (index = row + rows *
   // column), 36 values each. PCL: 8x8 cells without the border ring, each of the 36 channels a
@@ -522,13 +528,16 @@ double HogClassifier::scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat&
   for (std::size_t i = 0; i < descriptor.size() && i < weights.size(); ++i)
     terms[std::size_t(block_of(i))] += double(descriptor[i]) * weights[i];
   const double hidden_term = (hidden_score - bias) / blocks;
-  double score = bias;
+  double score = bias, all = bias;
   for (int b = 0; b < blocks; ++b)
   {
     const cv::Rect pixels = pixels_of(b) & cv::Rect(0, 0, hidden.cols, hidden.rows);
     const bool is_hidden = 4 * cv::countNonZero(hidden(pixels)) >= pixels.area();
     score += is_hidden ? hidden_term : terms[std::size_t(b)];
+    all += terms[std::size_t(b)];
   }
+  if (whole)
+    *whole = all;
   return score;
 }
 

@@ -532,17 +532,11 @@ int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& p
   return lower_part.y;
 }
 
-// The score of a window the (upright) image's left or right border cuts, on its HOG blocks inside
-// the image, those outside counting as the classifier's threshold (neutral): outside, the window
-// holds what the camera did not see (the visible side mirrored, or padding; prepareWindow).
-// `upright`: the window in the upright image, `in_image` the same in `bgr`. Nothing when the
-// window lies inside the image or (nearly) all outside it.
-std::optional<double> scoreInsideImage(const HogClassifier& classifier, const cv::Mat& bgr, const ImageBox& upright,
-                                       const ImageBox& in_image, ImageRotation rotation)
+// Where a window the (upright) image's left or right border cuts lies outside the image: non-zero
+// columns of a windowWidth() x windowHeight() mask. Empty when the window lies inside the image or
+// (nearly) all outside it.
+cv::Mat outsideImage(const HogClassifier& classifier, const ImageBox& upright, int image_width)
 {
-  if (upright.empty())
-    return std::nullopt;
-  const int image_width = rotation == ImageRotation::kNone ? bgr.cols : bgr.rows;
   const int width = classifier.windowWidth();
   const auto windowColumns = [&](int image_columns)
   { return int(std::ceil(float(image_columns) * float(width) / float(upright.width))); };
@@ -550,14 +544,13 @@ std::optional<double> scoreInsideImage(const HogClassifier& classifier, const cv
   const int right =
       upright.x + upright.width > image_width ? windowColumns(upright.x + upright.width - image_width) : 0;
   if ((left == 0 && right == 0) || left + right >= width)
-    return std::nullopt;
+    return cv::Mat();
   cv::Mat outside = cv::Mat::zeros(classifier.windowHeight(), width, CV_8U);
   if (left > 0)
     outside.colRange(0, left).setTo(255);
   if (right > 0)
     outside.colRange(width - right, width).setTo(255);
-  const double neutral = classifier.usesPclSvm() ? kDefaultPclSvmThreshold : kDefaultOpenCvHogThreshold;
-  return classifier.scoreVisibleBlocks(classifier.prepareWindow(bgr, in_image, rotation), outside, neutral);
+  return outside;
 }
 
 // A head-based candidate HOG accepts, as a detection; nothing when HOG refuses it or it does not
@@ -571,36 +564,49 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
   if (!project(intrinsics, c.top, top_px) || !project(intrinsics, c.bottom, bottom_px) ||
       !project(intrinsics, c.centre, centre_px))
     return std::nullopt;
-  ImageBox window_in_image;
-  double confidence = classifier.score(bgr, top_px, bottom_px, centre_px, rotation, &window_in_image);
+  const ImageBox window = classifier.uprightWindow(bgr.size(), top_px, bottom_px, centre_px, rotation);
+  if (window.empty())
+    return std::nullopt;
+  const ImageBox window_in_image = unrotateBox(window, rotation, bgr.cols, bgr.rows);
+  const cv::Mat prepared = classifier.prepareWindow(bgr, window_in_image, rotation);
+  // Standing behind something nearer that hides its lower part: those blocks describe the
+  // obstacle, so the visible upper body decides. Hidden blocks are not taken as neutral (the
+  // classifier's threshold) but as evidence against, as strong as a typical person's for (an
+  // all-hidden window scores at evidence -1): the upper part of a cabinet behind a box is about
+  // neutral to HOG (the legs are what it misses), a person's upper body is clearly for.
+  const int hidden_from =
+      params.occlusion_aware_hog ? hiddenFromWindowRow(c, points, window, intrinsics, rotation, classifier, params) : 0;
+  // A window the image's left or right border cuts holds what the camera did not see there (the
+  // visible side mirrored, or padding; prepareWindow): it is also scored with those blocks as
+  // neutral. Either reading may be the fairer one (the mirror fits a person seen from the front,
+  // not one walking side-on; a block partly outside still shows some of the person), so the better
+  // counts.
+  const cv::Mat outside = params.border_aware_hog
+                              ? outsideImage(classifier, window, rotation == ImageRotation::kNone ? bgr.cols : bgr.rows)
+                              : cv::Mat();
+  const double neutral = classifier.usesPclSvm() ? kDefaultPclSvmThreshold : kDefaultOpenCvHogThreshold;
+  double confidence = 0.0;
+  if (hidden_from > 0)
+  {
+    cv::Mat hidden = cv::Mat::zeros(classifier.windowHeight(), classifier.windowWidth(), CV_8U);
+    hidden.rowRange(hidden_from, hidden.rows).setTo(255);
+    confidence = classifier.scoreVisibleBlocks(
+        prepared, hidden, neutral - (classifier.usesPclSvm() ? kPclSvmEvidenceScale : kOpenCvHogEvidenceScale));
+    if (!outside.empty())
+      confidence = std::max(confidence, classifier.scoreVisibleBlocks(prepared, outside, neutral));
+  }
+  else if (!outside.empty())
+  {
+    double whole = 0.0;
+    const double inside = classifier.scoreVisibleBlocks(prepared, outside, neutral, &whole);
+    confidence = std::max(whole, inside);
+  }
+  else
+  {
+    confidence = classifier.scoreWindow(prepared);
+  }
   if (!std::isfinite(confidence))
     return std::nullopt;
-  if (params.occlusion_aware_hog)
-  {
-    // Standing behind something nearer that hides its lower part: those blocks describe the
-    // obstacle, so the visible upper body decides. Hidden blocks are not taken as neutral (the
-    // classifier's threshold) but as evidence against, as strong as a typical person's for (an
-    // all-hidden window scores at evidence -1): the upper part of a cabinet behind a box is about
-    // neutral to HOG (the legs are what it misses), a person's upper body is clearly for.
-    const ImageBox window = classifier.uprightWindow(bgr.size(), top_px, bottom_px, centre_px, rotation);
-    const int hidden_from = hiddenFromWindowRow(c, points, window, intrinsics, rotation, classifier, params);
-    if (hidden_from > 0)
-    {
-      cv::Mat hidden = cv::Mat::zeros(classifier.windowHeight(), classifier.windowWidth(), CV_8U);
-      hidden.rowRange(hidden_from, hidden.rows).setTo(255);
-      confidence =
-          classifier.scoreVisibleBlocks(classifier.prepareWindow(bgr, window_in_image, rotation), hidden,
-                                        classifier.usesPclSvm() ? kDefaultPclSvmThreshold - kPclSvmEvidenceScale
-                                                                : kDefaultOpenCvHogThreshold - kOpenCvHogEvidenceScale);
-    }
-  }
-  // Either reading may be the fairer one (the mirror fits a person seen from the front, not one
-  // walking side-on; a block partly outside still shows some of the person), so the better counts.
-  if (params.border_aware_hog)
-    if (const std::optional<double> inside = scoreInsideImage(
-            classifier, bgr, classifier.uprightWindow(bgr.size(), top_px, bottom_px, centre_px, rotation),
-            window_in_image, rotation))
-      confidence = std::max(confidence, *inside);
   if (!params.keep_rejected && !(confidence > params.confidence_threshold))
     return std::nullopt;
   bool box_inside = false;

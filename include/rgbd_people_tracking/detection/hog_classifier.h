@@ -79,8 +79,10 @@ public:
   // quarter of its pixels or more) shows the obstacle, or its edge, rather than the person, so its
   // term is replaced by its share of `hidden_score` ((hidden_score - bias) / number of blocks), the
   // score given to a window with every block hidden. The visible blocks then decide how far the
-  // score moves from there. Nothing hidden: scoreWindow(prepared).
-  double scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat& hidden, double hidden_score) const;
+  // score moves from there. Nothing hidden: scoreWindow(prepared). `whole` (optional) gets the
+  // score with nothing hidden, from the same descriptor (scoreWindow's within rounding).
+  double scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat& hidden, double hidden_score,
+                            double* whole = nullptr) const;
 
 private:
   double scorePclWindow(const cv::Mat& prepared) const;
