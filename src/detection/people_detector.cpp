@@ -584,14 +584,13 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
   const cv::Mat outside = params.border_aware_hog
                               ? outsideImage(classifier, window, rotation == ImageRotation::kNone ? bgr.cols : bgr.rows)
                               : cv::Mat();
-  const double neutral = classifier.usesPclSvm() ? kDefaultPclSvmThreshold : kDefaultOpenCvHogThreshold;
+  const double neutral = scoreAtEvidence(0.0, classifier.usesPclSvm());
   double confidence = 0.0;
   if (hidden_from > 0)
   {
     cv::Mat hidden = cv::Mat::zeros(classifier.windowHeight(), classifier.windowWidth(), CV_8U);
     hidden.rowRange(hidden_from, hidden.rows).setTo(255);
-    confidence = classifier.scoreVisibleBlocks(
-        prepared, hidden, neutral - (classifier.usesPclSvm() ? kPclSvmEvidenceScale : kOpenCvHogEvidenceScale));
+    confidence = classifier.scoreVisibleBlocks(prepared, hidden, scoreAtEvidence(-1.0, classifier.usesPclSvm()));
     if (!outside.empty())
       confidence = std::max(confidence, classifier.scoreVisibleBlocks(prepared, outside, neutral));
   }

@@ -33,6 +33,12 @@ inline float personEvidence(double confidence, bool pcl_svm)
   return pcl_svm ? float((confidence - kDefaultPclSvmThreshold) / kPclSvmEvidenceScale)
                  : float((confidence - kDefaultOpenCvHogThreshold) / kOpenCvHogEvidenceScale);
 }
+// The classifier score at which personEvidence() gives `evidence`: 0 is the reference threshold.
+inline double scoreAtEvidence(double evidence, bool pcl_svm)
+{
+  return pcl_svm ? kDefaultPclSvmThreshold + evidence * kPclSvmEvidenceScale
+                 : kDefaultOpenCvHogThreshold + evidence * kOpenCvHogEvidenceScale;
+}
 // Width of a person's image box over its height (arms and gait included), when the person's
 // points do not show it (partly hidden or cut by the image edge): narrower than a person seen whole
 // (below), because a cluster that only looks narrow may be a person seen side-on.
