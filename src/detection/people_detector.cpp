@@ -31,9 +31,6 @@ constexpr float kPi = 3.14159265358979f;
 // legs' place is in view.
 constexpr float kStripNear = 0.2f, kStripFar = 0.6f, kStripHalfWidth = 0.15f;
 constexpr int kSeenFloorPoints = 4;
-// Legs: points below kLegsTop over the floor spanning at least kMinLegsWidth across the view (one
-// leg is 0.12 m or more; a coat rack's pole 0.02 to 0.04 m as its voxels fall).
-constexpr float kLegsTop = 0.6f, kMinLegsWidth = 0.1f;
 constexpr float kMinSensorHeight = 0.05f;  // a "floor" through the sensor is no floor
 
 bool isBlack(const cv::Mat& bgr)
@@ -84,15 +81,7 @@ bool showsLegs(const PersonCluster& cluster, const std::vector<FloorPoint>& poin
   if (!(distance > 0.0f))
     return true;
   const Eigen::Vector2f across(-cluster.floor_position.y() / distance, cluster.floor_position.x() / distance);
-  float leg_min = std::numeric_limits<float>::max(), leg_max = std::numeric_limits<float>::lowest();
-  for (int i : cluster.indices)
-    if (points[i].height <= kLegsTop)
-    {
-      const float x = across.dot(points[i].floor);
-      leg_min = std::min(leg_min, x);
-      leg_max = std::max(leg_max, x);
-    }
-  return leg_max - leg_min >= kMinLegsWidth;
+  return legsWidthAcross(points, cluster.indices, across) >= kMinLegsWidth;
 }
 
 // True when the floor just in front of a cluster's foot point is in view (floor voxels seen in the

@@ -197,6 +197,10 @@ TruncatedPersonVerdict judge(const std::vector<FloorPoint>& points, const std::v
     return reject("neither on the floor nor running out of the image's bottom");
 
   const SightAxes axes(points, indices);
+  // What stands on the floor in view shows its legs there: a coat hanging on a rack is as wide and
+  // as round as a trunk, and the rack's pole reaches the floor, but a pole is no pair of legs.
+  if (t.lowest <= params.max_feet_height && legsWidthAcross(points, indices, axes.across) < kMinLegsWidth)
+    return reject("on the floor on a pole, not on legs (a coat rack)");
   const float band_bottom = std::max(kTrunkBottom, t.lowest);
   const int slices = std::max(1, int(std::ceil((t.top_height - band_bottom) / kSliceHeight)));
   std::vector<float> slice_lo(slices, std::numeric_limits<float>::max());
@@ -273,6 +277,20 @@ TruncatedPersonVerdict judge(const std::vector<FloorPoint>& points, const std::v
   return v;
 }
 }  // namespace
+
+float legsWidthAcross(const std::vector<FloorPoint>& points, const std::vector<int>& indices,
+                      const Eigen::Vector2f& across)
+{
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  for (int i : indices)
+    if (points[i].height <= kLegsTop)
+    {
+      const float x = across.dot(points[i].floor);
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  return hi >= lo ? hi - lo : 0.0f;
+}
 
 bool touchesTopBorder(const std::vector<FloorPoint>& points, const std::vector<int>& indices,
                       const CameraIntrinsics& intrinsics, const TruncatedPersonParams& params)

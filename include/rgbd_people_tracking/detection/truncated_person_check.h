@@ -15,6 +15,14 @@
 namespace rgbd_people_tracking
 {
 constexpr float kHeadHeight = 0.22f;  // m, crown to chin
+// Legs: points below kLegsTop over the floor spanning at least kMinLegsWidth across the view (one
+// leg is 0.12 m or more; a coat rack's pole 0.02 to 0.04 m as its voxels fall).
+constexpr float kLegsTop = 0.6f, kMinLegsWidth = 0.1f;
+
+// How far the points of `indices` below kLegsTop spread along `across` (a unit floor direction
+// across the line of sight); 0 without such points.
+float legsWidthAcross(const std::vector<FloorPoint>& points, const std::vector<int>& indices,
+                      const Eigen::Vector2f& across);
 
 struct TruncatedPersonParams
 {

@@ -72,6 +72,16 @@ struct CloseScene
     primitives.push_back(p);
   }
 
+  // A coat rack as the scenario renderer builds one (harness/scene.py): a pole of radius 0.022 m
+  // to 1.78 m, a coat 0.42 m wide and 0.16 m thick hanging 0.17 m from it at `angle` (0: in
+  // front of it, facing the camera; pi / 2: beside it, side-on) from 1.68 m down to `coat_bottom`.
+  void addCoatRack(float x, float z, float angle = 0.0f, float coat_bottom = 0.7f)
+  {
+    addPole(x, z, 0.022f, 1.78f);
+    primitives.push_back({ClosePrimitive::kEllipticCylinder, x + 0.17f * std::sin(angle), z - 0.17f * std::cos(angle),
+                          0.21f, 0.08f, angle, coat_bottom, 1.68f, 90, 40, 35});
+  }
+
   // An upright box standing on the floor (or from `bottom` up), centred at (x, z).
   void addBox(float x, float z, float width, float depth, float height, float yaw = 0.0f, float bottom = 0.0f)
   {

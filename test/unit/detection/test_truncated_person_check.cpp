@@ -119,6 +119,29 @@ TEST(TruncatedPerson, AThinPoleIsNotAPerson)
       }
 }
 
+// A coat on a rack cut by the top border is as wide and as round as a trunk, and the rack's pole
+// reaches the floor: only the legs tell them apart. Generated tuning scene 1034: a robot driving
+// towards a coat rack 4 m ahead, its top above the view, kept a confirmed track on it for 4 s.
+TEST(TruncatedPerson, ACoatOnARackIsNotAPerson)
+{
+  int cut = 0;
+  for (float pitch : kPitches)
+    for (float z : {1.4f, 1.8f, 2.4f, 3.0f, 3.6f})
+      for (float angle : {0.0f, 0.8f, 1.5708f, 2.4f})
+        for (float coat_bottom : {0.65f, 0.8f})
+        {
+          if (test::visibleTop(z, kCameraHeight, pitch) > 1.7f)
+            continue;  // the rack is seen whole
+          ++cut;
+          CloseScene scene;
+          scene.addCoatRack(0.1f, z, angle, coat_bottom);
+          const std::vector<PersonDetection> people = detectIn(scene, pitch);
+          EXPECT_TRUE(people.empty()) << "coat rack at " << z << " m, coat at " << angle << " rad down to "
+                                      << coat_bottom << " m, pitch " << pitch << ": " << describe(people);
+        }
+  EXPECT_GE(cut, 6);
+}
+
 TEST(TruncatedPerson, TwoPeopleSideBySideAreTwoDetections)
 {
   for (float z : {1.0f, 1.5f})
