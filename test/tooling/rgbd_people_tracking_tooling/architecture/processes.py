@@ -38,6 +38,10 @@ def ros_environment(master_uri, ros_ip, ros_home, base=None):
     env['ROS_HOME'] = str(ros_home)
     env['ROS_LOG_DIR'] = str(Path(ros_home) / 'log')
     env['PYTHONUNBUFFERED'] = '1'
+    # C++ nodes print INFO to stdout, which into a log file is block-buffered: a process that dies
+    # at shutdown (a nodelet manager once exited with SIGSEGV after SIGINT) would take its INFO lines
+    # with it, and tests read them from the log. Line by line, they are there as they are printed.
+    env['ROSCONSOLE_STDOUT_LINE_BUFFERED'] = '1'
     path = env.get('PATH', '').split(os.pathsep)
     in_venv = sys.prefix != sys.base_prefix  # the project's venv sees Debian's ROS modules too
     front = ([os.path.join(sys.prefix, 'bin')] if in_venv else []) + ['/usr/bin']
