@@ -16,6 +16,10 @@ from rgbd_people_tracking_tooling.architecture.virtual_hosts import HUB, Virtual
 from rgbd_people_tracking_tooling.harness import mot_files
 
 MAX_MOTA_GAP = 0.05
+# Each sensor host's frames must get through, not all of them: the run is 3 s long, and one stall of
+# the machine (in a CI run all three cameras lost 0.2-0.4 s of frames at the same moment, 0.8 s into
+# the play) costs 10-15 % of them. Frame rates and drops are the architecture benchmark's figures.
+MIN_FRAMES_THROUGH = 0.75
 # Registered depth images in (depth_image_voxel_filter), as a robot with three VGA sensors would run:
 # XYZRGB clouds are 9.8 MB per frame, 880 MB/s for three sensors, and pushing them through the virtual
 # network on a 2-core machine made the first second drop 10 % of a camera's frames, on one host as on
@@ -57,8 +61,9 @@ def test_modules_on_three_hosts_track_like_one_host(tmp_path):
     for result in (single, spread):
         for camera, frames in frames_per_camera.items():
             got = result.run.detection_frames(f'{camera}_rgb_optical_frame')
-            assert got >= 0.9 * frames, f'{result.output_bag}: {got} of {frames} {camera} frames detected'
-        assert len(result.run.tracks) >= 0.9 * sum(frames_per_camera.values()), 'tracker output frames'
+            assert got >= MIN_FRAMES_THROUGH * frames, \
+                f'{result.output_bag}: {got} of {frames} {camera} frames detected'
+        assert len(result.run.tracks) >= MIN_FRAMES_THROUGH * sum(frames_per_camera.values()), 'tracker output frames'
     one, three = evaluate_tracking(scenario, single.output_bag), evaluate_tracking(scenario, spread.output_bag)
     scores = (f'one host: MOTA {one.mota:.3f} MOTP {one.motp:.3f} IDSW {one.num_switches}; '
               f'three hosts: MOTA {three.mota:.3f} MOTP {three.motp:.3f} IDSW {three.num_switches}')
