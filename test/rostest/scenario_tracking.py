@@ -60,7 +60,10 @@ class ScenarioTracking(unittest.TestCase):
             wait_for_graph(subscribed_by=[('/tracker/results', '/record_tracks_under_test')])
             time.sleep(0.5)  # its connection to the tracker
             rate = str(rospy.get_param('~rate', 0.5))
-            subprocess.run(['rosbag', 'play', '--clock', '--quiet', '--rate', rate, str(self.scenario.bag)], check=True)
+            # --delay: the graph's subscribers connect to the player's topics before the first frame (with
+            # rosbag's 0.2 s a CI run lost the first RGB image, and with it the frame every row is compared from).
+            subprocess.run(['rosbag', 'play', '--clock', '--quiet', '--delay', '1.0', '--rate', rate,
+                            str(self.scenario.bag)], check=True)
             time.sleep(2.0)  # the last frames leave the pipeline
             recorder.send_signal(signal.SIGINT)
             self.assertEqual(recorder.wait(timeout=30), 0, 'record_tracks exit status')
