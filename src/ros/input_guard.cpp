@@ -4,7 +4,6 @@
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <pcl_conversions/pcl_conversions.h>
-#include <ros/subscription_callback_helper.h>
 #include <sensor_msgs/image_encodings.h>
 
 namespace rgbd_people_tracking
@@ -229,18 +228,25 @@ using CloudEvent = ros::MessageEvent<const Cloud>;
 
 // Called only for serialized messages: roscpp hands a same-process publisher's shared pointer of
 // the same type (pcl::PointCloud<PointXYZRGB>) to the callback without deserializing it.
+// It refers to the guard without owning it. roscpp's subscription (which holds this helper) can
+// outlive the stage: a nodelet unloaded while the manager shuts down keeps its subscription until
+// ros::shutdown() clears them all (TopicManager::unsubscribe does nothing once shutdown began). A
+// guard owned here would be destroyed then, and its diagnostics timer with it, which removes its
+// callbacks from the unloaded nodelet's callback queue, already deleted: the manager died of
+// SIGSEGV at shutdown (core dump in a fakenect graph test, 1 run in about 20).
 class CheckedCloudHelper : public ros::SubscriptionCallbackHelperT<const CloudEvent&>
 {
 public:
-  CheckedCloudHelper(const Callback& callback, std::shared_ptr<InputGuard> guard, std::string topic)
-      : ros::SubscriptionCallbackHelperT<const CloudEvent&>(callback),
-        guard_(std::move(guard)),
-        topic_(std::move(topic))
+  CheckedCloudHelper(const Callback& callback, const std::shared_ptr<InputGuard>& guard, std::string topic)
+      : ros::SubscriptionCallbackHelperT<const CloudEvent&>(callback), guard_(guard), topic_(std::move(topic))
   {
   }
 
   ros::VoidConstPtr deserialize(const ros::SubscriptionCallbackHelperDeserializeParams& params) override
   {
+    const std::shared_ptr<InputGuard> guard = guard_.lock();
+    if (!guard)
+      return ros::VoidConstPtr();  // the stage is gone: nobody to deliver to
     const std::string sender = params.connection_header ? senderOf(*params.connection_header) : "unknown sender";
     sensor_msgs::PointCloud2 message;
     try
@@ -250,10 +256,10 @@ public:
     }
     catch (const std::exception& e)
     {
-      guard_->refuse(topic_, sender, InputProblem{"cloud truncated message", e.what()});
+      guard->refuse(topic_, sender, InputProblem{"cloud truncated message", e.what()});
       return ros::VoidConstPtr();
     }
-    if (!guard_->accept(message, topic_, sender))
+    if (!guard->accept(message, topic_, sender))
       return ros::VoidConstPtr();  // roscpp drops a message whose deserialization gives nothing
     boost::shared_ptr<Cloud> cloud(new Cloud);
     pcl::fromROSMsg(message, *cloud);
@@ -261,10 +267,17 @@ public:
   }
 
 private:
-  std::shared_ptr<InputGuard> guard_;
+  std::weak_ptr<InputGuard> guard_;
   std::string topic_;
 };
 }  // namespace
+
+ros::SubscriptionCallbackHelperPtr checkedCloudHelper(const std::function<void(const CloudEvent&)>& callback,
+                                                      const std::shared_ptr<InputGuard>& guard,
+                                                      const std::string& topic)
+{
+  return boost::make_shared<CheckedCloudHelper>(callback, guard, topic);
+}
 
 ros::Subscriber subscribeCheckedCloud(ros::NodeHandle& nh, const std::string& topic, uint32_t queue_size,
                                       const std::function<void(const CloudEvent&)>& callback,
@@ -275,7 +288,7 @@ ros::Subscriber subscribeCheckedCloud(ros::NodeHandle& nh, const std::string& to
   options.queue_size = queue_size;
   options.md5sum = ros::message_traits::md5sum<Cloud>();
   options.datatype = ros::message_traits::datatype<Cloud>();
-  options.helper = boost::make_shared<CheckedCloudHelper>(callback, guard, options.topic);
+  options.helper = checkedCloudHelper(callback, guard, options.topic);
   return nh.subscribe(options);
 }
 }  // namespace rgbd_people_tracking

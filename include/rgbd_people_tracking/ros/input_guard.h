@@ -12,6 +12,7 @@
 #include <mutex>
 #include <memory>
 #include <ros/ros.h>
+#include <ros/subscription_callback_helper.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -93,6 +94,13 @@ private:
 
 // An InputGuard named after the private namespace, with ~max_points, ~max_image_pixels and ~input_timeout.
 std::shared_ptr<InputGuard> loadInputGuard(const ros::NodeHandle& private_nh);
+
+// The subscription's deserializer: checks with `guard` while it exists (it does not own it: the
+// subscription may outlive the stage at shutdown), gives nothing for a refused message or once the
+// guard is gone.
+ros::SubscriptionCallbackHelperPtr checkedCloudHelper(
+    const std::function<void(const ros::MessageEvent<const Cloud>&)>& callback,
+    const std::shared_ptr<InputGuard>& guard, const std::string& topic);
 
 // Subscribes `topic` as pcl::PointCloud: messages from a nodelet in the same manager arrive as the
 // publisher's shared pointer (no serialization, nothing to check), serialized ones are read as a
