@@ -213,7 +213,9 @@ TrackArray tracksAfterFrame(const std::vector<TrackOutput>& tracks, const Detect
     auto stillHidden = [&](const Track& t, const ImageBox& box)
     {
       const double z = depth(t);
-      return shown_before.count(t.id) && z <= kHiddenMaxDepth && hiddenBehind(box, z, seen);
+      const double seen_for = t.age - t.time_since_detection;  // from its start to its last detection
+      return shown_before.count(t.id) && seen_for >= predicted_box_timeout && z <= kHiddenMaxDepth &&
+             hiddenBehind(box, z, seen);
     };
     for (Track& t : out.tracks)
     {

@@ -61,9 +61,14 @@ ImageBox projectPersonBox(const Eigen::Vector2d& floor_position, double height,
 // chain is unbroken, though: the track had a box in every frame of that sensor since it was last
 // detected (BoxesShown). A person who walked out of the depth range or the image, with nobody in
 // front, loses the box after the timeout and does not get it back when someone later passes in
-// front of where they are predicted. Nor does a person predicted farther than kHiddenMaxDepth:
-// a Kinect's depth noise grows with the square of the distance (about 0.1 m at 8 m), so the
-// walking speed estimated there carries the box off the person within a second.
+// front of where they are predicted. Nor does a track seen (from its start to its last detection)
+// for less than predicted_box_timeout: it would be shown unseen for longer than it was ever seen,
+// and such a track is rarely a person who went behind someone. In the tuning scenes, of the boxes
+// this rule drew for tracks with no more than their confirming detections, none was a person (95
+// false positives: duplicate tracks in a crowd that people then walked in front of). Nor does a
+// person predicted farther than kHiddenMaxDepth: a Kinect's depth noise grows with the square of
+// the distance (about 0.1 m at 8 m), so the walking speed estimated there carries the box off the
+// person within a second.
 constexpr double kOccluderMinDepthGap = 0.3;  // m
 constexpr double kHiddenShare = 0.5;
 constexpr double kHiddenMaxDepth = 8.0;  // m, along the optical axis

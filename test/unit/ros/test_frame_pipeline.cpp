@@ -88,7 +88,8 @@ TEST(TracksFileRows, ConfirmedTracksWithABoxOnlyInTheEvaluatorsFormat)
 // before predicted_box_timeout ran out; one with nobody in front loses it after the timeout, and so
 // does one "behind" a person at the same depth (side by side: that one hides nothing). A person who
 // lost the box does not get it back when someone later passes in front of where they are predicted
-// (they may have walked out of range long ago).
+// (they may have walked out of range long ago). Nor does a track seen for less than the timeout
+// before it went unseen (a duplicate in a crowd, confirmed and then lost: not a person behind).
 TEST(TracksAfterFrame, APersonHiddenBehindASeenOneKeepsThePredictedBoxWhileHidden)
 {
   // Camera 1 m over the fixed frame's origin, looking along +x (optical: x right, y down, z forward).
@@ -115,7 +116,8 @@ TEST(TracksAfterFrame, APersonHiddenBehindASeenOneKeepsThePredictedBoxWhileHidde
   behind.state = TrackState::Occluded;
   behind.position = Eigen::Vector2d(5.0, 0.05);
   behind.has_box = false;
-  TrackOutput alone = behind, beside = behind, returning = behind, far = behind;
+  behind.age = 10.0;  // seen for seconds before it went behind `front`
+  TrackOutput alone = behind, beside = behind, returning = behind, far = behind, brief = behind;
   alone.id = 3;
   alone.position = Eigen::Vector2d(5.0, 2.0);
   beside.id = 4;
@@ -124,21 +126,26 @@ TEST(TracksAfterFrame, APersonHiddenBehindASeenOneKeepsThePredictedBoxWhileHidde
   returning.position = Eigen::Vector2d(5.0, 2.0);  // unseen and alone: it loses its box
   far.id = 7;
   far.position = Eigen::Vector2d(kHiddenMaxDepth + 1.0, 0.1);  // hidden, but beyond a trustworthy prediction
+  brief.id = 8;
+  brief.position = Eigen::Vector2d(5.0, -0.05);  // hidden like `behind`, but seen for 0.2 s only
 
   const double timeout = 0.6;
   BoxesShown shown;
   // Within the timeout every confirmed unseen track keeps its predicted box, hidden or not.
-  for (TrackOutput* t : {&behind, &alone, &beside, &returning, &far})
+  for (TrackOutput* t : {&behind, &alone, &beside, &returning, &far, &brief})
     t->time_since_detection = 0.3;
-  TrackArray out =
-      tracksAfterFrame({front, behind, alone, beside, returning, far}, frame, &sensor_from_fixed, timeout, &shown);
+  brief.age = 0.5;
+  TrackArray out = tracksAfterFrame({front, behind, alone, beside, returning, far, brief}, frame,
+                                    &sensor_from_fixed, timeout, &shown);
   for (const Track& t : out.tracks)
     EXPECT_TRUE(t.has_box) << "track " << t.id;
-  EXPECT_EQ(shown[frame.sensor_frame], (std::set<uint32_t>{1, 2, 3, 4, 5, 7}));
+  EXPECT_EQ(shown[frame.sensor_frame], (std::set<uint32_t>{1, 2, 3, 4, 5, 7, 8}));
 
-  for (TrackOutput* t : {&behind, &alone, &beside, &returning, &far})
+  for (TrackOutput* t : {&behind, &alone, &beside, &returning, &far, &brief})
     t->time_since_detection = 1.0;
-  out = tracksAfterFrame({front, behind, alone, beside, returning, far}, frame, &sensor_from_fixed, timeout, &shown);
+  brief.age = 1.2;
+  out = tracksAfterFrame({front, behind, alone, beside, returning, far, brief}, frame, &sensor_from_fixed, timeout,
+                         &shown);
   EXPECT_TRUE(out.tracks[0].has_box);
   EXPECT_FALSE(out.tracks[0].box_predicted);
   EXPECT_TRUE(out.tracks[1].has_box);
@@ -147,6 +154,7 @@ TEST(TracksAfterFrame, APersonHiddenBehindASeenOneKeepsThePredictedBoxWhileHidde
   EXPECT_FALSE(out.tracks[3].has_box);
   EXPECT_FALSE(out.tracks[4].has_box);
   EXPECT_FALSE(out.tracks[5].has_box);
+  EXPECT_FALSE(out.tracks[6].has_box);  // as hidden as `behind`, but seen for 0.2 s
 
   // Later someone stands in front of where `returning` is predicted: it stays without a box,
   // while `behind`, hidden all along, keeps its own.
