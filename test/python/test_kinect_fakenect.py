@@ -108,6 +108,9 @@ def test_fakenect_recording_through_the_graph_tracks_like_the_bag(tmp_path):
         time.sleep(1.0)  # the last frames leave the pipeline
         ros.stop_recorders()
     log = Path(graph.log_path).read_text(errors='replace')  # complete once the processes ended
+    # The manager once died of SIGSEGV at shutdown here (1 run in 6): a lingering subscription
+    # destroyed an unloaded nodelet's InputGuard (test_input_guard).
+    assert not ros.crashed_processes(), ros.crashed_processes()
     shutil.rmtree(recording)  # 90 MB
 
     infos = read_bag(tmp_path / 'live.bag', CAMERA_INFO)

@@ -10,6 +10,7 @@ hub), always torn down when the session closes.
         ros.stop_recorders()
 """
 import os
+import re
 import subprocess
 import sys
 import time
@@ -20,6 +21,9 @@ from .processes import ProcessGroup, free_port, ros_environment
 from .virtual_hosts import HUB
 
 PACKAGE = 'rgbd_people_tracking'
+# roslaunch's "process[NAME]: SIGINT killed with return value -11" and "process has died [pid N, exit code -11".
+_DIED = re.compile(r'(?:killed with return value|exit code) (-?\d+)')
+_CRASH_CODES = {-11, -6, -7, -4, -8}
 _SOURCE_DIR = Path(__file__).resolve().parents[2]  # test/tooling, so tools run inside namespaces import this package
 
 
@@ -175,6 +179,18 @@ class RosSession:
         for recorder, _ in self._recorders:
             recorder.stop(timeout=20.0)
         self.processes.close()
+
+    def crashed_processes(self):
+        """The lines of this session's roslaunch logs that say a node died of a crash signal (SIGSEGV,
+        SIGABRT, SIGBUS, SIGILL, SIGFPE), while running or when stopped: complete once the session is
+        closed. A crash at shutdown does not show in what a test records, only here."""
+        crashes = []
+        for log in sorted((self.work_dir / 'ros_home' / 'log').glob('*/roslaunch-*.log')):
+            for line in log.read_text(errors='replace').splitlines():
+                m = _DIED.search(line)
+                if m and int(m.group(1)) in _CRASH_CODES:
+                    crashes.append(line.strip())
+        return crashes
 
     def __enter__(self):
         return self
