@@ -24,6 +24,16 @@ constexpr int kMinReidentifySamples = 10;
 // m: a standing person's measured height varies by about a voxel (0.06 m) from frame to frame.
 constexpr double kSameHeight = 0.1;
 constexpr double kLog2 = 0.6931471805599453;
+// A track unseen is output where it was last seen, not carried on by its velocity, when its
+// positions at its detections over the last kStillWindow s (at least kMinStillSpan of them) moved
+// slower than kStillSpeed: a person standing. Slower than anyone walks (0.5-1.5 m/s), faster than
+// the noise of a standing person's filtered position over that time (up to about 0.2 m/s at 7-8 m,
+// where a Kinect's depth comes in 0.1-0.15 m steps). The filter's own velocity of a standing person
+// is noisier still (its steady-state sigma is 0.4 m/s at the default noises), and carried a hidden
+// standing person's box off them within a second or two.
+constexpr double kStillWindow = 0.5;   // s
+constexpr double kMinStillSpan = 0.3;  // s
+constexpr double kStillSpeed = 0.3;    // m/s
 
 // ln(2 sigmoid(x)): 0 at x = 0, -> ln 2 for large x, ~ x for very negative x.
 double logTwiceSigmoid(double x)
@@ -97,6 +107,8 @@ struct Tracker::Impl
     bool associated_in_last_frame = false;
     std::string sensor_frame;
     ImageBox box;
+    // (stamp, filtered position) at the detections of the last kStillWindow s.
+    std::deque<std::pair<double, Eigen::Vector2d>> recent_positions;
     // Per frame: the predicted measurement at the frame's stamp.
     UnscentedKalmanFilter::MeasurementPrediction prediction;
   };
@@ -641,6 +653,7 @@ struct Tracker::Impl
   void relocate(Track& track, const ValidDetection& v, double stamp, const std::string& sensor_frame)
   {
     startFilterAt(track, v.detection->position, stamp);
+    track.recent_positions.clear();  // where it was before is another place
     recordDetection(track, *v.detection, stamp, sensor_frame);
     ++statistics.tracks_reidentified;
   }
@@ -652,9 +665,28 @@ struct Tracker::Impl
     track.filter_time = stamp;
   }
 
+  static void recordPosition(Track& track, double stamp)
+  {
+    track.recent_positions.emplace_back(stamp, track.filter.position());
+    while (track.recent_positions.size() > 1 && track.recent_positions.front().first < stamp - kStillWindow)
+      track.recent_positions.pop_front();
+  }
+
+  // Standing, by its positions at its recent detections (kStillSpeed above).
+  static bool standing(const Track& track)
+  {
+    if (track.recent_positions.size() < 2)
+      return false;
+    const auto& [first_stamp, first] = track.recent_positions.front();
+    const auto& [last_stamp, last] = track.recent_positions.back();
+    const double span = last_stamp - first_stamp;
+    return span >= kMinStillSpan && (last - first).norm() < kStillSpeed * span;
+  }
+
   void recordDetection(Track& track, const TrackerDetection& d, double stamp, const std::string& sensor_frame)
   {
     track.last_detection_time = std::max(track.last_detection_time, stamp);
+    recordPosition(track, stamp);
     ++track.detections;
     recordEvidence(track, stamp, d.evidence);
     if (track.state == TrackState::New)
@@ -682,6 +714,7 @@ struct Tracker::Impl
     track.last_detection_time = stamp;
     track.detections = 1;
     track.frames_while_new = 1;
+    recordPosition(track, stamp);
     recordEvidence(track, stamp, d.evidence);
     recordWholeEvidence(track, d);
     track.height = d.height;
@@ -910,6 +943,11 @@ struct Tracker::Impl
       out.state = TrackState::Occluded;
     out.position = filter.position();
     out.velocity = filter.velocity();
+    if (unseen > 0.0 && standing(t))
+    {
+      out.position = t.recent_positions.back().second;
+      out.velocity = Eigen::Vector2d::Zero();
+    }
     out.covariance = filter.covariance();
     out.height = t.height;
     out.age = std::max(now - t.created, 0.0);

@@ -214,7 +214,10 @@ public:
                     double receive_time = std::numeric_limits<double>::quiet_NaN());
 
   // Current tracks, predicted to `stamp` (>= the last processed stamp), deleted ones excluded,
-  // sorted by id. State and times are evaluated at `stamp`.
+  // sorted by id. State and times are evaluated at `stamp`. An unseen track whose recent
+  // detections stood still (under 0.3 m/s over their last 0.5 s) is output where it was last
+  // seen, at zero velocity: a standing person hidden does not drift with the filter's velocity
+  // noise (tracker.cpp, kStillSpeed).
   std::vector<TrackOutput> tracks(double stamp) const;
   std::vector<TrackOutput> tracks() const;  // at the newest processed stamp
 

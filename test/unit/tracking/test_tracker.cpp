@@ -410,6 +410,31 @@ TEST(Tracker, OccludedForOneSecondKeepsItsIdAndIsOccludedMeanwhile)
   }
 }
 
+// Unseen, a standing person is output where they stood: with a far person's depth noise the
+// filter's velocity of someone standing is noise (here 0.11 m/s, which carried the track 0.18 m off
+// in 1.5 s before the rule). A walker unseen is still carried on at their velocity.
+TEST(Tracker, AHiddenStandingPersonStaysWhereTheyStoodAHiddenWalkerWalksOn)
+{
+  SimPerson standing;
+  standing.path = [](double) -> Eigen::Vector2d { return {7.0, 1.0}; };
+  standing.visible = [](double t) { return t < 3.0; };
+  SimPerson walking = walker({2.0, -2.0}, {0.0, 0.8});
+  walking.visible = standing.visible;
+  const std::vector<SimPerson> people = {standing, walking};
+  Tracker tracker;
+  runFrames(tracker, makeFrames(people, 3.0, 11, 0.06), people);
+  const double hidden_for = 1.5;
+  const std::vector<TrackOutput> tracks = tracker.tracks(3.0 + hidden_for);
+  ASSERT_EQ(tracks.size(), 2u);
+  const bool first_standing = (tracks[0].position - standing.path(0)).norm() < 1.0;
+  const TrackOutput& still = tracks[first_standing ? 0 : 1];
+  const TrackOutput& moving = tracks[first_standing ? 1 : 0];
+  EXPECT_LT((still.position - standing.path(0)).norm(), 0.1);
+  EXPECT_EQ(still.velocity, Eigen::Vector2d::Zero());
+  EXPECT_LT((moving.position - walking.path(3.0 + hidden_for)).norm(), 0.3);
+  EXPECT_GT(moving.velocity.norm(), 0.5);
+}
+
 TEST(Tracker, UnseenTracksAreDeletedAfterDeleteAfter)
 {
   SimPerson person = walker({0.0, 0.0}, {0.5, 0.0});
