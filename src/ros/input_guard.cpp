@@ -233,7 +233,7 @@ using CloudEvent = ros::MessageEvent<const Cloud>;
 // ros::shutdown() clears them all (TopicManager::unsubscribe does nothing once shutdown began). A
 // guard owned here would be destroyed then, and its diagnostics timer with it, which removes its
 // callbacks from the unloaded nodelet's callback queue, already deleted: the manager died of
-// SIGSEGV at shutdown (core dump in a fakenect graph test, 1 run in about 20).
+// SIGSEGV at shutdown (core dump in the fakenect graph test, 1 run in 6).
 class CheckedCloudHelper : public ros::SubscriptionCallbackHelperT<const CloudEvent&>
 {
 public:

@@ -26,11 +26,11 @@ constexpr double kSameHeight = 0.1;
 constexpr double kLog2 = 0.6931471805599453;
 // A track unseen is output where it was last seen, not carried on by its velocity, when its
 // positions at its detections over the last kStillWindow s (at least kMinStillSpan of them) moved
-// slower than kStillSpeed: a person standing. Slower than anyone walks (0.5-1.5 m/s), faster than
-// the noise of a standing person's filtered position over that time (up to about 0.2 m/s at 7-8 m,
-// where a Kinect's depth comes in 0.1-0.15 m steps). The filter's own velocity of a standing person
-// is noisier still (its steady-state sigma is 0.4 m/s at the default noises), and carried a hidden
-// standing person's box off them within a second or two.
+// slower than kStillSpeed: a person standing. Slower than anyone walks (0.5-1.5 m/s), and above
+// how far a standing person's filtered position wanders in that time (on the tuning seeds 0.2, 0.3
+// and 0.4 m/s did the same). The filter's velocity is not used for this: its steady-state sigma is
+// 0.4 m/s at the default noises, and that noise carried hidden standing people's boxes off them
+// within a second or two (tuning seeds 1072, 1088).
 constexpr double kStillWindow = 0.5;   // s
 constexpr double kMinStillSpan = 0.3;  // s
 constexpr double kStillSpeed = 0.3;    // m/s

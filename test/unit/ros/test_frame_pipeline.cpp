@@ -135,8 +135,8 @@ TEST(TracksAfterFrame, APersonHiddenBehindASeenOneKeepsThePredictedBoxWhileHidde
   for (TrackOutput* t : {&behind, &alone, &beside, &returning, &far, &brief})
     t->time_since_detection = 0.3;
   brief.age = 0.5;
-  TrackArray out = tracksAfterFrame({front, behind, alone, beside, returning, far, brief}, frame,
-                                    &sensor_from_fixed, timeout, &shown);
+  TrackArray out = tracksAfterFrame({front, behind, alone, beside, returning, far, brief}, frame, &sensor_from_fixed,
+                                    timeout, &shown);
   for (const Track& t : out.tracks)
     EXPECT_TRUE(t.has_box) << "track " << t.id;
   EXPECT_EQ(shown[frame.sensor_frame], (std::set<uint32_t>{1, 2, 3, 4, 5, 7, 8}));
