@@ -35,6 +35,15 @@ constexpr double kStillWindow = 0.5;   // s
 constexpr double kMinStillSpan = 0.3;  // s
 constexpr double kStillSpeed = 0.3;    // m/s
 
+// A track's window of (stamp, value) at its detections: drops those older than `oldest_kept`,
+// keeping at least the newest.
+template <typename Value>
+void dropOlderThan(std::deque<std::pair<double, Value>>& window, double oldest_kept)
+{
+  while (window.size() > 1 && window.front().first < oldest_kept)
+    window.pop_front();
+}
+
 // ln(2 sigmoid(x)): 0 at x = 0, -> ln 2 for large x, ~ x for very negative x.
 double logTwiceSigmoid(double x)
 {
@@ -566,9 +575,7 @@ struct Tracker::Impl
   void recordEvidence(Track& track, double stamp, double evidence) const
   {
     track.recent_evidence.emplace_back(stamp, evidence);
-    const double oldest_kept = track.last_detection_time - params.evidence_window;
-    while (track.recent_evidence.size() > 1 && track.recent_evidence.front().first < oldest_kept)
-      track.recent_evidence.pop_front();
+    dropOlderThan(track.recent_evidence, track.last_detection_time - params.evidence_window);
   }
 
   // Mean evidence of the track's window, with `extra` more detections of evidence `extra_evidence`.
@@ -668,8 +675,7 @@ struct Tracker::Impl
   static void recordPosition(Track& track, double stamp)
   {
     track.recent_positions.emplace_back(stamp, track.filter.position());
-    while (track.recent_positions.size() > 1 && track.recent_positions.front().first < stamp - kStillWindow)
-      track.recent_positions.pop_front();
+    dropOlderThan(track.recent_positions, stamp - kStillWindow);
   }
 
   // Standing, by its positions at its recent detections (kStillSpeed above).
