@@ -41,5 +41,8 @@ occlusion_aware_hog: true    # a candidate whose lower part something nearer hid
 border_aware_hog: true       # a candidate whose HOG window the image's left or right border cuts is also
                              # scored on the blocks inside the image (those outside as neutral), and the
                              # better score counts
+side_occlusion_aware_hog: true  # a candidate that something nearer hides at its left or right side (a person
+                             # half behind another) is also scored on the blocks that show it (the
+                             # occluder's as neutral), and the better score counts
 detect_truncated: true       # clusters cut by the image's top border (people closer than ~2 m, head out
                              # of view) become truncated detections when their trunk's shape says person

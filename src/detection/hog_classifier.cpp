@@ -477,13 +477,15 @@ double HogClassifier::scoreWindow(const cv::Mat& prepared) const
 }
 
 double HogClassifier::scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat& hidden, double hidden_score,
-                                         double* whole) const
+                                         double* whole, double* visible_share) const
 {
   if (hidden.empty() || cv::countNonZero(hidden) == 0)
   {
     const double s = scoreWindow(prepared);
     if (whole)
       *whole = s;
+    if (visible_share)
+      *visible_share = 1.0;
     return s;
   }
   // Each descriptor value's block (its term of the linear score) and the window pixels that block
@@ -529,15 +531,19 @@ double HogClassifier::scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat&
     terms[std::size_t(block_of(i))] += double(descriptor[i]) * weights[i];
   const double hidden_term = (hidden_score - bias) / blocks;
   double score = bias, all = bias;
+  int visible = 0;
   for (int b = 0; b < blocks; ++b)
   {
     const cv::Rect pixels = pixels_of(b) & cv::Rect(0, 0, hidden.cols, hidden.rows);
     const bool is_hidden = 4 * cv::countNonZero(hidden(pixels)) >= pixels.area();
     score += is_hidden ? hidden_term : terms[std::size_t(b)];
     all += terms[std::size_t(b)];
+    visible += is_hidden ? 0 : 1;
   }
   if (whole)
     *whole = all;
+  if (visible_share)
+    *visible_share = double(visible) / double(blocks);
   return score;
 }
 

@@ -329,6 +329,14 @@ constexpr float kMinHiddenShare = 0.5f;
 // height hides a coat rack's missing legs just as well, and the coats above look like a person to
 // HOG: only the legs (none) tell them apart, so such a cluster keeps its plain score.
 constexpr float kMaxHiddenAbove = 0.1f;
+// A cluster is scored as partly hidden at one side when nearer points cover this share of the
+// person's width or more from that side (less is an arm or a bag in front of the body), and at
+// most kMaxSideHidden (the rest is too little for HOG to tell a person).
+constexpr float kMinSideHidden = 0.2f;
+constexpr float kMaxSideHidden = 0.8f;
+// ... and when at least this share of the classifier's blocks stays visible: fewer say too little
+// (a third of the window's width, about half a person's).
+constexpr double kMinVisibleBlockShare = 0.35;
 
 // Where the image shows something clearly nearer than the cluster (each voxel covering its own
 // footprint) in `region` of the upright image, as a mask of `size` pixels spread over that region
@@ -438,16 +446,11 @@ std::vector<PersonCluster> personCandidates(const std::vector<FloorPoint>& point
   return candidates;
 }
 
-// The person box: head top to floor point, as wide as the cluster's points project (each point a
-// voxel wide), so it hugs the person the way a ground-truth box does (the HOG window, half as wide
-// as tall, is the classifier's business); clipped to the image. Empty when nothing projects.
-std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<FloorPoint>& points,
-                                  const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
-                                  const CameraIntrinsics& intrinsics, ImageRotation rotation, const cv::Mat& bgr,
-                                  float voxel_size, bool* inside)
+// How far a cluster's points reach across the upright image, each a voxel wide: [left, right) in
+// pixels (left > right when none projects).
+std::pair<float, float> clusterColumns(const PersonCluster& c, const std::vector<FloorPoint>& points,
+                                       const CameraIntrinsics& intrinsics, ImageRotation rotation, float voxel_size)
 {
-  const Eigen::Vector2f top_r = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
-  const Eigen::Vector2f bottom_r = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
   float left = std::numeric_limits<float>::max(), right = std::numeric_limits<float>::lowest();
   for (int index : c.indices)
   {
@@ -459,13 +462,43 @@ std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<Floo
     left = std::min(left, q_r.x() - half_voxel_px);
     right = std::max(right, q_r.x() + half_voxel_px);
   }
+  return {left, right};
+}
+
+// Which side of a candidate something nearer hides (hiddenBeside).
+enum class HiddenSide
+{
+  kNone,
+  kLeft,
+  kRight
+};
+
+// The person box: head top to floor point, as wide as the cluster's points project (each point a
+// voxel wide), so it hugs the person the way a ground-truth box does (the HOG window, half as wide
+// as tall, is the classifier's business); clipped to the image. Empty when nothing projects.
+std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<FloorPoint>& points,
+                                  const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
+                                  const CameraIntrinsics& intrinsics, ImageRotation rotation, const cv::Mat& bgr,
+                                  float voxel_size, HiddenSide hidden_side, bool* inside)
+{
+  const Eigen::Vector2f top_r = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
+  const Eigen::Vector2f bottom_r = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
+  auto [left, right] = clusterColumns(c, points, intrinsics, rotation, voxel_size);
   if (!(right > left))
     return std::nullopt;
   // A person partly hidden or cut by the image edge projects narrower than a person is: then the
   // box takes a person's usual width (a quarter of the height) centred under the head.
   const float pixel_height = bottom_r.y() - top_r.y();
   const float usual_width = kPersonWidthToHeight * pixel_height;
-  if (right - left < 0.8f * usual_width)
+  if (hidden_side != HiddenSide::kNone && right - left < usual_width)
+  {
+    // Behind something nearer at one side: the person goes on behind it from the edge in view.
+    if (hidden_side == HiddenSide::kLeft)
+      left = right - usual_width;
+    else
+      right = left + usual_width;
+  }
+  else if (right - left < 0.8f * usual_width)
   {
     const float head_x = 0.5f * (top_r.x() + bottom_r.x());
     left = head_x - 0.5f * usual_width;
@@ -519,6 +552,57 @@ int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& p
   if (upper_part.empty() || float(cv::countNonZero(nearer(upper_part))) > kMaxHiddenAbove * float(upper_part.area()))
     return 0;
   return lower_part.y;
+}
+
+// The columns of the classifier's window that something nearer hides beside a cluster: nearer
+// points cover most of the person's height there, in one run from the person's left or right edge
+// up to the cluster's own points (a person half behind another, or stepping out from behind a
+// cabinet). Those blocks show the occluder, not this cluster. Empty when no side is hidden, when
+// what is nearer stands apart from the cluster (a slim person beside a cabinet: background between
+// them), when less than kMinSideHidden of the person's width is hidden (an arm or a bag in front)
+// or when too little of it is left to score.
+cv::Mat hiddenBeside(const PersonCluster& c, const std::vector<FloorPoint>& points, const ImageBox& window,
+                     const CameraIntrinsics& intrinsics, ImageRotation rotation, const HogClassifier& classifier,
+                     float voxel_size, HiddenSide* side)
+{
+  *side = HiddenSide::kNone;
+  const cv::Size size(classifier.windowWidth(), classifier.windowHeight());
+  const cv::Mat nearer = hiddenByNearerPoints(c, points, window, size, intrinsics, rotation, voxel_size);
+  if (nearer.empty())
+    return cv::Mat();
+  // The person fills the middle 0.75 of the window's height (personWindow), centred across it.
+  const int top = int(std::lround(0.125f * float(size.height)));
+  const int rows = int(std::lround(0.75f * float(size.height)));
+  const int width = std::max(1, int(std::lround(kPersonWidthToHeight * 0.75f * float(size.height))));
+  const int first = std::max(0, (size.width - width) / 2), last = std::min(size.width, first + width);
+  const auto hiddenColumn = [&](int column)
+  { return float(cv::countNonZero(nearer(cv::Rect(column, top, 1, rows)))) >= kMinHiddenShare * float(rows); };
+  int left = first, right = last;  // the visible columns of the person: [left, right)
+  while (left < right && hiddenColumn(left))
+    ++left;
+  while (right > left && hiddenColumn(right - 1))
+    --right;
+  const float hidden = 1.0f - float(right - left) / float(last - first);
+  if (hidden < kMinSideHidden || hidden > kMaxSideHidden)
+    return cv::Mat();
+  // Where the cluster's points reach across the window (each a voxel wide), and a voxel's width
+  // there: the hidden run must end within that of them.
+  const float to_window = float(size.width) / float(window.width);
+  const auto [from_px, to_px] = clusterColumns(c, points, intrinsics, rotation, voxel_size);
+  const float from_x = (from_px - float(window.x)) * to_window, to_x = (to_px - float(window.x)) * to_window;
+  const float voxel_columns = voxel_size * float(intrinsics.fx) / c.centre.z() * to_window;
+  const bool left_hidden = left > first && from_x <= float(left) + voxel_columns;
+  const bool right_hidden = right < last && to_x >= float(right) - voxel_columns;
+  if (!left_hidden && !right_hidden)
+    return cv::Mat();
+  // The hidden side's margin beyond the person is neutral too: it is beside the occluder.
+  cv::Mat beside = cv::Mat::zeros(size, CV_8U);
+  if (left_hidden)
+    beside.colRange(0, left).setTo(255);
+  if (right_hidden)
+    beside.colRange(right, size.width).setTo(255);
+  *side = left_hidden && (!right_hidden || left - first >= last - right) ? HiddenSide::kLeft : HiddenSide::kRight;
+  return beside;
 }
 
 // Where a window the (upright) image's left or right border cuts lies outside the image: non-zero
@@ -575,6 +659,13 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
                               : cv::Mat();
   const double neutral = scoreAtEvidence(0.0, classifier.usesPclSvm());
   double confidence = 0.0;
+  // Partly hidden at one side by something nearer: those blocks show the occluder, so they are
+  // neutral (as outside the image), and the better of that and the plain score counts.
+  HiddenSide hidden_side = HiddenSide::kNone;
+  cv::Mat beside =
+      params.side_occlusion_aware_hog && hidden_from == 0
+          ? hiddenBeside(c, points, window, intrinsics, rotation, classifier, params.voxel_size, &hidden_side)
+          : cv::Mat();
   if (hidden_from > 0)
   {
     cv::Mat hidden = cv::Mat::zeros(classifier.windowHeight(), classifier.windowWidth(), CV_8U);
@@ -593,13 +684,25 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
   {
     confidence = classifier.scoreWindow(prepared);
   }
+  if (!beside.empty())
+  {
+    if (!outside.empty())
+      beside |= outside;
+    double visible_share = 0.0;
+    const double visible = classifier.scoreVisibleBlocks(prepared, beside, neutral, nullptr, &visible_share);
+    // The person is taken as going on behind the occluder (box) only when that reading counts.
+    if (visible_share >= kMinVisibleBlockShare && visible > confidence)
+      confidence = visible;
+    else
+      hidden_side = HiddenSide::kNone;
+  }
   if (!std::isfinite(confidence))
     return std::nullopt;
   if (!params.keep_rejected && !(confidence > params.confidence_threshold))
     return std::nullopt;
   bool box_inside = false;
   const std::optional<cv::Rect> box =
-      personBox(c, points, top_px, bottom_px, intrinsics, rotation, bgr, params.voxel_size, &box_inside);
+      personBox(c, points, top_px, bottom_px, intrinsics, rotation, bgr, params.voxel_size, hidden_side, &box_inside);
   if (!box)
     return std::nullopt;
   PersonDetection d;

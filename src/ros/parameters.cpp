@@ -180,6 +180,10 @@ const ParamTable<PeopleDetectorNodeParams>& peopleDetectorParamTable()
         param<P>("border_aware_hog", &P::border_aware_hog, 0, 0, kStartup,
                  "a candidate whose HOG window the image's left or right border cuts is also scored on the "
                  "blocks inside the image (those outside as neutral), and the better score counts"),
+        param<P>("side_occlusion_aware_hog", &P::side_occlusion_aware_hog, 0, 0, kStartup,
+                 "a candidate that something nearer hides at its left or right side (a person half behind "
+                 "another) is also scored on the blocks that show it (the occluder's as neutral), and the "
+                 "better score counts"),
         param<P>("detect_truncated", &P::detect_truncated, 0, 0, kStartup,
                  "people whose head is above the image (close range): a depth-shape check of the trunk "
                  "instead of HOG (truncated_person_check.h)"),

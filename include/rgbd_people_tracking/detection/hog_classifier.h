@@ -80,9 +80,10 @@ public:
   // term is replaced by its share of `hidden_score` ((hidden_score - bias) / number of blocks), the
   // score given to a window with every block hidden. The visible blocks then decide how far the
   // score moves from there. Nothing hidden: scoreWindow(prepared). `whole` (optional) gets the
-  // score with nothing hidden, from the same descriptor (scoreWindow's within rounding).
+  // score with nothing hidden, from the same descriptor (scoreWindow's within rounding);
+  // `visible_share` (optional) the share of the blocks that are not hidden.
   double scoreVisibleBlocks(const cv::Mat& prepared, const cv::Mat& hidden, double hidden_score,
-                            double* whole = nullptr) const;
+                            double* whole = nullptr, double* visible_share = nullptr) const;
 
 private:
   double scorePclWindow(const cv::Mat& prepared) const;

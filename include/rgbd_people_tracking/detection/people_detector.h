@@ -92,6 +92,10 @@ struct PeopleDetectorParams
   // window holds the visible side mirrored or padding, which costs a person entering or leaving the
   // view its score when they are not left-right symmetric (walking side-on).
   bool border_aware_hog = true;
+  // Also score a candidate that something nearer hides at its left or right side (a person half
+  // behind another, or stepping out from behind a cabinet) on the blocks that show it, those of the
+  // occluder as neutral, and keep the better score.
+  bool side_occlusion_aware_hog = true;
   bool keep_rejected = false;  // also return candidates below the confidence threshold
 };
 

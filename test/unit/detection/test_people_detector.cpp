@@ -497,6 +497,46 @@ TEST(RenderedScene, OnlyCandidatesHiddenBelowByANearerObstacleAreRescored)
   EXPECT_FALSE(confidences(cabinet_and_person, true).empty());
 }
 
+// The side-occlusion-aware score (side_occlusion_aware_hog) changes only candidates that something
+// nearer hides at one side: a person 45 % behind another is rescored (its blocks of the nearer
+// person neutral) and passes the threshold; the nearer person and one in plain view keep their
+// score.
+TEST(RenderedScene, OnlyAPersonHalfHiddenBehindANearerOneIsRescoredAtTheSide)
+{
+  auto detections = [](const Cloud& cloud, bool side_aware)
+  {
+    PeopleDetectorParams params;
+    params.keep_rejected = true;
+    params.side_occlusion_aware_hog = side_aware;
+    return PeopleDetector(params).detectOrganized(cloud, CameraIntrinsics(), kRenderedFloor, VoxelFilterParams());
+  };
+  const Eigen::Vector3f hidden_person(0.45f, 0.0f, 4.6f);
+  const Cloud scene = renderScene({{0.1f, 3.2f, 1.75f}, {0.45f, 4.6f, 1.8f}, {-1.4f, 4.0f, 1.7f}});
+  const auto plain = detections(scene, false), aware = detections(scene, true);
+  ASSERT_EQ(plain.size(), 3u);
+  ASSERT_EQ(aware.size(), 3u);
+  int rescored = 0;
+  for (const PersonDetection& a : aware)
+    for (const PersonDetection& p : plain)
+    {
+      if ((a.centroid - p.centroid).norm() > 1e-4f)
+        continue;
+      const Eigen::Vector2f floor_offset(a.centroid.x() - hidden_person.x(), a.centroid.z() - hidden_person.z());
+      if (floor_offset.norm() < 0.3f)
+      {
+        // Below the default threshold before, above it now (-2.4 -> -0.7 with OpenCV's classifier).
+        EXPECT_LT(p.confidence, PeopleDetectorParams().confidence_threshold) << a.centroid.transpose();
+        EXPECT_GT(a.confidence, PeopleDetectorParams().confidence_threshold + 0.2f) << a.centroid.transpose();
+        ++rescored;
+      }
+      else
+      {
+        EXPECT_FLOAT_EQ(a.confidence, p.confidence) << a.centroid.transpose();
+      }
+    }
+  EXPECT_EQ(rescored, 1);
+}
+
 // --- Bad input: no crash, no people, and a reason.
 class BadInput : public ::testing::Test
 {

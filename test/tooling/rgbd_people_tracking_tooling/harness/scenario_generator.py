@@ -25,9 +25,9 @@ from pathlib import Path
 import yaml
 
 # Seeds 1010-1029 and 2010-2019 were added together, before any of 2010-2019 was scored; 1030-1059
-# later, to look for failures rarer than one scene in thirty, and 1060-1119 later still (tuning
-# only, like the rest: each was looked at once added).
-TUNING_SEEDS = tuple(range(1000, 1120))
+# later, to look for failures rarer than one scene in thirty, 1060-1119 and 1120-1179 later still
+# (tuning only, like the rest: each was looked at once added).
+TUNING_SEEDS = tuple(range(1000, 1180))
 EVALUATION_SEEDS = tuple(range(2000, 2020))
 CLOSE_RANGE_TUNING_SEEDS = tuple(range(3000, 3005))
 CLOSE_RANGE_EVALUATION_SEEDS = tuple(range(4000, 4005))
