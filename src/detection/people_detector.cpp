@@ -515,6 +515,16 @@ std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<Floo
   return clipped;
 }
 
+// Where the person is in the classifier's window: the middle 0.75 of its height (personWindow), a
+// person's width (kPersonWidthToHeight of that height) centred across it.
+cv::Rect personInWindow(const HogClassifier& classifier)
+{
+  const float height = float(classifier.windowHeight());
+  const int width = std::max(1, int(std::lround(kPersonWidthToHeight * 0.75f * height)));
+  return cv::Rect((classifier.windowWidth() - width) / 2, int(std::lround(0.125f * height)), width,
+                  int(std::lround(0.75f * height)));
+}
+
 // The rows of the classifier's window (from the returned row down) that something nearer hides
 // below a cluster that shows no legs: its lowest point well above the floor (higher than
 // max_feet_height) and nearer points covering most of where its lower part would be, a person's
@@ -538,17 +548,14 @@ int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& p
   const cv::Mat nearer =
       hiddenByNearerPoints(c, points, window, cv::Size(classifier.windowWidth(), classifier.windowHeight()), intrinsics,
                            rotation, params.voxel_size);
-  // The person fills the middle 0.75 of the window's height (personWindow), centred across it.
-  const int width = std::max(1, int(std::lround(kPersonWidthToHeight * 0.75f * float(classifier.windowHeight()))));
+  const cv::Rect person = personInWindow(classifier);
   const int first = int(std::lround(lowest_row));
-  const cv::Rect lower_part =
-      cv::Rect((classifier.windowWidth() - width) / 2, first, width, int(std::lround(bottom_row)) - first) &
-      cv::Rect(0, 0, classifier.windowWidth(), classifier.windowHeight());
+  const cv::Rect lower_part = cv::Rect(person.x, first, person.width, int(std::lround(bottom_row)) - first) &
+                              cv::Rect(0, 0, classifier.windowWidth(), classifier.windowHeight());
   if (nearer.empty() || lower_part.empty() ||
       float(cv::countNonZero(nearer(lower_part))) < kMinHiddenShare * float(lower_part.area()))
     return 0;
-  const int person_top = int(std::lround(0.125f * float(classifier.windowHeight())));
-  const cv::Rect upper_part(lower_part.x, person_top, lower_part.width, std::max(0, lower_part.y - person_top));
+  const cv::Rect upper_part(lower_part.x, person.y, lower_part.width, std::max(0, lower_part.y - person.y));
   if (upper_part.empty() || float(cv::countNonZero(nearer(upper_part))) > kMaxHiddenAbove * float(upper_part.area()))
     return 0;
   return lower_part.y;
@@ -570,13 +577,13 @@ cv::Mat hiddenBeside(const PersonCluster& c, const std::vector<FloorPoint>& poin
   const cv::Mat nearer = hiddenByNearerPoints(c, points, window, size, intrinsics, rotation, voxel_size);
   if (nearer.empty())
     return cv::Mat();
-  // The person fills the middle 0.75 of the window's height (personWindow), centred across it.
-  const int top = int(std::lround(0.125f * float(size.height)));
-  const int rows = int(std::lround(0.75f * float(size.height)));
-  const int width = std::max(1, int(std::lround(kPersonWidthToHeight * 0.75f * float(size.height))));
-  const int first = std::max(0, (size.width - width) / 2), last = std::min(size.width, first + width);
+  const cv::Rect person = personInWindow(classifier);
+  const int first = std::max(0, person.x), last = std::min(size.width, person.x + person.width);
   const auto hiddenColumn = [&](int column)
-  { return float(cv::countNonZero(nearer(cv::Rect(column, top, 1, rows)))) >= kMinHiddenShare * float(rows); };
+  {
+    return float(cv::countNonZero(nearer(cv::Rect(column, person.y, 1, person.height)))) >=
+           kMinHiddenShare * float(person.height);
+  };
   int left = first, right = last;  // the visible columns of the person: [left, right)
   while (left < right && hiddenColumn(left))
     ++left;
