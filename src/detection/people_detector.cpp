@@ -473,27 +473,30 @@ enum class HiddenSide
   kRight
 };
 
-// The person box: head top to floor point, as wide as the cluster's points project (each point a
-// voxel wide), so it hugs the person the way a ground-truth box does (the HOG window, half as wide
-// as tall, is the classifier's business); clipped to the image. Empty when nothing projects.
-std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<FloorPoint>& points,
-                                  const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
-                                  const CameraIntrinsics& intrinsics, ImageRotation rotation, const cv::Mat& bgr,
-                                  float voxel_size, HiddenSide hidden_side, bool* inside)
+// The person box: head top to floor point, as wide as the cluster's points project (`columns`,
+// clusterColumns), so it hugs the person the way a ground-truth box does (the HOG window, half as
+// wide as tall, is the classifier's business); clipped to the image. Empty when nothing projects.
+std::optional<cv::Rect> personBox(const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
+                                  std::pair<float, float> columns, ImageRotation rotation, const cv::Mat& bgr,
+                                  HiddenSide* hidden_side, bool* inside)
 {
   const Eigen::Vector2f top_r = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
   const Eigen::Vector2f bottom_r = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
-  auto [left, right] = clusterColumns(c, points, intrinsics, rotation, voxel_size);
+  auto [left, right] = columns;
   if (!(right > left))
     return std::nullopt;
   // A person partly hidden or cut by the image edge projects narrower than a person is: then the
   // box takes a person's usual width (a quarter of the height) centred under the head.
   const float pixel_height = bottom_r.y() - top_r.y();
   const float usual_width = kPersonWidthToHeight * pixel_height;
-  if (hidden_side != HiddenSide::kNone && right - left < usual_width)
+  // Behind something nearer at one side (hidden_side, kNone on return unless the box goes on
+  // behind it): the person goes on behind it from the edge in view.
+  const bool goes_on_behind = *hidden_side != HiddenSide::kNone && right - left < usual_width;
+  if (!goes_on_behind)
+    *hidden_side = HiddenSide::kNone;
+  if (goes_on_behind)
   {
-    // Behind something nearer at one side: the person goes on behind it from the edge in view.
-    if (hidden_side == HiddenSide::kLeft)
+    if (*hidden_side == HiddenSide::kLeft)
       left = right - usual_width;
     else
       right = left + usual_width;
@@ -515,6 +518,32 @@ std::optional<cv::Rect> personBox(const PersonCluster& c, const std::vector<Floo
   return clipped;
 }
 
+// How far (m, along the floor) a cluster's head would move to stand under the middle of `box` (the
+// original image's pixels): across the upright image, at the head's depth.
+Eigen::Vector3f shiftToBoxMiddle(const PersonCluster& c, const cv::Rect& box, const Eigen::Vector2f& top_px,
+                                 const Eigen::Vector2f& bottom_px, const CameraIntrinsics& intrinsics,
+                                 ImageRotation rotation, const cv::Size& image)
+{
+  if (!(c.height > 0.0f))
+    return Eigen::Vector3f::Zero();
+  const Eigen::Vector2f middle(float(box.x) + 0.5f * float(box.width), float(box.y) + 0.5f * float(box.height));
+  const float head_x = 0.5f * (rotatePixel(top_px, rotation, image.width, image.height).x() +
+                               rotatePixel(bottom_px, rotation, image.width, image.height).x());
+  const float pixels = rotatePixel(middle, rotation, image.width, image.height).x() - head_x;
+  // The upright image's x axis in the camera: u, or v (turned 90 degrees one way or the other).
+  Eigen::Vector3f across = Eigen::Vector3f::UnitX();
+  double focal = intrinsics.fx;
+  if (rotation != ImageRotation::kNone)
+  {
+    across = Eigen::Vector3f::UnitY() * (rotation == ImageRotation::kCounterClockwise90 ? 1.0f : -1.0f);
+    focal = intrinsics.fy;
+  }
+  const Eigen::Vector3f up = (c.top - c.bottom) / c.height;
+  Eigen::Vector3f shift = across * (pixels * c.centre.z() / float(focal));
+  shift -= up * up.dot(shift);
+  return shift;
+}
+
 // Where the person is in the classifier's window: the middle 0.75 of its height (personWindow), a
 // person's width (kPersonWidthToHeight of that height) centred across it.
 cv::Rect personInWindow(const HogClassifier& classifier)
@@ -525,13 +554,13 @@ cv::Rect personInWindow(const HogClassifier& classifier)
                   int(std::lround(0.75f * height)));
 }
 
-// The rows of the classifier's window (from the returned row down) that something nearer hides
-// below a cluster that shows no legs: its lowest point well above the floor (higher than
-// max_feet_height) and nearer points covering most of where its lower part would be, a person's
-// width from that point down to its floor point, and hardly any of its part above. 0 otherwise:
-// its legs are seen, nothing nearer is below it (a coat rack, a shelf standing alone), or what is
-// nearer stands across its whole height (a person passing in front).
-int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& points, const ImageBox& window,
+// The rows of the classifier's window (from the returned row down) that something nearer (`nearer`,
+// hiddenByNearerPoints over the window) hides below a cluster that shows no legs: its lowest point
+// well above the floor (higher than max_feet_height) and nearer points covering most of where its
+// lower part would be, a person's width from that point down to its floor point, and hardly any of
+// its part above. 0 otherwise: its legs are seen, nothing nearer is below it (a coat rack, a shelf
+// standing alone), or what is nearer stands across its whole height (a person passing in front).
+int hiddenFromWindowRow(const PersonCluster& c, const cv::Mat& nearer, const ImageBox& window,
                         const CameraIntrinsics& intrinsics, ImageRotation rotation, const HogClassifier& classifier,
                         const PeopleDetectorParams& params)
 {
@@ -545,9 +574,6 @@ int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& p
   const float to_window = float(classifier.windowHeight()) / float(window.height);
   const float lowest_row = (lowest_px.y() - float(window.y)) * to_window;
   const float bottom_row = (bottom_px.y() - float(window.y)) * to_window;
-  const cv::Mat nearer =
-      hiddenByNearerPoints(c, points, window, cv::Size(classifier.windowWidth(), classifier.windowHeight()), intrinsics,
-                           rotation, params.voxel_size);
   const cv::Rect person = personInWindow(classifier);
   const int first = int(std::lround(lowest_row));
   const cv::Rect lower_part = cv::Rect(person.x, first, person.width, int(std::lround(bottom_row)) - first) &
@@ -561,20 +587,19 @@ int hiddenFromWindowRow(const PersonCluster& c, const std::vector<FloorPoint>& p
   return lower_part.y;
 }
 
-// The columns of the classifier's window that something nearer hides beside a cluster: nearer
-// points cover most of the person's height there, in one run from the person's left or right edge
-// up to the cluster's own points (a person half behind another, or stepping out from behind a
-// cabinet). Those blocks show the occluder, not this cluster. Empty when no side is hidden, when
-// what is nearer stands apart from the cluster (a slim person beside a cabinet: background between
-// them), when less than kMinSideHidden of the person's width is hidden (an arm or a bag in front)
-// or when too little of it is left to score.
-cv::Mat hiddenBeside(const PersonCluster& c, const std::vector<FloorPoint>& points, const ImageBox& window,
-                     const CameraIntrinsics& intrinsics, ImageRotation rotation, const HogClassifier& classifier,
+// The columns of the classifier's window that something nearer (`nearer`, as for
+// hiddenFromWindowRow) hides beside a cluster whose points reach `columns` across the image
+// (clusterColumns): nearer points cover most of the person's height there, in one run from the person's left or right
+// edge up to the cluster's own points (a person half behind another, or stepping out from behind a cabinet). Those
+// blocks show the occluder, not this cluster. Empty when no side is hidden, when what is nearer stands apart from the
+// cluster (a slim person beside a cabinet: background between them), when less than kMinSideHidden of the person's
+// width is hidden (an arm or a bag in front) or when too little of it is left to score.
+cv::Mat hiddenBeside(const PersonCluster& c, const cv::Mat& nearer, std::pair<float, float> columns,
+                     const ImageBox& window, const CameraIntrinsics& intrinsics, const HogClassifier& classifier,
                      float voxel_size, HiddenSide* side)
 {
   *side = HiddenSide::kNone;
   const cv::Size size(classifier.windowWidth(), classifier.windowHeight());
-  const cv::Mat nearer = hiddenByNearerPoints(c, points, window, size, intrinsics, rotation, voxel_size);
   if (nearer.empty())
     return cv::Mat();
   const cv::Rect person = personInWindow(classifier);
@@ -595,7 +620,7 @@ cv::Mat hiddenBeside(const PersonCluster& c, const std::vector<FloorPoint>& poin
   // Where the cluster's points reach across the window (each a voxel wide), and a voxel's width
   // there: the hidden run must end within that of them.
   const float to_window = float(size.width) / float(window.width);
-  const auto [from_px, to_px] = clusterColumns(c, points, intrinsics, rotation, voxel_size);
+  const auto [from_px, to_px] = columns;
   const float from_x = (from_px - float(window.x)) * to_window, to_x = (to_px - float(window.x)) * to_window;
   const float voxel_columns = voxel_size * float(intrinsics.fx) / c.centre.z() * to_window;
   const bool left_hidden = left > first && from_x <= float(left) + voxel_columns;
@@ -654,8 +679,16 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
   // classifier's threshold) but as evidence against, as strong as a typical person's for (an
   // all-hidden window scores at evidence -1): the upper part of a cabinet behind a box is about
   // neutral to HOG (the legs are what it misses), a person's upper body is clearly for.
+  // What is nearer than the cluster in its window, for the two occlusion rules (the first one looks
+  // only at clusters without legs).
+  const bool legless_rule = params.occlusion_aware_hog && c.lowest > params.max_feet_height;
+  const cv::Mat nearer =
+      legless_rule || params.side_occlusion_aware_hog
+          ? hiddenByNearerPoints(c, points, window, cv::Size(classifier.windowWidth(), classifier.windowHeight()),
+                                 intrinsics, rotation, params.voxel_size)
+          : cv::Mat();
   const int hidden_from =
-      params.occlusion_aware_hog ? hiddenFromWindowRow(c, points, window, intrinsics, rotation, classifier, params) : 0;
+      legless_rule ? hiddenFromWindowRow(c, nearer, window, intrinsics, rotation, classifier, params) : 0;
   // A window the image's left or right border cuts holds what the camera did not see there (the
   // visible side mirrored, or padding; prepareWindow): it is also scored with those blocks as
   // neutral. Either reading may be the fairer one (the mirror fits a person seen from the front,
@@ -669,9 +702,10 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
   // Partly hidden at one side by something nearer: those blocks show the occluder, so they are
   // neutral (as outside the image), and the better of that and the plain score counts.
   HiddenSide hidden_side = HiddenSide::kNone;
+  const std::pair<float, float> columns = clusterColumns(c, points, intrinsics, rotation, params.voxel_size);
   cv::Mat beside =
       params.side_occlusion_aware_hog && hidden_from == 0
-          ? hiddenBeside(c, points, window, intrinsics, rotation, classifier, params.voxel_size, &hidden_side)
+          ? hiddenBeside(c, nearer, columns, window, intrinsics, classifier, params.voxel_size, &hidden_side)
           : cv::Mat();
   if (hidden_from > 0)
   {
@@ -708,16 +742,22 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
   if (!params.keep_rejected && !(confidence > params.confidence_threshold))
     return std::nullopt;
   bool box_inside = false;
-  const std::optional<cv::Rect> box =
-      personBox(c, points, top_px, bottom_px, intrinsics, rotation, bgr, params.voxel_size, hidden_side, &box_inside);
+  const std::optional<cv::Rect> box = personBox(top_px, bottom_px, columns, rotation, bgr, &hidden_side, &box_inside);
   if (!box)
     return std::nullopt;
+  // The cluster's head is the visible part's (its top eighth): for a person going on behind the
+  // occluder, the person's middle is the box's, where the position goes too. Otherwise a person
+  // walking behind someone is placed ever more behind their true position as less of them shows,
+  // the track's velocity falls short, and the prediction that carries them while hidden lags.
+  const Eigen::Vector3f behind = hidden_side == HiddenSide::kNone
+                                     ? Eigen::Vector3f::Zero()
+                                     : shiftToBoxMiddle(c, *box, top_px, bottom_px, intrinsics, rotation, bgr.size());
   PersonDetection d;
-  d.centroid = c.centre;
-  d.top = c.top;
-  d.bottom = c.bottom;
+  d.centroid = c.centre + behind;
+  d.top = c.top + behind;
+  d.bottom = c.bottom + behind;
   d.height = c.height;
-  d.distance = c.centre.norm();
+  d.distance = d.centroid.norm();
   d.confidence = float(confidence);
   d.evidence = personEvidence(confidence, classifier.usesPclSvm());
   d.num_points = c.size();
