@@ -34,15 +34,6 @@ constexpr double kLog2 = 0.6931471805599453;
 constexpr double kStillWindow = 0.5;   // s
 constexpr double kMinStillSpan = 0.3;  // s
 constexpr double kStillSpeed = 0.3;    // m/s
-// A track unseen and not standing is carried on from its position at its last detection at the
-// mean velocity of its positions at its detections over the last kCoastWindow s (at least
-// kMinCoastSpan of them), not at its filter's velocity, which follows the last few detections: a
-// far walker's (depth noise 0.06 m) carried them 0.43 m off in 2 s on average, the mean of the last
-// second 0.16 m (test_tracker). Those last detections are also the worst of a person going behind
-// someone: ever less of them in view. On the tuning seeds a window of 0.5 s did worse than 1 s
-// (mean MOTA 95.68 against 95.76 %; people who turn are followed sooner, walkers' noise more).
-constexpr double kCoastWindow = 1.0;   // s
-constexpr double kMinCoastSpan = 0.5;  // s
 
 // A track's window of (stamp, value) at its detections: drops those older than `oldest_kept`,
 // keeping at least the newest.
@@ -684,18 +675,7 @@ struct Tracker::Impl
   static void recordPosition(Track& track, double stamp)
   {
     track.recent_positions.emplace_back(stamp, track.filter.position());
-    dropOlderThan(track.recent_positions, stamp - std::max(kStillWindow, kCoastWindow));
-  }
-
-  // How far the track moved between its detections of the last `window` s: (time span, displacement).
-  static std::pair<double, Eigen::Vector2d> recentMove(const Track& track, double window)
-  {
-    if (track.recent_positions.empty())
-      return {0.0, Eigen::Vector2d::Zero()};
-    const auto& [last_stamp, last] = track.recent_positions.back();
-    const auto first = std::find_if(track.recent_positions.begin(), track.recent_positions.end(),
-                                    [&](const auto& p) { return p.first >= last_stamp - window; });
-    return {last_stamp - first->first, last - first->second};
+    dropOlderThan(track.recent_positions, stamp - kStillWindow);
   }
 
   // Standing, by its positions at its recent detections (kStillSpeed above).
@@ -703,8 +683,10 @@ struct Tracker::Impl
   {
     if (track.recent_positions.size() < 2)
       return false;
-    const auto [span, move] = recentMove(track, kStillWindow);
-    return span >= kMinStillSpan && move.norm() < kStillSpeed * span;
+    const auto& [first_stamp, first] = track.recent_positions.front();
+    const auto& [last_stamp, last] = track.recent_positions.back();
+    const double span = last_stamp - first_stamp;
+    return span >= kMinStillSpan && (last - first).norm() < kStillSpeed * span;
   }
 
   void recordDetection(Track& track, const TrackerDetection& d, double stamp, const std::string& sensor_frame)
@@ -971,15 +953,6 @@ struct Tracker::Impl
     {
       out.position = t.recent_positions.back().second;
       out.velocity = Eigen::Vector2d::Zero();
-    }
-    else if (unseen > 0.0)
-    {
-      const auto [span, move] = recentMove(t, kCoastWindow);
-      if (span >= kMinCoastSpan)
-      {
-        out.velocity = move / span;
-        out.position = t.recent_positions.back().second + out.velocity * (now - t.recent_positions.back().first);
-      }
     }
     out.covariance = filter.covariance();
     out.height = t.height;

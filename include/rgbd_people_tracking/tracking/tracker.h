@@ -217,10 +217,7 @@ public:
   // sorted by id. State and times are evaluated at `stamp`. An unseen track whose recent
   // detections stood still (under 0.3 m/s over their last 0.5 s) is output where it was last
   // seen, at zero velocity: a standing person hidden does not drift with the filter's velocity
-  // noise (tracker.cpp, kStillSpeed). Any other unseen track is output carried on from where it
-  // was last seen at the mean velocity of its positions at its detections over their last second
-  // (kCoastWindow), not at the filter's: the filter follows the last few detections, and those of
-  // a person going behind someone are the noisiest (far, and ever less of them in view).
+  // noise (tracker.cpp, kStillSpeed).
   std::vector<TrackOutput> tracks(double stamp) const;
   std::vector<TrackOutput> tracks() const;  // at the newest processed stamp
 

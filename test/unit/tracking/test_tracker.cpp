@@ -435,32 +435,6 @@ TEST(Tracker, AHiddenStandingPersonStaysWhereTheyStoodAHiddenWalkerWalksOn)
   EXPECT_GT(moving.velocity.norm(), 0.5);
 }
 
-// A far walker (depth noise 0.06 m) going behind someone: unseen, they are carried on at the
-// velocity of their positions over their last second of detections, not at the filter's, which
-// follows the last few detections (its steady-state sigma is 0.4 m/s at the default noises), so
-// after 2 s hidden the track is still about where they are.
-TEST(Tracker, AHiddenWalkerIsCarriedOnAtTheirWalkingSpeed)
-{
-  double worst = 0.0, sum = 0.0;
-  for (unsigned seed = 1; seed <= 20; ++seed)
-  {
-    SimPerson walking = walker({7.0, -2.0}, {0.0, 0.7});
-    walking.visible = [](double t) { return t < 3.0; };
-    const std::vector<SimPerson> people = {walking};
-    Tracker tracker;
-    runFrames(tracker, makeFrames(people, 3.0, seed, 0.06), people);
-    const double hidden_for = 2.0;
-    const std::vector<TrackOutput> tracks = tracker.tracks(3.0 + hidden_for);
-    ASSERT_EQ(tracks.size(), 1u);
-    const double error = (tracks[0].position - walking.path(3.0 + hidden_for)).norm();
-    worst = std::max(worst, error);
-    sum += error;
-  }
-  // With the filter's velocity: 0.43 m off on average after 2 s, 0.71 m at worst; now 0.16 and 0.39.
-  EXPECT_LT(sum / 20.0, 0.25);
-  EXPECT_LT(worst, 0.5);
-}
-
 TEST(Tracker, UnseenTracksAreDeletedAfterDeleteAfter)
 {
   SimPerson person = walker({0.0, 0.0}, {0.5, 0.0});
