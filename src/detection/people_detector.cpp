@@ -478,7 +478,7 @@ enum class HiddenSide
 // wide as tall, is the classifier's business); clipped to the image. Empty when nothing projects.
 std::optional<cv::Rect> personBox(const Eigen::Vector2f& top_px, const Eigen::Vector2f& bottom_px,
                                   std::pair<float, float> columns, ImageRotation rotation, const cv::Mat& bgr,
-                                  HiddenSide* hidden_side, bool* inside)
+                                  HiddenSide hidden_side, bool* inside)
 {
   const Eigen::Vector2f top_r = rotatePixel(top_px, rotation, bgr.cols, bgr.rows);
   const Eigen::Vector2f bottom_r = rotatePixel(bottom_px, rotation, bgr.cols, bgr.rows);
@@ -489,14 +489,10 @@ std::optional<cv::Rect> personBox(const Eigen::Vector2f& top_px, const Eigen::Ve
   // box takes a person's usual width (a quarter of the height) centred under the head.
   const float pixel_height = bottom_r.y() - top_r.y();
   const float usual_width = kPersonWidthToHeight * pixel_height;
-  // Behind something nearer at one side (hidden_side, kNone on return unless the box goes on
-  // behind it): the person goes on behind it from the edge in view.
-  const bool goes_on_behind = *hidden_side != HiddenSide::kNone && right - left < usual_width;
-  if (!goes_on_behind)
-    *hidden_side = HiddenSide::kNone;
-  if (goes_on_behind)
+  if (hidden_side != HiddenSide::kNone && right - left < usual_width)
   {
-    if (*hidden_side == HiddenSide::kLeft)
+    // Behind something nearer at one side: the person goes on behind it from the edge in view.
+    if (hidden_side == HiddenSide::kLeft)
       left = right - usual_width;
     else
       right = left + usual_width;
@@ -516,32 +512,6 @@ std::optional<cv::Rect> personBox(const Eigen::Vector2f& top_px, const Eigen::Ve
   const cv::Rect clipped = cv::Rect(full.x, full.y, full.width, full.height) & cv::Rect(0, 0, bgr.cols, bgr.rows);
   *inside = clipped.width == full.width && clipped.height == full.height;
   return clipped;
-}
-
-// How far (m, along the floor) a cluster's head would move to stand under the middle of `box` (the
-// original image's pixels): across the upright image, at the head's depth.
-Eigen::Vector3f shiftToBoxMiddle(const PersonCluster& c, const cv::Rect& box, const Eigen::Vector2f& top_px,
-                                 const Eigen::Vector2f& bottom_px, const CameraIntrinsics& intrinsics,
-                                 ImageRotation rotation, const cv::Size& image)
-{
-  if (!(c.height > 0.0f))
-    return Eigen::Vector3f::Zero();
-  const Eigen::Vector2f middle(float(box.x) + 0.5f * float(box.width), float(box.y) + 0.5f * float(box.height));
-  const float head_x = 0.5f * (rotatePixel(top_px, rotation, image.width, image.height).x() +
-                               rotatePixel(bottom_px, rotation, image.width, image.height).x());
-  const float pixels = rotatePixel(middle, rotation, image.width, image.height).x() - head_x;
-  // The upright image's x axis in the camera: u, or v (turned 90 degrees one way or the other).
-  Eigen::Vector3f across = Eigen::Vector3f::UnitX();
-  double focal = intrinsics.fx;
-  if (rotation != ImageRotation::kNone)
-  {
-    across = Eigen::Vector3f::UnitY() * (rotation == ImageRotation::kCounterClockwise90 ? 1.0f : -1.0f);
-    focal = intrinsics.fy;
-  }
-  const Eigen::Vector3f up = (c.top - c.bottom) / c.height;
-  Eigen::Vector3f shift = across * (pixels * c.centre.z() / float(focal));
-  shift -= up * up.dot(shift);
-  return shift;
 }
 
 // Where the person is in the classifier's window: the middle 0.75 of its height (personWindow), a
@@ -589,11 +559,12 @@ int hiddenFromWindowRow(const PersonCluster& c, const cv::Mat& nearer, const Ima
 
 // The columns of the classifier's window that something nearer (`nearer`, as for
 // hiddenFromWindowRow) hides beside a cluster whose points reach `columns` across the image
-// (clusterColumns): nearer points cover most of the person's height there, in one run from the person's left or right
-// edge up to the cluster's own points (a person half behind another, or stepping out from behind a cabinet). Those
-// blocks show the occluder, not this cluster. Empty when no side is hidden, when what is nearer stands apart from the
-// cluster (a slim person beside a cabinet: background between them), when less than kMinSideHidden of the person's
-// width is hidden (an arm or a bag in front) or when too little of it is left to score.
+// (clusterColumns): nearer points cover most of the person's height there, in one run from the
+// person's left or right edge up to the cluster's own points (a person half behind another, or
+// stepping out from behind a cabinet). Those blocks show the occluder, not this cluster. Empty when
+// no side is hidden, when what is nearer stands apart from the cluster (a slim person beside a
+// cabinet: background between them), when less than kMinSideHidden of the person's width is hidden
+// (an arm or a bag in front) or when too little of it is left to score.
 cv::Mat hiddenBeside(const PersonCluster& c, const cv::Mat& nearer, std::pair<float, float> columns,
                      const ImageBox& window, const CameraIntrinsics& intrinsics, const HogClassifier& classifier,
                      float voxel_size, HiddenSide* side)
@@ -674,11 +645,6 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
     return std::nullopt;
   const ImageBox window_in_image = unrotateBox(window, rotation, bgr.cols, bgr.rows);
   const cv::Mat prepared = classifier.prepareWindow(bgr, window_in_image, rotation);
-  // Standing behind something nearer that hides its lower part: those blocks describe the
-  // obstacle, so the visible upper body decides. Hidden blocks are not taken as neutral (the
-  // classifier's threshold) but as evidence against, as strong as a typical person's for (an
-  // all-hidden window scores at evidence -1): the upper part of a cabinet behind a box is about
-  // neutral to HOG (the legs are what it misses), a person's upper body is clearly for.
   // What is nearer than the cluster in its window, for the two occlusion rules (the first one looks
   // only at clusters without legs).
   const bool legless_rule = params.occlusion_aware_hog && c.lowest > params.max_feet_height;
@@ -687,6 +653,11 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
           ? hiddenByNearerPoints(c, points, window, cv::Size(classifier.windowWidth(), classifier.windowHeight()),
                                  intrinsics, rotation, params.voxel_size)
           : cv::Mat();
+  // Standing behind something nearer that hides its lower part: those blocks describe the
+  // obstacle, so the visible upper body decides. Hidden blocks are not taken as neutral (the
+  // classifier's threshold) but as evidence against, as strong as a typical person's for (an
+  // all-hidden window scores at evidence -1): the upper part of a cabinet behind a box is about
+  // neutral to HOG (the legs are what it misses), a person's upper body is clearly for.
   const int hidden_from =
       legless_rule ? hiddenFromWindowRow(c, nearer, window, intrinsics, rotation, classifier, params) : 0;
   // A window the image's left or right border cuts holds what the camera did not see there (the
@@ -742,22 +713,15 @@ std::optional<PersonDetection> hogDetection(const PersonCluster& c, const std::v
   if (!params.keep_rejected && !(confidence > params.confidence_threshold))
     return std::nullopt;
   bool box_inside = false;
-  const std::optional<cv::Rect> box = personBox(top_px, bottom_px, columns, rotation, bgr, &hidden_side, &box_inside);
+  const std::optional<cv::Rect> box = personBox(top_px, bottom_px, columns, rotation, bgr, hidden_side, &box_inside);
   if (!box)
     return std::nullopt;
-  // The cluster's head is the visible part's (its top eighth): for a person going on behind the
-  // occluder, the person's middle is the box's, where the position goes too. Otherwise a person
-  // walking behind someone is placed ever more behind their true position as less of them shows,
-  // the track's velocity falls short, and the prediction that carries them while hidden lags.
-  const Eigen::Vector3f behind = hidden_side == HiddenSide::kNone
-                                     ? Eigen::Vector3f::Zero()
-                                     : shiftToBoxMiddle(c, *box, top_px, bottom_px, intrinsics, rotation, bgr.size());
   PersonDetection d;
-  d.centroid = c.centre + behind;
-  d.top = c.top + behind;
-  d.bottom = c.bottom + behind;
+  d.centroid = c.centre;
+  d.top = c.top;
+  d.bottom = c.bottom;
   d.height = c.height;
-  d.distance = d.centroid.norm();
+  d.distance = c.centre.norm();
   d.confidence = float(confidence);
   d.evidence = personEvidence(confidence, classifier.usesPclSvm());
   d.num_points = c.size();

@@ -8,7 +8,6 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
-#include <optional>
 
 #include "rgbd_people_tracking/detection/cloud_io.h"
 #include "rgbd_people_tracking/detection/hog_classifier.h"
@@ -498,33 +497,31 @@ TEST(RenderedScene, OnlyCandidatesHiddenBelowByANearerObstacleAreRescored)
   EXPECT_FALSE(confidences(cabinet_and_person, true).empty());
 }
 
-// Every candidate of `cloud`, accepted or not, with side_occlusion_aware_hog on or off.
-std::vector<PersonDetection> sideRuleDetections(const Cloud& cloud, bool side_aware)
-{
-  PeopleDetectorParams params;
-  params.keep_rejected = true;
-  params.side_occlusion_aware_hog = side_aware;
-  return PeopleDetector(params).detectOrganized(cloud, CameraIntrinsics(), kRenderedFloor, VoxelFilterParams());
-}
-
 // The side-occlusion-aware score (side_occlusion_aware_hog) changes only candidates that something
 // nearer hides at one side: a person 45 % behind another is rescored (its blocks of the nearer
 // person neutral) and passes the threshold; the nearer person and one in plain view keep their
-// score and place.
+// score.
 TEST(RenderedScene, OnlyAPersonHalfHiddenBehindANearerOneIsRescoredAtTheSide)
 {
+  auto detections = [](const Cloud& cloud, bool side_aware)
+  {
+    PeopleDetectorParams params;
+    params.keep_rejected = true;
+    params.side_occlusion_aware_hog = side_aware;
+    return PeopleDetector(params).detectOrganized(cloud, CameraIntrinsics(), kRenderedFloor, VoxelFilterParams());
+  };
   const Eigen::Vector3f hidden_person(0.45f, 0.0f, 4.6f);
   const Cloud scene = renderScene({{0.1f, 3.2f, 1.75f}, {0.45f, 4.6f, 1.8f}, {-1.4f, 4.0f, 1.7f}});
-  const auto plain = sideRuleDetections(scene, false), aware = sideRuleDetections(scene, true);
+  const auto plain = detections(scene, false), aware = detections(scene, true);
   ASSERT_EQ(plain.size(), 3u);
   ASSERT_EQ(aware.size(), 3u);
   int rescored = 0;
   for (const PersonDetection& a : aware)
     for (const PersonDetection& p : plain)
     {
-      if ((a.centroid - p.centroid).norm() > 0.1f)
+      if ((a.centroid - p.centroid).norm() > 1e-4f)
         continue;
-      const Eigen::Vector2f floor_offset(p.centroid.x() - hidden_person.x(), p.centroid.z() - hidden_person.z());
+      const Eigen::Vector2f floor_offset(a.centroid.x() - hidden_person.x(), a.centroid.z() - hidden_person.z());
       if (floor_offset.norm() < 0.3f)
       {
         // Below the default threshold before, above it now (-2.4 -> -0.7 with OpenCV's classifier).
@@ -535,35 +532,9 @@ TEST(RenderedScene, OnlyAPersonHalfHiddenBehindANearerOneIsRescoredAtTheSide)
       else
       {
         EXPECT_FLOAT_EQ(a.confidence, p.confidence) << a.centroid.transpose();
-        EXPECT_EQ(a.bottom, p.bottom);
       }
     }
   EXPECT_EQ(rescored, 1);
-}
-
-// A person stepping out from behind a cabinet, more than half hidden, their head too: the part in
-// view is their right side, whose head lies right of their middle. The detection that counts the
-// part in view goes on behind the cabinet (box) and stands where the person does (position), so a
-// track of someone walking behind it is not pulled back as less of them shows.
-TEST(RenderedScene, APersonHalfBehindACabinetIsPlacedWhereTheyStand)
-{
-  const float person_x = 0.45f;
-  const Cloud scene = renderScene({{person_x, 4.6f, 1.8f}}, 1.3f, {{-0.6f, 0.33f, 3.2f, 2.0f}});
-  const auto plain = sideRuleDetections(scene, false), aware = sideRuleDetections(scene, true);
-  const auto person = [&](const std::vector<PersonDetection>& found)
-  {
-    const auto it = std::find_if(found.begin(), found.end(),
-                                 [&](const PersonDetection& d) { return std::abs(d.bottom.z() - 4.6f) < 0.3f; });
-    return it == found.end() ? std::optional<PersonDetection>() : std::optional<PersonDetection>(*it);
-  };
-  const std::optional<PersonDetection> before = person(plain), now = person(aware);
-  ASSERT_TRUE(before && now);
-  EXPECT_GT(now->confidence, before->confidence + 1.0f);  // -3.5 -> -1.3 with OpenCV's classifier
-  // Across the floor from the person's middle: 0.06 m to the right before, 0.01 m now.
-  EXPECT_GT(before->bottom.x() - person_x, 0.04f);
-  EXPECT_LT(std::abs(now->bottom.x() - person_x), 0.02f);
-  EXPECT_FLOAT_EQ(now->bottom.z(), before->bottom.z());
-  EXPECT_LT(now->box.x, before->box.x);  // the box goes on behind the cabinet
 }
 
 // --- Bad input: no crash, no people, and a reason.
