@@ -9,6 +9,7 @@
 #endif
 #include <functional>
 #include <limits>
+#include <memory>
 #include <opencv2/imgproc.hpp>
 #include <pcl/people/hog.h>
 #include <stdexcept>
@@ -552,7 +553,8 @@ std::vector<float> HogClassifier::pclDescriptor(const cv::Mat& prepared) const
   // PersonClassifier::evaluate: channels r, g, b as column-major float planes in [0, 1]. Filled
   // column by column: the small window is read across its rows, the large planes written in order.
   const int h = prepared.rows, w = prepared.cols, delta = h * w;
-  std::vector<float> image(std::size_t(delta) * 3);
+  // Every value is written below: not zeroed first (96 KB a window).
+  const std::unique_ptr<float[]> image(new float[std::size_t(delta) * 3]);
   for (int col = 0; col < w; ++col)
   {
     float* red = &image[std::size_t(h) * col];
@@ -568,7 +570,7 @@ std::vector<float> HogClassifier::pclDescriptor(const cv::Mat& prepared) const
   }
   std::vector<float> descriptor(pcl_svm_.weights.size(), 0.0f);
   pcl::people::HOG hog;
-  hog.compute(image.data(), h, w, 3, kPclHogCell, kPclHogOrientations, true, descriptor.data());
+  hog.compute(image.get(), h, w, 3, kPclHogCell, kPclHogOrientations, true, descriptor.data());
   return descriptor;
 }
 

@@ -355,10 +355,35 @@ cv::Mat hiddenByNearerPoints(const PersonCluster& c, const std::vector<FloorPoin
   const float hiding_depth = nearest - kNearerMargin;
   const float to_mask_x = float(size.width) / float(region.width);
   const float to_mask_y = float(size.height) / float(region.height);
+  // Most nearer points lie beside the region: told apart without a division first. The upright
+  // column times the depth is a * x + b * y + c * z, and a footprint is half_z / z pixels either
+  // side; one pixel of margin leaves the exact test below to decide every point near an edge.
+  const float fx = float(intrinsics.fx), fy = float(intrinsics.fy);
+  const Eigen::Vector3f column_times_depth = [&]
+  {
+    switch (rotation)
+    {
+      case ImageRotation::kCounterClockwise90:  // the upright column is the image row
+        return Eigen::Vector3f(0, fy, float(intrinsics.cy));
+      case ImageRotation::kClockwise90:  // ... counted from the bottom
+        return Eigen::Vector3f(0, -fy, float(intrinsics.height - 1 - intrinsics.cy));
+      case ImageRotation::kNone:
+        break;
+    }
+    return Eigen::Vector3f(fx, 0, float(intrinsics.cx));
+  }();
+  const float half_z = 0.5f * voxel_size * fx;
+  const float left_edge = float(region.x) - 1.0f, right_edge = float(region.x + region.width) + 1.0f;
   for (const FloorPoint& p : points)
   {
+    const float z = p.position.z();
+    if (!(z < hiding_depth))
+      continue;
+    const float column_z = column_times_depth.dot(p.position);
+    if (column_z + half_z < left_edge * z || column_z - half_z > right_edge * z)
+      continue;
     Eigen::Vector2f upright;
-    if (!(p.position.z() < hiding_depth) || !projectUpright(intrinsics, rotation, p.position, upright))
+    if (!projectUpright(intrinsics, rotation, p.position, upright))
       continue;
     const float half = 0.5f * voxel_size * float(intrinsics.fx) / p.position.z();
     const float left_x = (upright.x() - half - float(region.x)) * to_mask_x;

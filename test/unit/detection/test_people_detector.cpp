@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -259,9 +260,10 @@ TEST_F(FivePeople, InfAndNanPointsDoNotChangeTheResult)
   EXPECT_TRUE(sameCentres(people, kFivePeople, 0.15f));
 }
 
-// The frame as a sensor turned by 90 degrees (clockwise, seen from behind) records it: pixel
-// (u, v) moves to (H-1-v, u), points (x, y, z) become (-y, x, z).
-Cloud rotateClockwise(const Cloud& in)
+// The frame as a sensor turned by 90 degrees records it (seen from behind). Clockwise: pixel
+// (u, v) moves to (H-1-v, u), points (x, y, z) become (-y, x, z); counter-clockwise: pixel (u, v)
+// moves to (v, W-1-u), points become (y, -x, z).
+Cloud rotateQuarterTurn(const Cloud& in, bool clockwise)
 {
   Cloud out;
   out.width = in.height;
@@ -270,10 +272,11 @@ Cloud rotateClockwise(const Cloud& in)
   for (std::uint32_t v2 = 0; v2 < out.height; ++v2)
     for (std::uint32_t u2 = 0; u2 < out.width; ++u2)
     {
-      PointT p = in.points[std::size_t(in.height - 1 - u2) * in.width + v2];
+      PointT p = clockwise ? in.points[std::size_t(in.height - 1 - u2) * in.width + v2]
+                           : in.points[std::size_t(u2) * in.width + (in.width - 1 - v2)];
       const float x = p.x;
-      p.x = -p.y;
-      p.y = x;
+      p.x = clockwise ? -p.y : p.y;
+      p.y = clockwise ? x : -x;
       out.points[std::size_t(v2) * out.width + u2] = p;
     }
   out.is_dense = in.is_dense;
@@ -282,39 +285,48 @@ Cloud rotateClockwise(const Cloud& in)
 
 TEST_F(FivePeople, PortraitSensorFindsTheSamePeopleWithTheSameScores)
 {
-  const Cloud portrait = rotateClockwise(*cloud_);
-  CameraIntrinsics k;
-  k.width = 480;
-  k.height = 640;
-  k.cx = 479 - 239.5;
-  k.cy = 319.5;
-  const Eigen::Vector4f& g = kFivePeopleGround.coefficients;
-  const GroundPlane ground(Eigen::Vector4f(-g.y(), g.x(), g.z(), g.w()));
-
   PeopleDetectorParams params;
   params.keep_rejected = true;
   const auto landscape =
       PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
-  params.portrait = true;
-  params.keep_rejected = false;
-  const auto people = PeopleDetector(params).detectOrganized(portrait, k, ground, VoxelFilterParams());
-  std::vector<PersonDetection> back = people;
-  for (auto& p : back)
-    p.centroid = Eigen::Vector3f(p.centroid.y(), -p.centroid.x(), p.centroid.z());
-  EXPECT_TRUE(sameCentres(back, kFivePeople, 0.15f));
-  // The upright patch is the landscape one, so the scores agree.
-  for (const auto& p : back)
+  params.portrait = true;  // rejected candidates too: the masks of nearer points decide some of them
+  for (const bool clockwise : {true, false})
   {
-    float closest = std::numeric_limits<float>::max(), confidence = 0;
-    for (const auto& q : landscape)
-      if ((q.centroid - p.centroid).norm() < closest)
-      {
-        closest = (q.centroid - p.centroid).norm();
-        confidence = q.confidence;
-      }
-    EXPECT_LT(closest, 0.01f);
-    EXPECT_NEAR(p.confidence, confidence, 0.05f);
-    EXPECT_GT(p.box.width, p.box.height);  // people lie on their side in the portrait image
+    SCOPED_TRACE(clockwise ? "turned clockwise" : "turned counter-clockwise");
+    const Cloud portrait = rotateQuarterTurn(*cloud_, clockwise);
+    CameraIntrinsics k;
+    k.width = 480;
+    k.height = 640;
+    k.cx = clockwise ? 479 - 239.5 : 239.5;
+    k.cy = clockwise ? 319.5 : 639 - 319.5;
+    const Eigen::Vector4f& g = kFivePeopleGround.coefficients;
+    const GroundPlane ground(clockwise ? Eigen::Vector4f(-g.y(), g.x(), g.z(), g.w())
+                                       : Eigen::Vector4f(g.y(), -g.x(), g.z(), g.w()));
+    const auto people = PeopleDetector(params).detectOrganized(portrait, k, ground, VoxelFilterParams());
+    std::vector<PersonDetection> back = people;
+    for (auto& p : back)
+      p.centroid = clockwise ? Eigen::Vector3f(p.centroid.y(), -p.centroid.x(), p.centroid.z())
+                             : Eigen::Vector3f(-p.centroid.y(), p.centroid.x(), p.centroid.z());
+    std::vector<PersonDetection> accepted;
+    std::copy_if(back.begin(), back.end(), std::back_inserter(accepted),
+                 [&](const PersonDetection& p) { return p.confidence > params.confidence_threshold; });
+    EXPECT_TRUE(sameCentres(accepted, kFivePeople, 0.15f));
+    ASSERT_EQ(back.size(), landscape.size());
+    // The upright patch is the landscape one, and so are the masks of what is nearer, so the
+    // scores agree.
+    for (const auto& p : back)
+    {
+      float closest = std::numeric_limits<float>::max(), confidence = 0;
+      for (const auto& q : landscape)
+        if ((q.centroid - p.centroid).norm() < closest)
+        {
+          closest = (q.centroid - p.centroid).norm();
+          confidence = q.confidence;
+        }
+      EXPECT_LT(closest, 0.01f);
+      EXPECT_NEAR(p.confidence, confidence, 1e-4f);
+      EXPECT_GT(p.box.width, p.box.height);  // people lie on their side in the portrait image
+    }
   }
 }
 
