@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <iterator>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <numeric>
 
@@ -286,10 +286,10 @@ Cloud rotateQuarterTurn(const Cloud& in, bool clockwise)
 TEST_F(FivePeople, PortraitSensorFindsTheSamePeopleWithTheSameScores)
 {
   PeopleDetectorParams params;
-  params.keep_rejected = true;
+  params.keep_rejected = true;  // every candidate: the masks of nearer points decide some of them
   const auto landscape =
       PeopleDetector(params).detectOrganized(*cloud_, intrinsics_, kFivePeopleGround, VoxelFilterParams());
-  params.portrait = true;  // rejected candidates too: the masks of nearer points decide some of them
+  params.portrait = true;
   for (const bool clockwise : {true, false})
   {
     SCOPED_TRACE(clockwise ? "turned clockwise" : "turned counter-clockwise");
