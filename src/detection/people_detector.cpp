@@ -385,7 +385,7 @@ cv::Mat hiddenByNearerPoints(const PersonCluster& c, const std::vector<FloorPoin
     Eigen::Vector2f upright;
     if (!projectUpright(intrinsics, rotation, p.position, upright))
       continue;
-    const float half = 0.5f * voxel_size * float(intrinsics.fx) / p.position.z();
+    const float half = half_z / z;  // the same float operations as 0.5 * voxel * fx / z
     const float left_x = (upright.x() - half - float(region.x)) * to_mask_x;
     const float right_x = (upright.x() + half - float(region.x)) * to_mask_x;
     const float top_y = (upright.y() - half - float(region.y)) * to_mask_y;
